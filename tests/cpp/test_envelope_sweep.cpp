@@ -187,14 +187,23 @@ TEST_CASE("link sweep of a node chain is conservative and tight for the real mot
       REQUIRE(sweep.stats().partial_corners == 0);
     }
     double gap;
-    const auto links = simulate(cs.path, cs.links, L, a0, a1, 1500, gap);
-    // Every link point at every simulated instant is inside the cover.
-    for (size_t i = 0; i < links.size(); i += 2)
-      for (int j = 0; j <= 6; ++j) {
+    // Fewer instants under the sanitizers (the gap between them enters check_value's bound).
+    const auto links = simulate(cs.path, cs.links, L, a0, a1, hrmplan::test::kSanitized ? 300 : 1500, gap);
+    // Every link point at every simulated instant is inside the cover (one REQUIRE on the worst
+    // point: a REQUIRE per point costs more than the query).
+    double worst = -std::numeric_limits<double>::infinity();
+    V2 worst_point = V2::Zero();
+    const size_t link_stride = hrmplan::test::kSanitized ? 6 : 2;
+    const int point_stride = hrmplan::test::kSanitized ? 2 : 1;
+    for (size_t i = 0; i < links.size(); i += link_stride)
+      for (int j = 0; j <= 6; j += point_stride) {
         const V2 p = links[i].a + (j / 6.0) * (links[i].b - links[i].a);
-        REQUIRE(hrmplan::point_clearance(region, p).distance <= -d + 1e-9 * L);
+        const double c = hrmplan::point_clearance(region, p).distance;
+        if (c > worst) worst = c, worst_point = p;
       }
-    for (int q = 0; q < 40; ++q) {
+    CAPTURE(worst_point.transpose());
+    REQUIRE(worst <= -d + 1e-9 * L);
+    for (int q = 0; q < (hrmplan::test::kSanitized ? 15 : 40); ++q) {
       const V2 lo = region.lo(), hi = region.hi();
       const V2 ctr(uniform(rng, lo.x() - 100, hi.x() + 100), uniform(rng, lo.y() - 100, hi.y() + 100));
       const double rad = uniform(rng, 0, 60);
