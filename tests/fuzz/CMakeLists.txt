@@ -11,6 +11,8 @@ set(FUZZ_SEEDS_scene ${FUZZ_DATA})
 set(FUZZ_SEEDS_plan ${FUZZ_DATA})
 set(FUZZ_SEEDS_robot ${PROJECT_SOURCE_DIR}/python/hrmplan/data)
 set(FUZZ_SEEDS_numeric "")
+set(FUZZ_SEEDS_planner ${PROJECT_SOURCE_DIR}/python/hrmplan/data/scenes)
+set(FUZZ_SEEDS_float "")
 
 # Executions per timed run, with a fixed seed, so that the CI run is reproducible (a time budget
 # alone explores a machine-speed-dependent prefix); HRMPLAN_FUZZ_SECONDS stays an upper bound.
@@ -19,8 +21,10 @@ set(FUZZ_RUNS_scene 20000)
 set(FUZZ_RUNS_plan 60000)
 set(FUZZ_RUNS_robot 150000)
 set(FUZZ_RUNS_numeric 4000)
+set(FUZZ_RUNS_planner 2000)
+set(FUZZ_RUNS_float 20000)
 
-foreach(name scene plan robot numeric)
+foreach(name scene plan robot numeric planner float)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE hrmplan::hrmplan hrmplan_warnings)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
