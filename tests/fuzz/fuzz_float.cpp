@@ -18,6 +18,7 @@
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/kinematics/cable_kinematics.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
+#include "hrmplan/planning/configuration_prediction.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 
 #include <fuzzer/FuzzedDataProvider.h>

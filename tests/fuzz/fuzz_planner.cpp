@@ -80,24 +80,24 @@ hrmplan::Scene decode_scene(FuzzedDataProvider& in) {
   hrmplan::Scene sc;
   hrmplan::PlanarRobot& rb = sc.robot;
   rb.links = in.ConsumeIntegralInRange<int>(2, 6);
-  switch (in.ConsumeIntegralInRange<int>(0, 7)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 15)) {
     case 0: rb.link_length = 1.0; break;
     case 1: rb.link_length = 10.0; break;
     case 2: rb.link_length = pick(in, {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), 1e300}); break;  // invalid
-    case 3: rb.link_length = in.ConsumeFloatingPointInRange<double>(1e-3, 1e4); break;
+    case 3: case 4: case 5: rb.link_length = in.ConsumeFloatingPointInRange<double>(1e-3, 1e4); break;
     default: rb.link_length = 128.5; break;
   }
   const double L = std::isfinite(rb.link_length) && rb.link_length > 0 && rb.link_length < 1e10 ? rb.link_length : 1.0;
-  switch (in.ConsumeIntegralInRange<int>(0, 5)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 15)) {
     case 0: rb.half_width = 0.0; break;
     case 1: rb.half_width = -0.1 * L; break;  // invalid
-    case 2: rb.half_width = L * in.ConsumeFloatingPointInRange<double>(0.0, 1.5); break;
+    case 2: case 3: case 4: case 5: rb.half_width = L * in.ConsumeFloatingPointInRange<double>(0.0, 1.5); break;
     default: rb.half_width = L * pick(in, {0.05, 0.1946, 0.3}); break;  // 0.1946 = 25 / 128.5
   }
-  switch (in.ConsumeIntegralInRange<int>(0, 5)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 15)) {
     case 0: rb.joint_limit = kPi / 3; break;
     case 1: rb.joint_limit = pick(in, {0.0, 2.0, kPi / 2 * (1 + 1e-8)}); break;  // mostly invalid
-    case 2: rb.joint_limit = in.ConsumeFloatingPointInRange<double>(0.05, kPi / 2); break;
+    case 2: case 3: case 4: case 5: rb.joint_limit = in.ConsumeFloatingPointInRange<double>(0.05, kPi / 2); break;
     default: rb.joint_limit = kPi / 2; break;
   }
 
@@ -111,7 +111,7 @@ hrmplan::Scene decode_scene(FuzzedDataProvider& in) {
     if (bent && k > 1) heading += in.ConsumeFloatingPointInRange<double>(-1.0, 1.0) * std::min(rb.joint_limit, kPi / 2) * 0.9;
     sc.start_backbone.row(k) = sc.start_backbone.row(k - 1) + L * dir(heading).transpose();
   }
-  switch (in.ConsumeIntegralInRange<int>(0, 15)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 31)) {
     case 0: sc.start_backbone(rb.links, 0) += 0.01 * L; break;  // broken spacing
     case 1: sc.start_backbone.conservativeResize(rb.links, 2); break;  // wrong count
     case 2: sc.start_backbone(0, 1) = std::numeric_limits<double>::quiet_NaN(); break;
@@ -119,7 +119,7 @@ hrmplan::Scene decode_scene(FuzzedDataProvider& in) {
   }
   const V2 tip = sc.start_backbone.row(sc.start_backbone.rows() - 1).transpose();
   sc.target = tip + length(in, L, 0, 8) * dir(in.ConsumeFloatingPointInRange<double>(-kPi, kPi));
-  sc.tolerance = in.ConsumeBool() ? 0.04 * L : L * pick(in, {0.001, 0.2, 0.0, -1.0});
+  sc.tolerance = in.ConsumeBool() ? 0.04 * L : L * pick(in, {0.001, 0.2, 0.5, 0.04, 0.1, 0.01, 0.3, 0.0});
 
   // Obstacles and walls around the start and the target.
   const V2 lo = sc.start_backbone.colwise().minCoeff().transpose().cwiseMin(sc.target) - V2(2 * L, 2 * L);
@@ -353,6 +353,13 @@ void run(const hrmplan::Scene& sc, FuzzedDataProvider& in) {
                  int(po.look_ahead), po.look_ahead_tries, int(po.verify), po.clearance_margin, po.sweep_tolerance);
   }
   hrmplan::ReferenceResult ref;
+  if (verbose()) {
+    try {
+      hrmplan::validate_reference_scene(sc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rejected: %s\n", e.what());
+    }
+  }
   if (!FUZZ_TRY(ref = hrmplan::plan_reference_path(sc, ro))) return;  // an invalid scene: rejected
   check_reference(sc, ref, hrmplan::to_string(ro.method));
   // The scene passed the reference planner's validation, so plan_dse must accept it too.
