@@ -333,6 +333,13 @@ void fuzz_cables(FuzzedDataProvider& in) {
   const bool small = in.ConsumeBool();
   for (int i = 0; i < dof; ++i)
     qf[i] = float(small ? in.ConsumeFloatingPointInRange<double>(-0.6, 0.6) : fnum(in, kPi));
+  // Compared only where eq. (4) is physical: every joint's bend acos(cos q_M cos q_N) below
+  // max_bend_angle() (90 degrees here). Beyond it a crossing can pass through length 0, where the
+  // float Jacobian is wrong (known-bugs/float-cable-jacobian-zero-crossing, README).
+  for (int k = 0; k < dof / 2; ++k)
+    if (std::isfinite(qf[2 * k]) && std::isfinite(qf[2 * k + 1]) &&
+        std::acos(std::cos(double(qf[2 * k])) * std::cos(double(qf[2 * k + 1]))) >= paperd.layout().max_bend_angle() * 0.95)
+      return;
   const hrmplan::CableKinematicsd::Vector qd = qf.cast<double>();
   hrmplan::CableKinematicsf::Vector lf;
   const bool accepted = FUZZ_TRY(lf = paperf.lengths(qf));

@@ -312,12 +312,22 @@ void check_plan_result(const hrmplan::Scene& sc, const hrmplan::PlannerOptions& 
 
   // Independent clearance: the exact FollowTheLeader motion's conservative sweep, finer tolerance.
   const hrmplan::FollowTheLeaderd motion(path, links, L, hrmplan::NodeSpacing::plan, limit);
+  if (sc.obstacles.empty() && sc.walls.empty()) return;
+  if (!(motion.length() > 0)) {
+    // No travel (target within tolerance of the start tip). LinkSweep of a zero-length motion is
+    // empty (clearance +inf; known-bugs/planner-zero-travel-sweep-empty, README): check the links
+    // at rest directly.
+    double rest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < links; ++k)
+      rest = std::min(rest, segment_scene_distance(path.row(k).transpose(), path.row(k + 1).transpose(), sc) - hw);
+    FUZZ_CHECK(rest > 0, w + ": reached without moving, but the start backbone's clearance is " + str(rest));
+    return;
+  }
   const double tol = 1e-4 * L;
   std::optional<hrmplan::LinkSweep> sweep;
   FUZZ_NOTHROW(sweep.emplace(motion, hw, tol));
   const hrmplan::PreparedScene prepared(sc);
   const hrmplan::SceneClearance c = hrmplan::scene_clearance(sweep->region(), prepared);
-  if (sc.obstacles.empty() && sc.walls.empty()) return;
   FUZZ_CHECK(c.distance >= 0, w + ": reached plan's independent clearance is " + str(c.distance));
   const double guard = sweep->region().error_bound() + 64 * std::numeric_limits<double>::epsilon() * (scale + hw);
   if (po.verify && std::isfinite(r.min_clearance))
