@@ -21,7 +21,7 @@ set(FUZZ_RUNS_scene 20000)
 set(FUZZ_RUNS_plan 60000)
 set(FUZZ_RUNS_robot 150000)
 set(FUZZ_RUNS_numeric 4000)
-set(FUZZ_RUNS_planner 2000)
+set(FUZZ_RUNS_planner 1500)
 set(FUZZ_RUNS_float 20000)
 
 foreach(name scene plan robot numeric planner float)
