@@ -2,6 +2,8 @@
 // (tests/fuzz/README.md lists them), and the defined answers for degenerate geometry.
 #include <catch2/catch.hpp>
 
+#include "hrmplan/envelope/corner_envelope.hpp"
+
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/core/numeric_range.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
@@ -170,6 +172,14 @@ TEST_CASE("coordinates beyond the valid range are rejected by the checked planar
   CHECK_THAT(message_of([&] { hrmplan::predict_nodes<double>(ref.topRows(1).replicate(2, 1), V2(1e300, 0), V2(1, 0), 1.0, 1); }),
              Catch::Contains("previous: (1e+300, 0) is outside the valid range |x| <= 1e+75"));
   CHECK(hrmplan::max_planar_magnitude<float>() == 1e9f);
+  // Corner envelopes follow the same rule (found by fuzz_float: a float envelope took d_w = 3e9).
+  CHECK_THAT(message_of([] { hrmplan::CornerEnvelope<float>(0.5f, 128.5f, 3e9f); }),
+             Catch::Contains("half_width = 3000000000: expected at most 1e+09"));
+  CHECK_THAT(message_of([] { hrmplan::CornerEnvelope<float>(0.5f, 4e9f, 25.f); }),
+             Catch::Contains("link_length = 4000000000: expected at most 1e+09"));
+  CHECK_THAT(message_of([] { hrmplan::CornerEnvelope<double>(0.5, 1e80, 25.0); }),
+             Catch::Contains("link_length = 1e+80: expected at most 1e+75"));
+  CHECK_NOTHROW(hrmplan::CornerEnvelope<float>(0.5f, 1e9f, 1e9f));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,8 +6,8 @@
 /// lengths and multiply squared lengths (a circle-segment quadratic has terms of the fourth
 /// power of the coordinates). So that every intermediate stays finite, coordinates and lengths
 /// must have a magnitude of at most max_planar_magnitude<Scalar>(): 1e75 for double, 1e9 for
-/// float. Entry points that validate their input (FollowTheLeader, predict_nodes) reject larger
-/// finite values with InvalidArgument; the unchecked distance templates
+/// float. Entry points that validate their input (FollowTheLeader, predict_nodes, CornerEnvelope)
+/// reject larger finite values with InvalidArgument; the unchecked distance templates
 /// (geometry/distance2d.hpp) give finite results inside this range and may overflow outside it.
 /// The tolerance of the results is relative to the magnitude of the coordinates (about 1e-15 of
 /// it for double), so a tiny length far from the origin is resolved only that well.

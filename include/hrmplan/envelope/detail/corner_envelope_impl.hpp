@@ -1,6 +1,7 @@
 #pragma once
 // Bodies of corner_envelope.hpp.
 
+#include "hrmplan/core/numeric_range.hpp"
 #include "hrmplan/envelope/detail/corner_envelope_kernels.hpp"
 
 #include <algorithm>
@@ -55,8 +56,14 @@ void validate_corner(Scalar alpha, Scalar link_length, Scalar half_width, Scalar
                   " rad (min(joint limit, pi/2)): the envelope would not bound the sweep");
   if (!std::isfinite(link_length) || !(link_length > Scalar(0)))
     detail::raise("link_length = ", link_length, ": expected a finite length > 0");
+  if (link_length > max_planar_magnitude<Scalar>())
+    detail::raise("link_length = ", link_length, ": expected at most ", max_planar_magnitude_text<Scalar>(),
+                  " (the valid numeric range, core/numeric_range.hpp)");
   if (!std::isfinite(half_width) || half_width < Scalar(0))
     detail::raise("half_width = ", half_width, ": expected a finite length >= 0");
+  if (half_width > max_planar_magnitude<Scalar>())
+    detail::raise("half_width = ", half_width, ": expected at most ", max_planar_magnitude_text<Scalar>(),
+                  " (the valid numeric range, core/numeric_range.hpp)");
 }
 
 template <class Scalar>
