@@ -478,6 +478,108 @@ def _self_clearance(bb: np.ndarray, hw: float):
     return _segment_segment(a0, a1, b0, b1) - 2 * hw, pairs
 
 
+def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
+    """Certifies the clearance of the continuous motion between the samples ``s_all``.
+
+    Every backbone point slides forward along the path polyline (its arc length is
+    nondecreasing in s for deflections <= 90 degrees), so between two samples it stays within the
+    arc length it travelled, d_sigma, of its sampled position; every point of a link stays within
+    the larger d_sigma of its two ends of the sampled link, and a capsule clearance is 1-Lipschitz
+    in that displacement. So on an interval [s_a, s_b] a link's clearance to an item is at least
+    max(c(s_a), c(s_b)) - d, d = max d_sigma of its ends (and a pair of links' mutual clearance at
+    least max(...) - (d_i + d_j)). Intervals whose bound is not positive are bisected (all at
+    once, level by level) until it is, a sample shows contact, or ``max_depth`` halvings.
+
+    Returns (lower_bound, contact, uncertified, evaluations): a lower bound of the motion's
+    clearance to the scene (inf without items), the contact of smallest s found at a refined
+    sample as (s, link0, item, clearance) or None, likewise for self-contact
+    (s, link0, other0, clearance) in the same slot with item = -1 - other0, the s of an
+    interval left uncertified (or None) and the number of extra motion samples evaluated.
+    """
+    pairs = np.array([(i, j) for i in range(links) for j in range(i + 2, links)], dtype=int).reshape(-1, 2)
+
+    def evaluate(s):
+        bb, sig = ftl_backbones(path, links, L, s, return_arc=True)
+        c = clear(bb[:, :-1], bb[:, 1:])                       # (N, links, items)
+        cs, _ = _self_clearance(bb, hw)                        # (N, P)
+        return sig, c, cs
+
+    def bound(sig_a, sig_b, c_a, c_b, cs_a, cs_b):
+        d_pt = np.abs(sig_b - sig_a)                           # (N, links+1)
+        d_link = np.maximum(d_pt[:, :-1], d_pt[:, 1:])         # (N, links)
+        lo = np.maximum(c_a, c_b) - d_link[:, :, None]         # (N, links, items)
+        lo_obj = lo.min(axis=(1, 2)) if lo.size else np.full(len(sig_a), np.inf)
+        if len(pairs):
+            los = np.maximum(cs_a, cs_b) - (d_link[:, pairs[:, 0]] + d_link[:, pairs[:, 1]])
+            lo_self = los.min(axis=1)
+        else:
+            lo_self = np.full(len(sig_a), np.inf)
+        return lo_obj, lo_self
+
+    if len(s_all) < 2 or not np.all(np.isfinite(ftl_backbones(path, links, L, s_all[[0, -1]]))):
+        return math.inf, None, None, 0
+    lower = math.inf
+    contact = None
+    uncertified = None
+    evaluations = 0
+    work = []   # (s_a, s_b, sig_a, sig_b, c_a, c_b, cs_a, cs_b) of intervals still open
+    chunk = 2000
+    for k0 in range(0, len(s_all) - 1, chunk):
+        s = s_all[k0: k0 + chunk + 1]
+        sig, c, cs = evaluate(s)
+        args = (sig[:-1], sig[1:], c[:-1], c[1:], cs[:-1], cs[1:])
+        lo_o, lo_s = bound(*args)
+        ok = (lo_o > 0) & (lo_s > 0)
+        if ok.any():
+            lower = min(lower, float(lo_o[ok].min()))
+        bad = ~ok
+        if bad.any():
+            work.append((s[:-1][bad], s[1:][bad]) + tuple(a[bad] for a in args))
+    for _ in range(max_depth):
+        if not work:
+            break
+        s_a, s_b, sig_a, sig_b, c_a, c_b, cs_a, cs_b = (np.concatenate(x) for x in zip(*work))
+        work = []
+        if len(s_a) > max_work:
+            uncertified = float(s_a[0])
+            break
+        s_m = 0.5 * (s_a + s_b)
+        sig_m, c_m, cs_m = evaluate(s_m)
+        evaluations += len(s_m)
+        hit_o = (c_m <= 0).any(axis=(1, 2)) if c_m.size else np.zeros(len(s_m), bool)
+        hit_s = (cs_m <= 0).any(axis=1) if cs_m.size else np.zeros(len(s_m), bool)
+        hit = hit_o | hit_s
+        if hit.any():
+            n = int(np.flatnonzero(hit)[np.argmin(s_m[hit])])
+            if contact is None or s_m[n] < contact[0]:
+                if hit_o[n]:
+                    l_i, o_i = np.unravel_index(int(np.argmin(c_m[n])), c_m[n].shape)
+                    contact = (float(s_m[n]), int(l_i), int(o_i), float(c_m[n, l_i, o_i]))
+                else:
+                    p_i = int(np.argmin(cs_m[n]))
+                    contact = (float(s_m[n]), int(pairs[p_i, 0]), -1 - int(pairs[p_i, 1]), float(cs_m[n, p_i]))
+            if c_m.size:
+                lower = min(lower, float(c_m[hit].min()))
+        keep = ~hit
+        for half in ((s_a, s_m, sig_a, sig_m, c_a, c_m, cs_a, cs_m), (s_m, s_b, sig_m, sig_b, c_m, c_b, cs_m, cs_b)):
+            h = tuple(a[keep] for a in half)
+            lo_o, lo_s = bound(*h[2:])
+            ok = (lo_o > 0) & (lo_s > 0)
+            if ok.any():
+                lower = min(lower, float(lo_o[ok].min()))
+            if (~ok).any():
+                work.append(tuple(a[~ok] for a in h))
+    if work:
+        s_left = np.concatenate([w[0] for w in work])
+        if uncertified is None and len(s_left):
+            uncertified = float(s_left.min())
+        for w in work:
+            lo_o, _ = bound(*w[2:])
+            if len(lo_o):
+                lower = min(lower, float(lo_o.min()))
+    return lower, contact, uncertified, evaluations
+
+
 def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *, chunk: int = 2000) -> CheckResult:
     """Checks a plan against its scene, independently of the planner and the envelopes.
 
@@ -607,6 +709,22 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
             if c[n_i, l_i, o_i] < best[0]:
                 best = (float(c[n_i, l_i, o_i]), (float(s_fine[okf][n_i]), int(l_i), int(o_i)))
 
+    # Between the samples: certify the continuous motion (the samples alone can miss a contact
+    # while a trailing link swings fast through a sharp corner).
+    lower, contact2, uncertified, refined = _certify(path, links, L, hw, clear, s_all)
+    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
+        s2, l2, item2, c2 = contact2
+        if item2 >= 0:
+            kind, idx, what = clear.names[item2]
+        else:
+            kind, idx, what = "link", -item2, f"link {-item2}"
+        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
+        if item2 >= 0 and c2 < best[0]:
+            best = (c2, (s2, l2, item2))
+    if uncertified is not None:
+        problems.append(f"the clearance between samples near s = {uncertified:.6g} could not be certified "
+                        "positive (lower bound <= 0)")
+
     def at_item(entry):
         if entry is None:
             return None
@@ -673,4 +791,5 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
         min_clearance=best[0], min_clearance_at=min_at, min_self_clearance=best_self[0],
         min_self_clearance_at=self_at, first_contact=first_contact, tip_error=tip_error, tolerance=sc.tolerance,
         status=pl.status, max_joint_angle=best_joint[0], max_joint_angle_at=joint_at, max_node_deflection=max_defl,
-        joint_limit=limit, max_frame_error=max_frame_err, planner_min_clearance=pl.min_clearance, units=sc.units)
+        joint_limit=limit, max_frame_error=max_frame_err, planner_min_clearance=pl.min_clearance, units=sc.units,
+        extra={"clearance_lower_bound": lower if math.isfinite(lower) else None, "refined_samples": refined})

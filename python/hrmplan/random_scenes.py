@@ -1,0 +1,446 @@
+"""Seeded random cluttered scenes (``hrmplan-scene/1`` dicts) for property tests and long runs.
+
+``random_cluttered_scene(seed)`` draws one scene of one of the families below (or of the family
+you name) for the paper's robot (8 links of 128.5 mm, half width 25 mm, joint limit pi/2, the
+constants of :mod:`hrmplan.scenes`). The same seed and arguments always give the same scene (numpy
+``default_rng``). Every scene is valid for the reader (formats.md): the start backbone is straight
+with its links exactly ``link_length`` apart, polygons are convex (so simple), arcs have
+``start != end``. Except in the ``impossible`` family the start body keeps a positive clearance
+(at least ``min_start_clearance``) to every obstacle and wall, and the target disc of radius
+``half_width`` is free. Everything is built in a local frame (tip at the origin heading +x) and
+then moved by a random rigid motion, so no direction is special.
+
+Families (``SCENE_FAMILIES``):
+
+``open_field``
+    Random circles (radius 15-90 mm) and convex polygons (3-7 vertices) scattered in front of the
+    arm; the target 0.5-1.6 m away within +-70 degrees of the heading.
+``corridor``
+    A corridor 160-360 mm wide (two polyline walls with mitred joins) with one or two bends of
+    20-80 degrees, closed behind the base and beyond the target, with small circles inside.
+``arc_corridor``
+    An annular channel between two concentric arc walls 250-500 mm apart (like the paper's
+    cavity), entered from its open end, with clutter circles inside.
+``narrow_gap``
+    A barrier (two rectangles, or a polyline wall with a slot) across the way, its gap 52-200 mm
+    wide: from barely wider than the 50 mm link to about the 2 x 89.25 mm expanded size.
+``near_start``
+    Obstacles 0.5-15 mm from the start body (beside the links and just ahead of the tip) and
+    obstacles 2-40 mm from the target disc.
+``sharp_turn``
+    A corridor 200-360 mm wide turning by 70-90 degrees (left or right) one to three links ahead
+    of the tip, sometimes with a pillar inside the corner: near-90 degree node deflections.
+``impossible``
+    No plan exists: the target inside an obstacle, the way closed by a slot narrower than the
+    link, or the target boxed in by a closed polyline wall.
+
+Lengths in mm, angles in radians.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .scenes import HALF_WIDTH, JOINT_LIMIT, LINK, LINKS
+
+__all__ = ["SCENE_FAMILIES", "random_cluttered_scene", "random_scenes", "start_clearance"]
+
+#: The scene families, in the order ``random_cluttered_scene(seed)`` cycles through by default.
+SCENE_FAMILIES = ("open_field", "corridor", "arc_corridor", "narrow_gap", "near_start", "sharp_turn", "impossible")
+
+
+# ---------------------------------------------------------------------------------------------
+# Small geometry (local to the generator: used only to keep scenes valid and the start free)
+
+
+def _seg_point_dist(p, a, b):
+    d = b - a
+    dd = float(d @ d)
+    t = 0.0 if dd == 0 else min(max(float((p - a) @ d) / dd, 0.0), 1.0)
+    return float(np.hypot(*(p - (a + t * d))))
+
+
+def _seg_seg_dist(a0, a1, b0, b1):
+    def cross(u, v):
+        return u[0] * v[1] - u[1] * v[0]
+
+    o1, o2 = cross(b1 - b0, a0 - b0), cross(b1 - b0, a1 - b0)
+    o3, o4 = cross(a1 - a0, b0 - a0), cross(a1 - a0, b1 - a0)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return 0.0
+    return min(_seg_point_dist(a0, b0, b1), _seg_point_dist(a1, b0, b1),
+               _seg_point_dist(b0, a0, a1), _seg_point_dist(b1, a0, a1))
+
+
+def _inside_convex(p, poly):
+    n = len(poly)
+    sgn = 0
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        c = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+        if c != 0:
+            if sgn == 0:
+                sgn = 1 if c > 0 else -1
+            elif (c > 0) != (sgn > 0):
+                return False
+    return True
+
+
+def _item_segment_dist(item, a, b):
+    """Distance from the segment [a, b] to an obstacle or wall dict (0 when they meet)."""
+    t = item["type"]
+    if t == "circle":
+        return max(_seg_point_dist(np.asarray(item["center"]), a, b) - item["radius"], 0.0)
+    pts = np.asarray(item["points"], float)
+    if t == "polygon":
+        if _inside_convex(a, pts) or _inside_convex(b, pts):
+            return 0.0
+        return min(_seg_seg_dist(a, b, pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
+    if t == "polyline":
+        return min(_seg_seg_dist(a, b, pts[i], pts[i + 1]) for i in range(len(pts) - 1))
+    # arc: sample it finely (only used for rejection with a safety slack)
+    c, r = np.asarray(item["center"]), item["radius"]
+    ang = np.linspace(item["start"], item["end"], 721)
+    arc = c + r * np.c_[np.cos(ang), np.sin(ang)]
+    return min(_seg_seg_dist(a, b, arc[i], arc[i + 1]) for i in range(len(arc) - 1))
+
+
+def start_clearance(scene: dict) -> float:
+    """Smallest clearance of the start body (link capsules) of a scene dict to its obstacles and
+    walls (arcs approximated by 720 chords: accurate to r (1 - cos(span / 1440)))."""
+    bb = np.asarray(scene["start"]["backbone"], float)
+    hw = scene["robot"]["half_width"]
+    best = math.inf
+    for item in list(scene.get("obstacles", [])) + list(scene.get("walls", [])):
+        for k in range(len(bb) - 1):
+            best = min(best, _item_segment_dist(item, bb[k], bb[k + 1]) - hw)
+    return best
+
+
+# ---------------------------------------------------------------------------------------------
+# Builders in the local frame: start tip at the origin, heading +x, base at (-8 L, 0).
+
+
+def _start_backbone():
+    return np.c_[(np.arange(LINKS + 1) - LINKS) * LINK, np.zeros(LINKS + 1)]
+
+
+def _circle(c, r):
+    return {"type": "circle", "center": [float(c[0]), float(c[1])], "radius": float(r)}
+
+
+def _polygon(pts):
+    return {"type": "polygon", "points": [[float(x), float(y)] for x, y in pts]}
+
+
+def _convex_polygon(rng, c, size):
+    n = int(rng.integers(3, 8))
+    ang = np.sort(rng.uniform(0, 2 * math.pi, n))
+    # keep the vertices spread (no sliver polygons): at least 25 degrees apart
+    ang = ang[0] + np.cumsum(np.r_[0.0, np.maximum(np.diff(ang), math.radians(25))])
+    ang = ang[ang < ang[0] + 2 * math.pi - math.radians(25)]
+    if len(ang) < 3:
+        ang = ang[0] + np.array([0.0, 2.1, 4.2])
+    rad = size * rng.uniform(0.6, 1.0, len(ang))
+    return _polygon(np.asarray(c) + np.c_[rad * np.cos(ang), rad * np.sin(ang)])
+
+
+def _rect(x0, y0, x1, y1):
+    return _polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+
+
+def _polyline(pts):
+    return {"type": "polyline", "points": [[float(x), float(y)] for x, y in pts]}
+
+
+def _offset_polyline(center, off):
+    """The polyline at signed distance `off` (left positive) of `center`, with mitred joins."""
+    c = np.asarray(center, float)
+    d = np.diff(c, axis=0)
+    d /= np.hypot(d[:, 0], d[:, 1])[:, None]
+    nrm = np.c_[-d[:, 1], d[:, 0]]
+    out = [c[0] + off * nrm[0]]
+    for i in range(1, len(c) - 1):
+        m = nrm[i - 1] + nrm[i]
+        m /= np.hypot(*m)
+        out.append(c[i] + off * m / float(m @ nrm[i]))
+    out.append(c[-1] + off * nrm[-1])
+    return np.array(out)
+
+
+def _closed_corridor(center, width):
+    """Walls of a corridor of `width` around the polyline `center`, closed at both ends."""
+    left = _offset_polyline(center, width / 2)
+    right = _offset_polyline(center, -width / 2)
+    ring = np.vstack([left, right[::-1], left[:1]])
+    return [_polyline(ring)]
+
+
+def _turning_center(rng, first, turns, seg_range, back=LINKS * LINK + 150.0):
+    """Corridor centre line: from behind the base, straight to x = first, then `turns`
+    (deflections in rad) with segments drawn from seg_range; returns (points, end point)."""
+    pts = [np.array([-back, 0.0]), np.array([first, 0.0])]
+    heading = 0.0
+    for t in turns:
+        heading += t
+        length = rng.uniform(*seg_range)
+        pts.append(pts[-1] + length * np.array([math.cos(heading), math.sin(heading)]))
+    return np.array(pts), heading
+
+
+def _clutter_in_corridor(rng, center, width, n, r_range):
+    obs = []
+    c = np.asarray(center)
+    cum = np.r_[0, np.cumsum(np.hypot(*np.diff(c, axis=0).T))]
+    for _ in range(n):
+        s = rng.uniform(cum[1] * 0.3 if cum[1] > 0 else 0, cum[-1])
+        i = min(int(np.searchsorted(cum, s, side="right")) - 1, len(c) - 2)
+        u = (s - cum[i]) / (cum[i + 1] - cum[i])
+        p = c[i] + u * (c[i + 1] - c[i])
+        d = (c[i + 1] - c[i]) / (cum[i + 1] - cum[i])
+        r = rng.uniform(*r_range)
+        lateral = rng.uniform(-1, 1) * (width / 2 - r)
+        obs.append(_circle(p + lateral * np.array([-d[1], d[0]]), r))
+    return obs
+
+
+def _open_field(rng):
+    dist, ang = rng.uniform(500, 1600), math.radians(rng.uniform(-70, 70))
+    target = dist * np.array([math.cos(ang), math.sin(ang)])
+    obs = []
+    for _ in range(int(rng.integers(4, 13))):
+        c = np.array([rng.uniform(-150, 1800), rng.uniform(-900, 900)])
+        if rng.random() < 0.5:
+            obs.append(_circle(c, rng.uniform(15, 90)))
+        else:
+            obs.append(_convex_polygon(rng, c, rng.uniform(25, 110)))
+    return target, obs, []
+
+
+def _corridor(rng):
+    width = rng.uniform(160, 360)
+    turns = [math.radians(rng.uniform(20, 80)) * rng.choice([-1, 1]) for _ in range(int(rng.integers(1, 3)))]
+    center, heading = _turning_center(rng, rng.uniform(100, 500), turns, (450, 900))
+    end = center[-1]
+    target = end - rng.uniform(100, 250) * np.array([math.cos(heading), math.sin(heading)])
+    walls = _closed_corridor(center, width)
+    obs = _clutter_in_corridor(rng, center, width, int(rng.integers(0, 4)), (8, 30))
+    return target, obs, walls
+
+
+def _arc_corridor(rng):
+    inner = rng.uniform(700, 1500)
+    width = rng.uniform(250, 500)
+    outer = inner + width
+    mid = 0.5 * (inner + outer)
+    # Channel around the origin O = (0, -mid) shifted so that the arm enters its open end at
+    # angle 90 deg (local frame: the channel's mid radius passes through the start tip going +x
+    # means the centre is at (0, -mid) and the channel runs clockwise). Mirror it to run
+    # counter-clockwise half the time.
+    sign = rng.choice([-1.0, 1.0])
+    c = np.array([0.0, -sign * mid])
+    span = math.radians(rng.uniform(50, 110))
+    a_open = math.pi / 2 if sign > 0 else -math.pi / 2
+    # the channel starts 30 mm behind the tip (the arm comes in from its open end)
+    a_enter = a_open + sign * (30.0 / mid)
+    if sign > 0:   # clockwise in angle: arcs from a_enter - span to a_enter
+        start, end = a_enter - span, a_enter
+    else:
+        start, end = a_enter, a_enter + span
+    walls = [{"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(inner), "start": start, "end": end},
+             {"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(outer), "start": start, "end": end}]
+    a_close = start if sign > 0 else end
+    u = np.array([math.cos(a_close), math.sin(a_close)])
+    walls.append(_polyline([c + (inner - 10) * u, c + (outer + 10) * u]))
+    a_t = a_close + sign * rng.uniform(0.15, 0.6) * span
+    target = c + mid * np.array([math.cos(a_t), math.sin(a_t)])
+    obs = []
+    for _ in range(int(rng.integers(0, 5))):
+        a = a_enter - sign * rng.uniform(0.1, 0.95) * span
+        r = rng.uniform(20, 60)
+        rr = rng.uniform(inner + r, outer - r)
+        obs.append(_circle(c + rr * np.array([math.cos(a), math.sin(a)]), r))
+    return target, obs, walls
+
+
+def _narrow_gap(rng):
+    gap = rng.uniform(52, 200)
+    x = rng.uniform(150, 700)
+    y0 = rng.uniform(-120, 120)
+    thick = rng.uniform(10, 60)
+    half_len = rng.uniform(400, 800)
+    target = np.array([x + rng.uniform(300, 900), rng.uniform(-300, 300)])
+    if rng.random() < 0.5:
+        obs = [_rect(x, y0 + gap / 2, x + thick, y0 + gap / 2 + half_len),
+               _rect(x, y0 - gap / 2 - half_len, x + thick, y0 - gap / 2)]
+        walls = []
+    else:
+        obs = []
+        walls = [_polyline([(x, y0 + gap / 2 + half_len), (x, y0 + gap / 2), (x + thick, y0 + gap / 2)]),
+                 _polyline([(x + thick, y0 - gap / 2), (x, y0 - gap / 2), (x, y0 - gap / 2 - half_len)])]
+    for _ in range(int(rng.integers(0, 4))):
+        c = np.array([rng.uniform(x + thick + 80, x + 1000), rng.uniform(-500, 500)])
+        obs.append(_circle(c, rng.uniform(15, 50)))
+    return target, obs, walls
+
+
+def _near_start(rng):
+    bb = _start_backbone()
+    hw = HALF_WIDTH
+    obs = []
+    for _ in range(int(rng.integers(2, 6))):
+        k = int(rng.integers(0, LINKS))
+        p = bb[k] + rng.uniform(0.1, 0.9) * (bb[k + 1] - bb[k])
+        side = rng.choice([-1.0, 1.0])
+        gap = rng.uniform(0.5, 15.0)
+        r = rng.uniform(10, 60)
+        obs.append(_circle(p + side * np.array([0.0, hw + gap + r]), r))
+    # just ahead of the tip, off the heading
+    r = rng.uniform(15, 50)
+    ang = rng.uniform(-1.2, 1.2)
+    d = hw + rng.uniform(0.5, 15.0) + r
+    obs.append(_circle(d * np.array([math.cos(ang), math.sin(ang)]), r))
+    dist, a = rng.uniform(400, 1400), math.radians(rng.uniform(-60, 60))
+    target = dist * np.array([math.cos(a), math.sin(a)])
+    for _ in range(int(rng.integers(1, 4))):
+        r = rng.uniform(15, 60)
+        ang = rng.uniform(0, 2 * math.pi)
+        d = hw + rng.uniform(2.0, 40.0) + r
+        obs.append(_circle(target + d * np.array([math.cos(ang), math.sin(ang)]), r))
+    return target, obs, []
+
+
+def _sharp_turn(rng):
+    width = rng.uniform(200, 360)
+    turn = math.radians(rng.uniform(70, 90)) * rng.choice([-1, 1])
+    first = rng.uniform(1, 3) * LINK
+    center, heading = _turning_center(rng, first, [turn], (700, 1100))
+    target = center[-1] - rng.uniform(120, 300) * np.array([math.cos(heading), math.sin(heading)])
+    walls = _closed_corridor(center, width)
+    obs = []
+    if rng.random() < 0.5:
+        # a pillar inside the corner, near the inner wall's corner
+        inner = _offset_polyline(center, math.copysign(width / 2, turn))[1]
+        r = rng.uniform(10, 35)
+        toward = center[1] - inner
+        toward /= np.hypot(*toward)
+        obs.append(_circle(inner + toward * (r + rng.uniform(2, 20)), r))
+    return target, obs, walls
+
+
+def _impossible(rng):
+    kind = int(rng.integers(0, 3))
+    if kind == 0:      # the target inside an obstacle
+        target = np.array([rng.uniform(500, 1400), rng.uniform(-400, 400)])
+        r = rng.uniform(40, 120)
+        obs = [_circle(target + rng.uniform(0, 0.5) * r * np.array([1.0, 0.0]), r)]
+        t2, more, _ = _open_field(rng)
+        return target, obs + more[:4], []
+    if kind == 1:      # a closed corridor whose only way on is a slot narrower than the link
+        slot = rng.uniform(5, 2 * HALF_WIDTH - 2)
+        x = rng.uniform(200, 700)
+        half = rng.uniform(180, 300)
+        walls = [_polyline([(-LINKS * LINK - 200, -half), (x + 900, -half), (x + 900, half),
+                            (-LINKS * LINK - 200, half), (-LINKS * LINK - 200, -half)])]
+        y0 = rng.uniform(-half + slot, half - slot)
+        obs = [_rect(x, y0 + slot / 2, x + 40, half), _rect(x, -half, x + 40, y0 - slot / 2)]
+        return np.array([x + rng.uniform(200, 700), rng.uniform(-half + 60, half - 60)]), obs, walls
+    # the target boxed in by a closed polyline wall
+    target = np.array([rng.uniform(600, 1400), rng.uniform(-400, 400)])
+    h = rng.uniform(60, 200)
+    box = [target + np.array(v) * h for v in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1))]
+    return target, [], [_polyline(box)]
+
+
+_BUILDERS = {"open_field": _open_field, "corridor": _corridor, "arc_corridor": _arc_corridor,
+             "narrow_gap": _narrow_gap, "near_start": _near_start, "sharp_turn": _sharp_turn,
+             "impossible": _impossible}
+
+
+def _transform(scene: dict, angle: float, shift: np.ndarray) -> dict:
+    c, s = math.cos(angle), math.sin(angle)
+    R = np.array([[c, -s], [s, c]])
+
+    def pt(p):
+        q = R @ np.asarray(p, float) + shift
+        return [float(q[0]), float(q[1])]
+
+    scene["start"]["backbone"] = [pt(p) for p in scene["start"]["backbone"]]
+    scene["target"] = pt(scene["target"])
+    for o in scene["obstacles"]:
+        if o["type"] == "circle":
+            o["center"] = pt(o["center"])
+        else:
+            o["points"] = [pt(p) for p in o["points"]]
+    for w in scene["walls"]:
+        if w["type"] == "arc":
+            w["center"] = pt(w["center"])
+            w["start"] += angle
+            w["end"] += angle
+        else:
+            w["points"] = [pt(p) for p in w["points"]]
+    return scene
+
+
+def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_clearance: float = 0.5,
+                           transform: bool = True) -> dict:
+    """One random scene as an ``hrmplan-scene/1`` dict (JSON-ready; read it with
+    ``hrmplan.parse_scene(json.dumps(d))``).
+
+    Args:
+        seed: the seed (any int >= 0); the scene is a pure function of (seed, family, options).
+        family: one of ``SCENE_FAMILIES``; None picks ``SCENE_FAMILIES[seed % 7]``.
+        min_start_clearance: obstacles closer than this (mm) to the start body are dropped
+            (not in the ``impossible`` family, whose scenes may close everything).
+        transform: move the scene by a random rotation and translation (within +-2 m).
+
+    Returns:
+        dict with the scene keys plus ``name`` ("random-<family>-<seed>"), ``family``, ``seed``
+        and ``possible`` (False for the impossible family: no plan exists; True means only that
+        nothing was built to block the way).
+    """
+    if family is None:
+        family = SCENE_FAMILIES[int(seed) % len(SCENE_FAMILIES)]
+    if family not in _BUILDERS:
+        raise ValueError(f"[hrmplan] random_cluttered_scene: family {family!r} unknown, expected one of "
+                         f"{list(SCENE_FAMILIES)}")
+    if not (isinstance(seed, (int, np.integer)) and seed >= 0):
+        raise ValueError(f"[hrmplan] random_cluttered_scene: seed must be an int >= 0, got {seed!r}")
+    rng = np.random.default_rng([int(seed), SCENE_FAMILIES.index(family)])
+    target, obstacles, walls = _BUILDERS[family](rng)
+    bb = _start_backbone()
+    scene = {
+        "format": "hrmplan-scene/1",
+        "name": f"random-{family}-{seed}",
+        "family": family,
+        "seed": int(seed),
+        "possible": family != "impossible",
+        "units": "mm",
+        "dimension": 2,
+        "robot": {"links": LINKS, "link_length": LINK, "half_width": HALF_WIDTH, "joint_limit": JOINT_LIMIT},
+        "start": {"backbone": [[float(x), float(y)] for x, y in bb]},
+        "target": [float(target[0]), float(target[1])],
+        "tolerance": 5.0,
+        "obstacles": [],
+        "walls": walls,
+    }
+    for o in obstacles:
+        ok = family == "impossible" or all(
+            _item_segment_dist(o, bb[k], bb[k + 1]) - HALF_WIDTH >= min_start_clearance for k in range(LINKS))
+        # keep the target disc free (except where the family puts the target inside on purpose)
+        if ok and family != "impossible":
+            ok = _item_segment_dist(o, target, target) > HALF_WIDTH
+        if ok:
+            scene["obstacles"].append(o)
+    if transform:
+        scene = _transform(scene, float(rng.uniform(-math.pi, math.pi)), rng.uniform(-2000, 2000, 2))
+    return scene
+
+
+def random_scenes(count: int, first_seed: int = 0, families=None, **options) -> list[dict]:
+    """``count`` scenes of seeds first_seed, first_seed+1, ... cycling through ``families``
+    (default ``SCENE_FAMILIES``)."""
+    families = list(SCENE_FAMILIES if families is None else families)
+    return [random_cluttered_scene(first_seed + i, families[i % len(families)], **options) for i in range(count)]
