@@ -4,16 +4,17 @@
 you name) for the paper's robot (8 links of 128.5 mm, half width 25 mm, joint limit pi/2, the
 constants of :mod:`hrmplan.scenes`). The same seed and arguments always give the same scene (numpy
 ``default_rng``). Every scene is valid for the reader (formats.md): the start backbone is straight
-with its links exactly ``link_length`` apart, polygons are convex (so simple), arcs have
+with its links exactly ``link_length`` apart, polygons are star-shaped about their centre
+(vertices in angular order, so simple), arcs have
 ``start != end``. Except in the ``impossible`` family the start body keeps a positive clearance
-(at least ``min_start_clearance``) to every obstacle and wall, and the target disc of radius
+(at least ``min_start_clearance``) to every obstacle and (by construction) wall, and the target disc of radius
 ``half_width`` is free. Everything is built in a local frame (tip at the origin heading +x) and
 then moved by a random rigid motion, so no direction is special.
 
 Families (``SCENE_FAMILIES``):
 
 ``open_field``
-    Random circles (radius 15-90 mm) and convex polygons (3-7 vertices) scattered in front of the
+    Random circles (radius 15-90 mm) and star-shaped polygons (3-7 vertices) scattered in front of the
     arm; the target 0.5-1.6 m away within +-70 degrees of the heading.
 ``corridor``
     A corridor 160-360 mm wide (two polyline walls with mitred joins) with one or two bends of
@@ -74,18 +75,15 @@ def _seg_seg_dist(a0, a1, b0, b1):
                _seg_point_dist(b0, a0, a1), _seg_point_dist(b1, a0, a1))
 
 
-def _inside_convex(p, poly):
+def _inside_polygon(p, poly):
+    """Even-odd rule (the generator's polygons are star-shaped, not always convex)."""
+    inside = False
     n = len(poly)
-    sgn = 0
     for i in range(n):
-        a, b = poly[i], poly[(i + 1) % n]
-        c = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
-        if c != 0:
-            if sgn == 0:
-                sgn = 1 if c > 0 else -1
-            elif (c > 0) != (sgn > 0):
-                return False
-    return True
+        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % n]
+        if (y0 > p[1]) != (y1 > p[1]) and p[0] < x0 + (p[1] - y0) * (x1 - x0) / (y1 - y0):
+            inside = not inside
+    return inside
 
 
 def _item_segment_dist(item, a, b):
@@ -93,18 +91,18 @@ def _item_segment_dist(item, a, b):
     t = item["type"]
     if t == "circle":
         return max(_seg_point_dist(np.asarray(item["center"]), a, b) - item["radius"], 0.0)
+    if t == "arc":
+        # sampled finely (only used for rejection, with a slack of r (1 - cos(span / 1440)))
+        c, r = np.asarray(item["center"]), item["radius"]
+        ang = np.linspace(item["start"], item["end"], 721)
+        arc = c + r * np.c_[np.cos(ang), np.sin(ang)]
+        return min(_seg_seg_dist(a, b, arc[i], arc[i + 1]) for i in range(len(arc) - 1))
     pts = np.asarray(item["points"], float)
     if t == "polygon":
-        if _inside_convex(a, pts) or _inside_convex(b, pts):
+        if _inside_polygon(a, pts) or _inside_polygon(b, pts):
             return 0.0
         return min(_seg_seg_dist(a, b, pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
-    if t == "polyline":
-        return min(_seg_seg_dist(a, b, pts[i], pts[i + 1]) for i in range(len(pts) - 1))
-    # arc: sample it finely (only used for rejection with a safety slack)
-    c, r = np.asarray(item["center"]), item["radius"]
-    ang = np.linspace(item["start"], item["end"], 721)
-    arc = c + r * np.c_[np.cos(ang), np.sin(ang)]
-    return min(_seg_seg_dist(a, b, arc[i], arc[i + 1]) for i in range(len(arc) - 1))
+    return min(_seg_seg_dist(a, b, pts[i], pts[i + 1]) for i in range(len(pts) - 1))
 
 
 def start_clearance(scene: dict) -> float:
@@ -135,7 +133,7 @@ def _polygon(pts):
     return {"type": "polygon", "points": [[float(x), float(y)] for x, y in pts]}
 
 
-def _convex_polygon(rng, c, size):
+def _star_polygon(rng, c, size):
     n = int(rng.integers(3, 8))
     ang = np.sort(rng.uniform(0, 2 * math.pi, n))
     # keep the vertices spread (no sliver polygons): at least 25 degrees apart
@@ -215,7 +213,7 @@ def _open_field(rng):
         if rng.random() < 0.5:
             obs.append(_circle(c, rng.uniform(15, 90)))
         else:
-            obs.append(_convex_polygon(rng, c, rng.uniform(25, 110)))
+            obs.append(_star_polygon(rng, c, rng.uniform(25, 110)))
     return target, obs, []
 
 
@@ -249,8 +247,8 @@ def _arc_corridor(rng):
         start, end = a_enter - span, a_enter
     else:
         start, end = a_enter, a_enter + span
-    walls = [{"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(inner), "start": start, "end": end},
-             {"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(outer), "start": start, "end": end}]
+    walls = [{"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(inner), "start": float(start), "end": float(end)},
+             {"type": "arc", "center": [float(c[0]), float(c[1])], "radius": float(outer), "start": float(start), "end": float(end)}]
     a_close = start if sign > 0 else end
     u = np.array([math.cos(a_close), math.sin(a_close)])
     walls.append(_polyline([c + (inner - 10) * u, c + (outer + 10) * u]))
@@ -271,17 +269,20 @@ def _narrow_gap(rng):
     y0 = rng.uniform(-120, 120)
     thick = rng.uniform(10, 60)
     half_len = rng.uniform(400, 800)
-    target = np.array([x + rng.uniform(300, 900), rng.uniform(-300, 300)])
+    top, bottom = y0 + gap / 2 + half_len, y0 - gap / 2 - half_len
+    far = x + rng.uniform(500, 1100)
+    target = np.array([far - rng.uniform(100, 400), rng.uniform(bottom + 60, top - 60)])
+    # the barrier spans a closed box (walls), so that the way on is the gap
+    walls = [_polyline([(-LINKS * LINK - 150, bottom), (far, bottom), (far, top), (-LINKS * LINK - 150, top),
+                        (-LINKS * LINK - 150, bottom)])]
     if rng.random() < 0.5:
-        obs = [_rect(x, y0 + gap / 2, x + thick, y0 + gap / 2 + half_len),
-               _rect(x, y0 - gap / 2 - half_len, x + thick, y0 - gap / 2)]
-        walls = []
+        obs = [_rect(x, y0 + gap / 2, x + thick, top), _rect(x, bottom, x + thick, y0 - gap / 2)]
     else:
         obs = []
-        walls = [_polyline([(x, y0 + gap / 2 + half_len), (x, y0 + gap / 2), (x + thick, y0 + gap / 2)]),
-                 _polyline([(x + thick, y0 - gap / 2), (x, y0 - gap / 2), (x, y0 - gap / 2 - half_len)])]
+        walls += [_polyline([(x, top), (x, y0 + gap / 2), (x + thick, y0 + gap / 2), (x + thick, top)]),
+                  _polyline([(x + thick, bottom), (x + thick, y0 - gap / 2), (x, y0 - gap / 2), (x, bottom)])]
     for _ in range(int(rng.integers(0, 4))):
-        c = np.array([rng.uniform(x + thick + 80, x + 1000), rng.uniform(-500, 500)])
+        c = np.array([rng.uniform(x + thick + 80, far), rng.uniform(bottom, top)])
         obs.append(_circle(c, rng.uniform(15, 50)))
     return target, obs, walls
 
@@ -377,8 +378,8 @@ def _transform(scene: dict, angle: float, shift: np.ndarray) -> dict:
     for w in scene["walls"]:
         if w["type"] == "arc":
             w["center"] = pt(w["center"])
-            w["start"] += angle
-            w["end"] += angle
+            w["start"] = float(w["start"] + angle)
+            w["end"] = float(w["end"] + angle)
         else:
             w["points"] = [pt(p) for p in w["points"]]
     return scene
@@ -392,8 +393,7 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
     Args:
         seed: the seed (any int >= 0); the scene is a pure function of (seed, family, options).
         family: one of ``SCENE_FAMILIES``; None picks ``SCENE_FAMILIES[seed % 7]``.
-        min_start_clearance: obstacles closer than this (mm) to the start body are dropped
-            (not in the ``impossible`` family, whose scenes may close everything).
+        min_start_clearance: obstacles closer than this (mm) to the start body are dropped.
         transform: move the scene by a random rotation and translation (within +-2 m).
 
     Returns:
@@ -427,8 +427,7 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
         "walls": walls,
     }
     for o in obstacles:
-        ok = family == "impossible" or all(
-            _item_segment_dist(o, bb[k], bb[k + 1]) - HALF_WIDTH >= min_start_clearance for k in range(LINKS))
+        ok = all(_item_segment_dist(o, bb[k], bb[k + 1]) - HALF_WIDTH >= min_start_clearance for k in range(LINKS))
         # keep the target disc free (except where the family puts the target inside on purpose)
         if ok and family != "impossible":
             ok = _item_segment_dist(o, target, target) > HALF_WIDTH
