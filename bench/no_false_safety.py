@@ -43,6 +43,9 @@ def main(argv=None) -> int:
     ap.add_argument("--families", nargs="+", default=list(SCENE_FAMILIES), choices=list(SCENE_FAMILIES))
     ap.add_argument("--plan-seed", type=int, default=1, help="planner (reference optimiser) seed")
     ap.add_argument("--time-limit", type=float, default=10.0, help="planner time limit per scene, s")
+    ap.add_argument("--clearance-margin", type=float, default=-1.0,
+                    help="planner clearance margin, mm (< 0: its default 0.01 link_length; 0 stresses "
+                         "the planner's conservative queries to the limit)")
     ap.add_argument("--samples-per-link", type=int, default=chk.DEFAULT_SAMPLES_PER_LINK)
     ap.add_argument("--out", default="no_false_safety_failures", help="where rejected cases are written")
     ap.add_argument("--json", action="store_true", help="print the counts as JSON as well")
@@ -58,11 +61,13 @@ def main(argv=None) -> int:
         rejected = collections.Counter()
         clearances, lower_bounds, refined = [], [], 0
         impossible_reached = 0
+        estimate_above = 0   # planner's "conservative" min clearance above the referee's
         for i in range(args.scenes):
             fam = args.families[i % len(args.families)]
             d = random_cluttered_scene(args.first_seed + i, fam)
             plan = hrmplan.plan(hrmplan.parse_scene(json.dumps(d), d["name"]), method=method,
-                                seed=args.plan_seed, time_limit=args.time_limit)
+                                seed=args.plan_seed, time_limit=args.time_limit,
+                                clearance_margin=args.clearance_margin)
             tried += 1
             per_family[fam][0] += 1
             if str(plan.status) != "reached":
@@ -76,6 +81,11 @@ def main(argv=None) -> int:
             refined += r.extra["refined_samples"]
             if math.isfinite(r.min_clearance):
                 clearances.append(r.min_clearance)
+            est = plan.stats.min_clearance
+            if est is not None and math.isfinite(r.min_clearance) and est > r.min_clearance + 1e-6:
+                estimate_above += 1
+                print(f"ESTIMATE ABOVE REFEREE {d['name']} ({method}): planner {est:.6g}, "
+                      f"referee {r.min_clearance:.6g}", flush=True)
             if r.extra["clearance_lower_bound"] is not None:
                 lower_bounds.append(r.extra["clearance_lower_bound"])
             if not r.ok or not d["possible"]:
@@ -99,7 +109,8 @@ def main(argv=None) -> int:
             "failed_by_reason": dict(failed.most_common()),
             "reached_by_family": {f: f"{v[1]}/{v[0]}" for f, v in per_family.items()},
             "rejected_by_referee": sum(rejected.values()), "rejected_by_kind": dict(rejected),
-            "impossible_reached": impossible_reached,
+            "impossible_reached": impossible_reached, "planner_estimate_above_referee": estimate_above,
+            "clearance_margin": args.clearance_margin,
             "min_clearance_mm": {"min": float(np.min(c)), "p5": float(np.percentile(c, 5)),
                                  "median": float(np.median(c)), "p95": float(np.percentile(c, 95)),
                                  "max": float(np.max(c))},
@@ -109,7 +120,8 @@ def main(argv=None) -> int:
         report[method] = rep
         print(f"== {method}: {tried} scenes, {reached} reached, {tried - reached} failed, "
               f"{rep['rejected_by_referee']} rejected by the referee (contacts etc.), "
-              f"{impossible_reached} impossible scenes reached; {secs:.0f} s")
+              f"{impossible_reached} impossible scenes reached, {estimate_above} planner clearance estimates "
+              f"above the referee's; {secs:.0f} s")
         print("   reached by family: " + ", ".join(f"{k} {v}" for k, v in rep["reached_by_family"].items()))
         print("   failed by reason: " + "; ".join(f"{k} x{v}" for k, v in failed.most_common()))
         mc = rep["min_clearance_mm"]

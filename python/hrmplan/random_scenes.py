@@ -31,6 +31,10 @@ Families (``SCENE_FAMILIES``):
 ``sharp_turn``
     A corridor 200-360 mm wide turning by 70-90 degrees (left or right) one to three links ahead
     of the tip, sometimes with a pillar inside the corner: near-90 degree node deflections.
+``cavity``
+    A random version of the paper's cavity (Sec. 5.1, :func:`hrmplan.scenes.build_cavity`): 3-6
+    radial gates of three circles (radius 45-65 mm) 10-14 degrees apart, each with one gap of
+    95-130 mm at a random place, with or without fillers; the target beyond a random gate.
 ``impossible``
     No plan exists: the target inside an obstacle, the way closed by a slot narrower than the
     link, or the target boxed in by a closed polyline wall.
@@ -44,12 +48,13 @@ import math
 
 import numpy as np
 
-from .scenes import HALF_WIDTH, JOINT_LIMIT, LINK, LINKS
+from .scenes import HALF_WIDTH, JOINT_LIMIT, LINK, LINKS, build_cavity
 
 __all__ = ["SCENE_FAMILIES", "random_cluttered_scene", "random_scenes", "start_clearance"]
 
 #: The scene families, in the order ``random_cluttered_scene(seed)`` cycles through by default.
-SCENE_FAMILIES = ("open_field", "corridor", "arc_corridor", "narrow_gap", "near_start", "sharp_turn", "impossible")
+SCENE_FAMILIES = ("open_field", "corridor", "arc_corridor", "narrow_gap", "near_start", "sharp_turn", "cavity",
+                  "impossible")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -331,6 +336,21 @@ def _sharp_turn(rng):
     return target, obs, walls
 
 
+def _cavity(rng):
+    n = int(rng.integers(3, 7))
+    angles = 82.0 - np.cumsum(np.r_[0.0, rng.uniform(10, 14, n - 1)])
+    spec = [(float(a), int(rng.integers(0, 4)), float(rng.uniform(95, 130))) for a in angles]
+    inner = float(rng.uniform(900, 1100))
+    d = build_cavity(spec, inner=inner, outer=inner + 500.0, radius=float(rng.uniform(45, 65)),
+                     target_deg=float(angles[int(rng.integers(0, n))] - rng.uniform(3, 8)),
+                     fillers=bool(rng.random() < 0.5))
+    # build_cavity's start tip is at (-20, mid) heading +x: move it to the local frame's origin
+    tip = np.asarray(d["start"]["backbone"][-1], float)
+    scene = {"target": d["target"], "obstacles": d["obstacles"], "walls": d["walls"]}
+    scene = _transform(dict(scene, start={"backbone": d["start"]["backbone"]}), 0.0, -tip)
+    return np.asarray(scene["target"]), scene["obstacles"], scene["walls"]
+
+
 def _impossible(rng):
     kind = int(rng.integers(0, 3))
     if kind == 0:      # the target inside an obstacle
@@ -357,7 +377,7 @@ def _impossible(rng):
 
 _BUILDERS = {"open_field": _open_field, "corridor": _corridor, "arc_corridor": _arc_corridor,
              "narrow_gap": _narrow_gap, "near_start": _near_start, "sharp_turn": _sharp_turn,
-             "impossible": _impossible}
+             "cavity": _cavity, "impossible": _impossible}
 
 
 def _transform(scene: dict, angle: float, shift: np.ndarray) -> dict:
@@ -392,7 +412,7 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
 
     Args:
         seed: the seed (any int >= 0); the scene is a pure function of (seed, family, options).
-        family: one of ``SCENE_FAMILIES``; None picks ``SCENE_FAMILIES[seed % 7]``.
+        family: one of ``SCENE_FAMILIES``; None picks ``SCENE_FAMILIES[seed % len(SCENE_FAMILIES)]``.
         min_start_clearance: obstacles closer than this (mm) to the start body are dropped.
         transform: move the scene by a random rotation and translation (within +-2 m).
 
