@@ -80,6 +80,23 @@ def _seg_seg_dist(a0, a1, b0, b1):
                _seg_point_dist(b0, a0, a1), _seg_point_dist(b1, a0, a1))
 
 
+def _seg_chords_dist(a, b, p0, p1):
+    """Distance from the segment [a, b] to the nearest of the segments [p0[i], p1[i]] (vectorised)."""
+    def pt_seg(p, s0, s1):
+        d = s1 - s0
+        dd = np.sum(d * d, axis=-1)
+        t = np.clip(np.sum((p - s0) * d, axis=-1) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+        return np.hypot(*np.moveaxis(p - (s0 + t[..., None] * d), -1, 0))
+
+    def cross(u, v):
+        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+    dist = np.minimum(np.minimum(pt_seg(a, p0, p1), pt_seg(b, p0, p1)),
+                      np.minimum(pt_seg(p0, a, b), pt_seg(p1, a, b)))
+    meet = (cross(p1 - p0, a - p0) * cross(p1 - p0, b - p0) < 0) & (cross(b - a, p0 - a) * cross(b - a, p1 - a) < 0)
+    return float(np.where(meet, 0.0, dist).min())
+
+
 def _inside_polygon(p, poly):
     """Even-odd rule (the generator's polygons are star-shaped, not always convex)."""
     inside = False
@@ -101,13 +118,13 @@ def _item_segment_dist(item, a, b):
         c, r = np.asarray(item["center"]), item["radius"]
         ang = np.linspace(item["start"], item["end"], 721)
         arc = c + r * np.c_[np.cos(ang), np.sin(ang)]
-        return min(_seg_seg_dist(a, b, arc[i], arc[i + 1]) for i in range(len(arc) - 1))
+        return _seg_chords_dist(a, b, arc[:-1], arc[1:])
     pts = np.asarray(item["points"], float)
     if t == "polygon":
         if _inside_polygon(a, pts) or _inside_polygon(b, pts):
             return 0.0
         return min(_seg_seg_dist(a, b, pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
-    return min(_seg_seg_dist(a, b, pts[i], pts[i + 1]) for i in range(len(pts) - 1))
+    return _seg_chords_dist(a, b, pts[:-1], pts[1:])
 
 
 def start_clearance(scene: dict) -> float:
@@ -139,14 +156,12 @@ def _polygon(pts):
 
 
 def _star_polygon(rng, c, size):
+    """3-7 vertices in angular order about c, consecutive ones less than 180 degrees apart (so c
+    sees every edge from inside: the polygon is star-shaped about c, hence simple)."""
     n = int(rng.integers(3, 8))
-    ang = np.sort(rng.uniform(0, 2 * math.pi, n))
-    # keep the vertices spread (no sliver polygons): at least 25 degrees apart
-    ang = ang[0] + np.cumsum(np.r_[0.0, np.maximum(np.diff(ang), math.radians(25))])
-    ang = ang[ang < ang[0] + 2 * math.pi - math.radians(25)]
-    if len(ang) < 3:
-        ang = ang[0] + np.array([0.0, 2.1, 4.2])
-    rad = size * rng.uniform(0.6, 1.0, len(ang))
+    step = 2 * math.pi / n
+    ang = rng.uniform(0, 2 * math.pi) + step * (np.arange(n) + rng.uniform(-0.2, 0.2, n))
+    rad = size * rng.uniform(0.6, 1.0, n)
     return _polygon(np.asarray(c) + np.c_[rad * np.cos(ang), rad * np.sin(ang)])
 
 

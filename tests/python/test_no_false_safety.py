@@ -165,10 +165,16 @@ def test_contact_between_regular_samples_in_a_corner_swing_is_found():
     between the samples, by ~0.03 mm."""
     path = corner_path(90.0, 4)
     disc_c, disc_r = np.array([-26.0, 128.5]), 0.955
-    # brute force, 4000 tip positions over the last tenth of the first link of travel (where the
-    # link trailing into the corner swings fastest)
-    s_dense = np.linspace(0.9 * L, L, 4001)
-    dense = brute_disc_clearance(brute_ftl(path, s_dense), disc_c, disc_r).min()
+    # brute force, 8000 tip positions over the last tenth of the first link of travel (where the
+    # tip link, trailing into the corner, swings fastest); only the tip link comes near the disc,
+    # and its motion depends only on the path from path[links - 1] on
+    s_dense = np.linspace(0.9 * L, L, 8001)
+    tip_path = path[LINKS - 1:]
+
+    def truth(c):
+        return brute_disc_clearance(brute_ftl(tip_path, s_dense, links=1, h=0.1), c, disc_r).min()
+
+    dense = truth(disc_c)
     assert -0.07 < dense < 0, dense
     # the referee's own regular samples all miss it ...
     s_reg = np.linspace(0, 4 * L, 4 * 50 + 1)
@@ -184,10 +190,10 @@ def test_contact_between_regular_samples_in_a_corner_swing_is_found():
     far = disc_c + np.array([-1.0, 1.0]) / math.sqrt(2)
     scene["obstacles"][0]["center"] = far.tolist()
     r2 = chk.check_plan(scene, plan_dict(path))
-    truth = brute_disc_clearance(brute_ftl(path, s_dense), far, disc_r).min()
-    assert truth > 0 and r2.ok, (truth, r2.problems)
-    assert r2.extra["clearance_lower_bound"] <= truth + 1e-9
-    assert r2.min_clearance == pytest.approx(truth, abs=0.05)
+    far_truth = truth(far)
+    assert far_truth > 0 and r2.ok, (far_truth, r2.problems)
+    assert r2.extra["clearance_lower_bound"] <= far_truth + 1e-9
+    assert r2.min_clearance == pytest.approx(far_truth, abs=0.05)
 
 
 @pytest.fixture(scope="module")
@@ -293,7 +299,7 @@ def test_referee_reports_self_overlap_and_joint_limit():
 # 3. The property test
 
 
-N_SCENES = 21   # 3 of each family, times 2 methods: about 20-40 s on the loaded CI machine
+N_SCENES = 24   # 3 of each family, times 2 methods
 
 
 def _plan_and_check(d, method):
