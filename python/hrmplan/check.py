@@ -320,11 +320,19 @@ def _segment_segment(a0, a1, b0, b1):
     """Distance between segments [a0, a1] and [b0, b1] (broadcast); 0 when they cross or touch."""
     dist = np.minimum(np.minimum(_point_segment(a0, b0, b1), _point_segment(a1, b0, b1)),
                       np.minimum(_point_segment(b0, a0, a1), _point_segment(b1, a0, a1)))
-    o1 = _cross(b1 - b0, a0 - b0)
-    o2 = _cross(b1 - b0, a1 - b0)
-    o3 = _cross(a1 - a0, b0 - a0)
-    o4 = _cross(a1 - a0, b1 - a0)
-    crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
+    # Proper crossings only, decided on signed distances to the other segment's line that clear
+    # a rounding tolerance: for (nearly) collinear segments the signs of the cross products are
+    # rounding noise (two links of a straight backbone would "cross" at a 50 mm distance), and
+    # there the end-point distances above are already exact.
+    la = np.hypot(*np.moveaxis(a1 - a0, -1, 0))
+    lb = np.hypot(*np.moveaxis(b1 - b0, -1, 0))
+    tol = 1e-12 * (la + lb + np.abs(a0).max(axis=-1) + np.abs(b0).max(axis=-1))
+    o1 = _cross(b1 - b0, a0 - b0) / np.where(lb > 0, lb, 1.0)
+    o2 = _cross(b1 - b0, a1 - b0) / np.where(lb > 0, lb, 1.0)
+    o3 = _cross(a1 - a0, b0 - a0) / np.where(la > 0, la, 1.0)
+    o4 = _cross(a1 - a0, b1 - a0) / np.where(la > 0, la, 1.0)
+    crossing = ((o1 > tol) & (o2 < -tol) | (o1 < -tol) & (o2 > tol)) \
+        & ((o3 > tol) & (o4 < -tol) | (o3 < -tol) & (o4 > tol))
     return np.where(crossing, 0.0, dist)
 
 

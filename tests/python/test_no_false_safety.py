@@ -346,12 +346,34 @@ def test_no_false_safety_on_random_scenes(method, tmp_path):
 
 
 def test_regression_scenes():
-    """Scenes that once exposed a problem (tests/data/regressions/*.scene.json) stay safe."""
-    for p in sorted(REGRESSIONS.glob("*.scene.json")):
+    """Cases found by bench/no_false_safety.py (tests/data/regressions): the stored plan, when there
+    is one, is judged as its description says (all so far: the referee was wrong, the plan is
+    valid), and planning the scene again with both methods gives no false safety."""
+    scenes = sorted(REGRESSIONS.glob("*.scene.json"))
+    assert scenes
+    for p in scenes:
         d = json.loads(p.read_text())
+        stored = p.with_name(p.name.replace(".scene.json", ".plan.json"))
+        if stored.exists():
+            r = chk.check_plan(d, json.loads(stored.read_text()))
+            assert r.ok, (p.name, r.problems)
         for method in ("dse", "expanded"):
             plan, status, res = _plan_and_check(d, method)
             if status == "reached":
                 assert res.ok, (p.name, method, res.problems)
             else:
                 assert plan.message.strip()
+
+
+def test_collinear_links_are_not_crossing():
+    """Referee regression (tests/data/regressions/collinear-links): the links of a straight
+    backbone anywhere in the plane, at any heading, keep L - 2 d_w = 78.5 mm between non-neighbours;
+    the cross-product signs of collinear segments are rounding noise, not a crossing."""
+    rng = np.random.default_rng(SEED + 3)
+    for _ in range(40):
+        h = rng.uniform(-math.pi, math.pi)
+        u = np.array([math.cos(h), math.sin(h)])
+        path = rng.uniform(-3000, 3000, 2) + np.arange(LINKS + 4)[:, None] * L * u
+        r = chk.check_plan(scene_dict(path[:LINKS + 1], path[-1]), plan_dict(path))
+        assert r.ok, r.problems
+        assert r.min_self_clearance == pytest.approx(L - 2 * HW, abs=1e-9)
