@@ -346,9 +346,9 @@ def test_no_false_safety_on_random_scenes(method, tmp_path):
 
 
 def test_regression_scenes():
-    """Cases found by bench/no_false_safety.py (tests/data/regressions): the stored plan, when there
-    is one, is judged as its description says (all so far: the referee was wrong, the plan is
-    valid), and planning the scene again with both methods gives no false safety."""
+    """Cases found by bench/no_false_safety.py (tests/data/regressions, each file's description says
+    what went wrong): a stored plan is valid (so far only the referee was wrong), and planning the
+    scene again with both methods (default options) gives no false safety."""
     scenes = sorted(REGRESSIONS.glob("*.scene.json"))
     assert scenes
     for p in scenes:
@@ -377,3 +377,14 @@ def test_collinear_links_are_not_crossing():
         r = chk.check_plan(scene_dict(path[:LINKS + 1], path[-1]), plan_dict(path))
         assert r.ok, r.problems
         assert r.min_self_clearance == pytest.approx(L - 2 * HW, abs=1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason="open planner bug (reported, not fixed here): distance2d.hpp segments_intersect() "
+                   "reads rounding-noise orientations of collinear links as a crossing, so the final verification "
+                   "rejects a valid plan; conservative (a false failure, never a false safety)")
+def test_margin0_verification_accepts_its_valid_plan():
+    d = json.loads((REGRESSIONS / "cavity-38-margin0-verify.scene.json").read_text())
+    unverified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, clearance_margin=0.0, verify=False)
+    assert str(unverified.status) == "reached" and chk.check_plan(d, unverified).ok
+    plan = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, clearance_margin=0.0)
+    assert str(plan.status) == "reached", plan.message
