@@ -12,6 +12,14 @@ of the path polyline with the *largest arc length below its successor's* that li
 ``link_length`` (chord) from the successor. All circle/segment intersections are solved at once
 for every sample and segment, and the largest admissible arc length is kept.
 
+Between the samples the clearance is certified, not assumed: every backbone point slides forward
+along the polyline, so between two samples it moves at most the arc length it travelled, and a
+capsule clearance can drop by at most that much; intervals where this bound is not positive are
+bisected until it is, or until a sample shows the contact (``_certify``). A contact that lies only
+between the regular samples (a trailing link swinging fast through a 90 degree corner) is
+therefore found, and ``extra["clearance_lower_bound"]`` is a proven lower bound of the motion's
+clearance.
+
 Conventions: lengths in the scene's unit, angles in radians, ``s`` the tip's arc length from the
 start tip ``path[links]``. Links are numbered 1..links from the base (link k joins backbone points
 k-1 and k), obstacles and walls by their index in the scene file. A clearance is the distance
