@@ -299,7 +299,7 @@ def test_referee_reports_self_overlap_and_joint_limit():
 # 3. The property test
 
 
-N_SCENES = 24   # 3 of each family, times 2 methods
+N_SCENES = 48   # 6 of each family, times 2 methods (about 15 s here)
 
 
 def _plan_and_check(d, method):
