@@ -46,6 +46,9 @@ def main(argv=None) -> int:
     ap.add_argument("--clearance-margin", type=float, default=-1.0,
                     help="planner clearance margin, mm (< 0: its default 0.01 link_length; 0 stresses "
                          "the planner's conservative queries to the limit)")
+    ap.add_argument("--half-width", type=float, default=25.0, help="robot half width, mm (default the paper's 25)")
+    ap.add_argument("--joint-limit-deg", type=float, default=90.0, help="robot joint limit, degrees (default 90)")
+    ap.add_argument("--no-look-ahead", action="store_true", help="plan without the eq. 16 look-ahead")
     ap.add_argument("--samples-per-link", type=int, default=chk.DEFAULT_SAMPLES_PER_LINK)
     ap.add_argument("--out", default="no_false_safety_failures", help="where rejected cases are written")
     ap.add_argument("--json", action="store_true", help="print the counts as JSON as well")
@@ -64,10 +67,11 @@ def main(argv=None) -> int:
         estimate_above = 0   # planner's "conservative" min clearance above the referee's
         for i in range(args.scenes):
             fam = args.families[i % len(args.families)]
-            d = random_cluttered_scene(args.first_seed + i, fam)
+            d = random_cluttered_scene(args.first_seed + i, fam, half_width=args.half_width,
+                                       joint_limit=math.radians(args.joint_limit_deg))
             plan = hrmplan.plan(hrmplan.parse_scene(json.dumps(d), d["name"]), method=method,
                                 seed=args.plan_seed, time_limit=args.time_limit,
-                                clearance_margin=args.clearance_margin)
+                                clearance_margin=args.clearance_margin, look_ahead=not args.no_look_ahead)
             tried += 1
             per_family[fam][0] += 1
             if str(plan.status) != "reached":
@@ -110,7 +114,8 @@ def main(argv=None) -> int:
             "reached_by_family": {f: f"{v[1]}/{v[0]}" for f, v in per_family.items()},
             "rejected_by_referee": sum(rejected.values()), "rejected_by_kind": dict(rejected),
             "impossible_reached": impossible_reached, "planner_estimate_above_referee": estimate_above,
-            "clearance_margin": args.clearance_margin,
+            "options": {"clearance_margin": args.clearance_margin, "half_width": args.half_width,
+                        "joint_limit_deg": args.joint_limit_deg, "look_ahead": not args.no_look_ahead},
             "min_clearance_mm": {"min": float(np.min(c)), "p5": float(np.percentile(c, 5)),
                                  "median": float(np.median(c)), "p95": float(np.percentile(c, 95)),
                                  "max": float(np.max(c))},

@@ -421,7 +421,8 @@ def _transform(scene: dict, angle: float, shift: np.ndarray) -> dict:
 
 
 def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_clearance: float = 0.5,
-                           transform: bool = True) -> dict:
+                           transform: bool = True, half_width: float = HALF_WIDTH,
+                           joint_limit: float = JOINT_LIMIT) -> dict:
     """One random scene as an ``hrmplan-scene/1`` dict (JSON-ready; read it with
     ``hrmplan.parse_scene(json.dumps(d))``).
 
@@ -430,6 +431,8 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
         family: one of ``SCENE_FAMILIES``; None picks ``SCENE_FAMILIES[seed % len(SCENE_FAMILIES)]``.
         min_start_clearance: obstacles closer than this (mm) to the start body are dropped.
         transform: move the scene by a random rotation and translation (within +-2 m).
+        half_width, joint_limit: the robot's (default the paper's 25 mm and pi/2; the layouts are
+            drawn for the paper's robot, other values stress the planner with the same scenes).
 
     Returns:
         dict with the scene keys plus ``name`` ("random-<family>-<seed>"), ``family``, ``seed``
@@ -454,7 +457,8 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
         "possible": family != "impossible",
         "units": "mm",
         "dimension": 2,
-        "robot": {"links": LINKS, "link_length": LINK, "half_width": HALF_WIDTH, "joint_limit": JOINT_LIMIT},
+        "robot": {"links": LINKS, "link_length": LINK, "half_width": float(half_width),
+                  "joint_limit": float(joint_limit)},
         "start": {"backbone": [[float(x), float(y)] for x, y in bb]},
         "target": [float(target[0]), float(target[1])],
         "tolerance": 5.0,
@@ -462,10 +466,10 @@ def random_cluttered_scene(seed: int, family: str | None = None, *, min_start_cl
         "walls": walls,
     }
     for o in obstacles:
-        ok = all(_item_segment_dist(o, bb[k], bb[k + 1]) - HALF_WIDTH >= min_start_clearance for k in range(LINKS))
+        ok = all(_item_segment_dist(o, bb[k], bb[k + 1]) - half_width >= min_start_clearance for k in range(LINKS))
         # keep the target disc free (except where the family puts the target inside on purpose)
         if ok and family != "impossible":
-            ok = _item_segment_dist(o, target, target) > HALF_WIDTH
+            ok = _item_segment_dist(o, target, target) > half_width
         if ok:
             scene["obstacles"].append(o)
     if transform:
