@@ -388,3 +388,24 @@ def test_margin0_verification_accepts_its_valid_plan():
     assert str(unverified.status) == "reached" and chk.check_plan(d, unverified).ok
     plan = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, clearance_margin=0.0)
     assert str(plan.status) == "reached", plan.message
+
+
+def test_self_overlap_between_the_planners_samples_is_caught():
+    """tests/data/regressions/near-start-740-self-overlap: without its final verification the
+    planner returns a plan whose links 1 and 8 overlap for only ~3.4 mm of tip travel; the referee
+    finds it (between its regular samples too), and the verified call does not say reached."""
+    d = json.loads((REGRESSIONS / "near-start-740-self-overlap.scene.json").read_text())
+    unverified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, verify=False)
+    assert str(unverified.status) == "reached"
+    r = chk.check_plan(d, unverified)
+    assert not r.ok and r.first_contact is not None and r.first_contact["kind"] == "link", r.problems
+    assert r.min_self_clearance < 0
+    # brute force: the overlap is real
+    path = np.asarray(unverified.path)
+    s = np.linspace(r.first_contact["s"] - 5, r.first_contact["s"] + 5, 401)
+    bb = brute_ftl(path, s)
+    a0, a1, b0, b1 = bb[:, 0], bb[:, 1], bb[:, 7], bb[:, 8]
+    gap = np.min([seg_point(a0, b0, b1), seg_point(a1, b0, b1), seg_point(b0, a0, a1), seg_point(b1, a0, a1)], axis=0)
+    assert gap.min() < 2 * HW
+    verified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0)
+    assert str(verified.status) == "failed" and "non-neighbour links" in verified.message
