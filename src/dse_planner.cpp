@@ -8,7 +8,7 @@
 #include "hrmplan/envelope/link_sweep.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
 #include "hrmplan/planning/configuration_prediction.hpp"
-#include "hrmplan/planning/detail/sweep_query.hpp"
+#include "hrmplan/planning/detail/motion_checks.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 
 #include <algorithm>
@@ -24,10 +24,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using detail::ChainPath;
-using detail::Hit;
-using detail::Shape;
-using detail::V2;
+using V2 = Eigen::Vector2d;
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
@@ -55,6 +52,14 @@ std::string fmt(double v, int prec = 1) {
   os << v;
   return os.str();
 }
+
+/// A clearance with its witnesses and the shape (index into PreparedScene: obstacles, then walls).
+struct Hit {
+  double distance = kInf;    ///< conservative clearance (<= 0: contact)
+  V2 on_body = V2::Zero();   ///< witness on the swept body
+  V2 on_shape = V2::Zero();  ///< witness on the obstacle / wall
+  int shape = -1;            ///< shape index (-1: none)
+};
 
 /// Why a candidate failed.
 enum class Reason { none, deflection, joint, collision, self, lookahead };
@@ -95,7 +100,6 @@ struct Setup {
   PreparedScene prepared;  ///< the scene for the envelope clearance queries (obstacles, then walls)
   double L = 0, hw = 0, limit = 0, alpha_max = 0, margin = 0, tol = 0, expanded = 0;
   int links = 0;
-  std::vector<Shape> shapes;
   Clock::time_point t0;
   double deadline_ms = 0;  ///< time budget from t0
 };
@@ -108,7 +112,7 @@ double planner_tolerance(const PlannerOptions& o, double L) { return o.sweep_tol
 // appended node; the link family x in [s_i, s_end] and the joints and self-overlap of that step.
 
 /// Converts an envelope query result to the planner's hit (shape indices: obstacles, then walls,
-/// as in both PreparedScene and detail::prepare_shapes).
+/// as in PreparedScene).
 Hit to_hit(const Setup& su, const SceneClearance& c) {
   Hit h;
   h.distance = c.distance;
@@ -119,6 +123,25 @@ Hit to_hit(const Setup& su, const SceneClearance& c) {
   return h;
 }
 
+/// "obstacle 3 (circle)" / "wall 1 (arc)" for a shape index of to_hit().
+std::string describe(const Setup& su, int shape) {
+  const int n = su.prepared.obstacle_count();
+  if (shape < 0) return "an obstacle";
+  if (shape < n)
+    return detail::concat("obstacle ", shape, std::holds_alternative<Circle>(su.scene.obstacles[size_t(shape)]) ? " (circle)" : " (polygon)");
+  return detail::concat("wall ", shape - n, std::holds_alternative<Arc>(su.scene.walls[size_t(shape - n)]) ? " (arc)" : " (polyline)");
+}
+
+/// Exact clearance of the capsule [a, b] of radius `radius` (one link at an instant) to the
+/// scene; values above `cutoff` need not be exact.
+Hit segment_clearance(const Setup& su, const V2& a, const V2& b, double radius, double cutoff = kInf) {
+  SweepRegion<double> seg(radius);
+  seg.add_segment(a, b);
+  ClearanceOptions<double> opt;
+  opt.cutoff = cutoff;
+  return to_hit(su, scene_clearance(seg, su.prepared, opt));
+}
+
 /// The dynamic-safety-envelope check of the corner at G_i (paper eqs. 9-14, Algorithm 1 line 7):
 /// the ladder family of a link whose ends slide from (G_{i-1}, G_i) to (G_i, c). Every link of
 /// the follow-the-leader motion sweeps exactly this family at that corner (all links have the
@@ -126,7 +149,7 @@ Hit to_hit(const Setup& su, const SceneClearance& c) {
 /// The query runs on the last two links (G_{i-2} .. c) while the tip moves from G_i to c: the
 /// leading link sweeps the new corner, the second the corner at G_{i-1} again (already cleared).
 /// A shorter final segment (c = the target) gives the partial family, which LinkSweep covers too.
-Hit corner_clearance(const Setup& su, const ChainPath& path, int i) {
+Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i) {
   Points2 tail(4, 2);
   for (int k = 0; k < 3; ++k) tail.row(k) = path.node(i - 2 + k).transpose();
   tail.row(3) = path.node(i + 1).transpose();
@@ -143,16 +166,25 @@ Hit corner_clearance(const Setup& su, const ChainPath& path, int i) {
   }
 }
 
-Verdict check_step(const Setup& su, ChainPath& path, int i, bool self_check) {
+/// The deflection check of candidate c after the chain's last node (before it is appended: the
+/// chain holds only deflections <= alpha_max).
+Verdict check_deflection(const Setup& su, const FollowTheLeaderd& path, const V2& c) {
   Verdict v;
-  const V2 Gi = path.node(i), Gp = path.node(i - 1), c = path.node(i + 1);
-  const double defl = std::abs(detail::relative_angle(Gi - Gp, c - Gi));
+  const int i = path.nodes() - 1;
+  const V2 Gi = path.node(i), Gp = path.node(i - 1);
+  const double defl = std::abs(detail::relative_angle<double>(Gi - Gp, c - Gi));
   if (defl > su.alpha_max) {
     v.reason = Reason::deflection;
     v.value = defl;
-    return v;
   }
-  const double x0 = path.arc(i), x1 = path.arc(i + 1);
+  return v;
+}
+
+/// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
+Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool self_check) {
+  Verdict v;
+  const V2 Gi = path.node(i), c = path.node(i + 1);
+  const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
   // Collisions first: in clutter they are the common failure, and they give the witness.
   if (su.opt.method == PlannerMethod::dse) {
     const Hit h = corner_clearance(su, path, i);
@@ -165,7 +197,7 @@ Verdict check_step(const Setup& su, ChainPath& path, int i, bool self_check) {
     }
   } else {
     // Expanded obstacles: the node configuration's centreline against the grown obstacles/walls.
-    const Hit h = detail::segment_clearance(Gi, c, su.expanded, su.shapes);
+    const Hit h = segment_clearance(su, Gi, c, su.expanded, su.margin);
     if (h.distance <= su.margin) {
       v.reason = Reason::collision;
       v.hit = h;
@@ -176,7 +208,7 @@ Verdict check_step(const Setup& su, ChainPath& path, int i, bool self_check) {
   }
   // Joint angles along the step: 16 samples, refined only when the largest is near the limit
   // (a joint changes by far less than 0.25 rad between samples 1/15 of a link apart).
-  const double jmax = detail::max_trailing_joint(path, x0, x1, su.L, 16, su.limit - 0.25);
+  const double jmax = detail::max_trailing_joint(path, x0, x1, 16, su.limit - 0.25);
   if (jmax > su.limit - su.opt.joint_margin) {
     v.reason = Reason::joint;
     v.value = jmax;
@@ -186,7 +218,7 @@ Verdict check_step(const Setup& su, ChainPath& path, int i, bool self_check) {
     const int n = 8;
     for (int k = 1; k <= n; ++k) {
       const double s = x0 + (x1 - x0) * k / n;
-      const double d = detail::self_clearance(path, s, su.links, su.L, su.hw);
+      const double d = detail::self_clearance(path, s, su.hw);
       if (d == d && d <= su.margin) {
         v.reason = Reason::self;
         v.value = d;
@@ -204,7 +236,7 @@ struct Search {
   Setup& su;
   const Points2& reference;
   PlannerResult& res;
-  ChainPath path;
+  FollowTheLeaderd path;  ///< the growing node chain (start backbone + G_1 .. G_k) and its motion
   std::vector<Level> levels;
   int start_nodes = 0;
   double ref_length = 0;
@@ -212,7 +244,8 @@ struct Search {
   int deepest = -1;
   std::string deepest_msg;
 
-  Search(Setup& s, const Points2& ref, PlannerResult& r) : su(s), reference(ref), res(r) {}
+  Search(Setup& s, const Points2& ref, PlannerResult& r)
+      : su(s), reference(ref), res(r), path(s.scene.start_backbone, s.links, s.L, NodeSpacing::any, s.alpha_max) {}
 
   void predict(Level& lv) {
     const V2 Gi = path.node(lv.node);
@@ -251,7 +284,7 @@ struct Search {
   /// look_ahead_tries each way): the look-ahead asks whether the corner at c1 can be passed at all.
   Verdict look_ahead(const Level& lv) {
     Verdict v;
-    const V2 c1 = path.back();
+    const V2 c1 = path.node(path.nodes() - 1);
     if (!lv.has_far || (lv.far - c1).norm() < 1e-6 * su.L) return v;
     const V2 u = (lv.far - c1).normalized();
     const double th = std::atan2(u.y(), u.x());
@@ -259,9 +292,13 @@ struct Search {
     for (int k = 0; k <= 2 * su.opt.look_ahead_tries; ++k) {
       const int m = (k + 1) / 2, sign = k % 2 ? 1 : -1;
       const double t = th + sign * m * 2 * su.opt.delta_theta;
-      path.push(c1 + su.L * V2(std::cos(t), std::sin(t)));
-      v = check_step(su, path, path.size() - 2, false);
-      path.pop();
+      const V2 c2 = c1 + su.L * V2(std::cos(t), std::sin(t));
+      v = check_deflection(su, path, c2);
+      if (v.reason == Reason::none) {
+        path.push_node(c2);
+        v = check_step(su, path, path.nodes() - 2, false);
+        path.pop_node();
+      }
       if (v.reason == Reason::none) return v;
       if (k == 0) first = v;
     }
@@ -353,7 +390,7 @@ struct Search {
       lv.dir = cr > 0 ? -1 : 1;  // obstacle on the left: turn clockwise, away from it
     } else {
       const V2 din = Gi - path.node(lv.node - 1);
-      const double turn = detail::relative_angle(din, u);
+      const double turn = detail::relative_angle<double>(din, u);
       lv.dir = turn > 0 ? -1 : 1;  // toward straight ahead: less deflection
     }
   }
@@ -369,7 +406,7 @@ struct Search {
       std::vector<std::pair<int, int>> v(lv.hit_shapes.begin(), lv.hit_shapes.end());
       std::sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.second > b.second; });
       for (size_t i = 0; i < v.size() && i < 3; ++i)
-        shapes += detail::concat(i ? ", " : "", detail::describe(su.shapes[size_t(v[i].first)]));
+        shapes += detail::concat(i ? ", " : "", describe(su, v[i].first));
     }
     add(lv.n_collision, su.opt.method == PlannerMethod::dse ? "swept into obstacles/walls" : "came within the expanded size of obstacles/walls");
     if (!shapes.empty()) why += " (" + shapes + ")";
@@ -393,14 +430,13 @@ struct Search {
   bool out_of_time() const { return ms_since(su.t0) > su.deadline_ms; }
 
   void run() {
-    path = ChainPath(su.scene.start_backbone);
-    start_nodes = path.size();
+    start_nodes = path.nodes();
     ref_length = reference.rows() >= 2 ? polyline_length<double>(reference) : 0.0;
     const int max_nodes = su.opt.max_nodes >= 0 ? su.opt.max_nodes : int(3 * ref_length / su.L) + 20;
 
     Level root;
-    root.node = path.size() - 1;
-    root.s_ref = reference.rows() >= 2 ? project_onto_polyline<double>(reference, path.back()).s : 0.0;
+    root.node = path.nodes() - 1;
+    root.s_ref = reference.rows() >= 2 ? project_onto_polyline<double>(reference, path.node(root.node)).s : 0.0;
     levels.push_back(root);
 
     while (true) {
@@ -446,7 +482,7 @@ struct Search {
           return;
         }
         levels.pop_back();
-        path.pop();
+        path.pop_node();
         ++res.backtracks;
         continue;
       }
@@ -454,9 +490,12 @@ struct Search {
       const V2 c = is_final ? V2(su.scene.target) : V2(Gi + len * V2(std::cos(theta), std::sin(theta)));
       ++res.iterations;
       ++lv.n_evaluated;
-      path.push(c);
+      // Second choices passed their own checks (the deflection too) before.
       Verdict v;
-      if (!second) v = check_step(su, path, lv.node, true);
+      if (!second) v = check_deflection(su, path, c);
+      const bool pushed = v.reason == Reason::none;
+      if (pushed) path.push_node(c);
+      if (pushed && !second) v = check_step(su, path, lv.node, true);
       bool accept = v.reason == Reason::none;
       if (accept && !is_final && !second && su.opt.look_ahead) {
         const Verdict la = look_ahead(lv);
@@ -467,7 +506,7 @@ struct Search {
         }
       }
       if (!accept) {
-        path.pop();
+        if (pushed) path.pop_node();
         count(lv, v);
         if (!is_final) decide_direction(lv, v, theta);
         continue;
@@ -475,7 +514,7 @@ struct Search {
       if (second) ++res.second_choices;
       if (!is_final && std::abs(wrap(theta - lv.theta0)) > 1e-12) ++res.rotations;
       Level nx;
-      nx.node = path.size() - 1;
+      nx.node = path.nodes() - 1;
       nx.s_ref = is_final ? ref_length : std::max(lv.s_next, lv.s_ref);
       levels.push_back(nx);
     }
@@ -484,42 +523,54 @@ struct Search {
 
 /// Checks the start: backbone capsules and the corners of a bent start clear, its joints within
 /// the limit, no self-overlap. Returns "" when fine.
-std::string check_start(const Setup& su, const ChainPath& path) {
-  const int n = path.size();
+std::string check_start(const Setup& su, const Points2& start) {
+  const int n = int(start.rows());
   for (int k = 0; k + 1 < n; ++k) {
-    const Hit h = detail::segment_clearance(path.node(k), path.node(k + 1), su.hw, su.shapes);
+    const Hit h = segment_clearance(su, start.row(k).transpose(), start.row(k + 1).transpose(), su.hw);
     if (h.distance <= 0)
-      return detail::concat("the start backbone's link ", k + 1, " touches ", detail::describe(su.shapes[size_t(h.shape)]),
-                            " (clearance ", fmt(h.distance, 3), ")");
+      return detail::concat("the start backbone's link ", k + 1, " touches ", describe(su, h.shape), " (clearance ",
+                            fmt(h.distance, 3), ")");
   }
-  detail::SweepSettings st;
-  st.link_length = su.L;
-  st.half_width = su.hw;
-  st.tolerance = su.tol;
-  st.decide = true;
-  st.threshold = 1e-9 * su.L;
-  const Hit h = detail::sweep_clearance(path, path.arc(1), path.arc(n - 1), su.shapes, st);
-  if (h.distance <= st.threshold)
-    return detail::concat("the links of the bent start backbone would sweep into ",
-                          h.shape >= 0 ? detail::describe(su.shapes[size_t(h.shape)]) : std::string("an obstacle"),
-                          " near ", fmt_point(h.on_shape), " as they follow the tip");
   for (int k = 1; k + 1 < n; ++k) {
-    const double a = std::abs(detail::relative_angle(path.node(k) - path.node(k - 1), path.node(k + 1) - path.node(k)));
+    const double a = std::abs(detail::relative_angle<double>((start.row(k) - start.row(k - 1)).transpose(),
+                                                             (start.row(k + 1) - start.row(k)).transpose()));
     if (a > su.limit)
       return detail::concat("the start backbone's joint ", k + 1, " bends ", a, " rad, above the joint limit ", su.limit);
+    if (a > kPi / 2 + 1e-9)
+      return detail::concat("the start backbone's joint ", k + 1, " bends ", a,
+                            " rad, above 90 degrees (the follow-the-leader motion would jump)");
   }
-  const double sc = detail::self_clearance(path, path.length(), su.links, su.L, su.hw);
+  // As the tip moves on, every start corner is swept by the links: the leading ends of all links
+  // together pass every arc x in [arc(node 1), arc(tip)]. A 2-link motion over the start
+  // backbone has exactly that family (link 1 leads over [arc(1), arc(n-2)], link 2 over
+  // [arc(2), arc(n-1)]), so its LinkSweep is the start corners' cover.
+  const double threshold = 1e-9 * su.L;
+  Hit h;
+  try {
+    const FollowTheLeaderd corners(start, 2, su.L, NodeSpacing::any, kPi / 2);
+    const LinkSweep sweep(corners, su.hw, su.tol);
+    ClearanceOptions<double> opt;
+    opt.cutoff = threshold;
+    h = to_hit(su, scene_clearance(sweep.region(), su.prepared, opt));
+  } catch (const InvalidArgument& e) {
+    return std::string("the start backbone's motion cannot be bounded by the safety envelopes: ") + e.what();
+  }
+  if (h.distance <= threshold)
+    return detail::concat("the links of the bent start backbone would sweep into ", describe(su, h.shape), " near ",
+                          fmt_point(h.on_shape), " as they follow the tip");
+  const FollowTheLeaderd motion(start, su.links, su.L, NodeSpacing::any, su.alpha_max);
+  const double sc = detail::self_clearance(motion, motion.end_arc(), su.hw);
   if (sc == sc && sc <= 0) return "non-neighbour links of the start backbone overlap";
   return "";
 }
 
 /// The final safety net over the whole motion. Fills the result's clearance statistics; returns
 /// "" when the motion is valid.
-std::string verify_motion(const Setup& su, const ChainPath& path, PlannerResult& res) {
-  const Points2 pts = path.points();
+std::string verify_motion(const Setup& su, const FollowTheLeaderd& path, PlannerResult& res) {
+  const Points2& pts = path.path();
   const std::string bad = FollowTheLeaderd::check_path(pts, su.links, su.L);
   if (!bad.empty()) return "the node chain breaks the plan format: " + bad;
-  const int n = path.size();
+  const int n = path.nodes();
   // Clearance of the whole sweep through the safety envelopes (conservative, to within the
   // tolerance): the same query as the per-corner checks, over the whole motion at once.
   Hit h;
@@ -532,7 +583,7 @@ std::string verify_motion(const Setup& su, const ChainPath& path, PlannerResult&
   // Joint angles: the interior joints of the family, refined per stretch, and the frames of the
   // motion as FollowTheLeader computes them (the first joint is relative to the base heading).
   double jmax = 0;
-  for (int i = 2; i + 1 < n; ++i) jmax = std::max(jmax, detail::max_trailing_joint(path, path.arc(i), path.arc(i + 1), su.L, 32));
+  for (int i = 2; i + 1 < n; ++i) jmax = std::max(jmax, detail::max_trailing_joint(path, path.node_arc(i), path.node_arc(i + 1), 32));
   const FollowTheLeaderd motion(pts, su.links, su.L);
   const double S = motion.length();
   const int samples = std::max(2, int(std::ceil(S / su.L * 64)));
@@ -542,7 +593,7 @@ std::string verify_motion(const Setup& su, const ChainPath& path, PlannerResult&
     const Eigen::VectorXd q = motion.joints(s);
     jmax = std::max(jmax, q.cwiseAbs().maxCoeff());
     if (su.hw > 0 && k % 2 == 0) {
-      const double d = detail::self_clearance(path, path.arc(su.links) + s, su.links, su.L, su.hw);
+      const double d = detail::self_clearance(path, path.start_arc() + s, su.hw);
       if (d == d) self = std::min(self, d);
     }
   }
@@ -550,8 +601,7 @@ std::string verify_motion(const Setup& su, const ChainPath& path, PlannerResult&
   res.min_self_clearance = self;
   if (!(h.distance > 0))
     return detail::concat("the motion comes within ", fmt(h.distance, 3), " of ",
-                          h.shape >= 0 ? detail::describe(su.shapes[size_t(h.shape)]) : std::string("an obstacle"), " near ",
-                          fmt_point(h.on_shape));
+                          describe(su, h.shape), " near ", fmt_point(h.on_shape));
   if (jmax > su.limit + 1e-9) return detail::concat("a joint bends ", jmax, " rad along the motion, above the limit ", su.limit);
   if (!(self > 0)) return detail::concat("non-neighbour links come within ", fmt(self, 3), " of each other");
   return "";
@@ -567,7 +617,6 @@ Setup make_setup(const Scene& scene, const PlannerOptions& opt, Clock::time_poin
   su.margin = planner_margin(opt, su.L);
   su.tol = planner_tolerance(opt, su.L);
   su.expanded = max_expanded_size(scene.robot);
-  su.shapes = detail::prepare_shapes(scene);
   su.t0 = t0;
   su.deadline_ms = opt.time_limit * 1000.0;
   return su;
@@ -588,8 +637,7 @@ void local_impl(const Scene& scene, const Points2& reference, const PlannerOptio
                 PlannerResult& res) {
   Setup su = make_setup(scene, opt, t0);
   const Clock::time_point tl = Clock::now();
-  const ChainPath start(scene.start_backbone);
-  const std::string bad_start = check_start(su, start);
+  const std::string bad_start = check_start(su, scene.start_backbone);
   if (!bad_start.empty()) {
     res.status = PlanStatus::failed;
     res.message = "the start configuration is not valid: " + bad_start;
@@ -598,8 +646,8 @@ void local_impl(const Scene& scene, const Points2& reference, const PlannerOptio
   }
   Search search(su, reference, res);
   search.run();
-  res.path = search.path.points();
-  res.tip_error = (search.path.back() - scene.target).norm();
+  res.path = search.path.path();
+  res.tip_error = (search.path.node(search.path.nodes() - 1) - scene.target).norm();
   res.local_time_ms = ms_since(tl);
   if (res.status == PlanStatus::reached && opt.verify) {
     const Clock::time_point tv = Clock::now();

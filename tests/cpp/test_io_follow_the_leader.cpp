@@ -345,3 +345,85 @@ TEST_CASE("follow-the-leader: bad general chains are rejected with the place nam
   REQUIRE_THROWS_WITH(FollowTheLeaderd(make_chain(2, L, {0.1, 0.2}, {L, 0.0}), 2, L, NodeSpacing::any),
                       Contains("path[3] -> path[4]: the nodes coincide"));
 }
+
+TEST_CASE("follow-the-leader: a chain grown by push_node and shrunk by pop_node equals the chain built at once", "[follow_the_leader]") {
+  auto rng = hrmplan::test::make_rng(74);
+  const double L = 128.5;
+  // Every query of the grown chain is bitwise that of the chain built from the same prefix.
+  auto same = [&](const FollowTheLeaderd& a, const FollowTheLeaderd& b) {
+    REQUIRE(a.nodes() == b.nodes());
+    REQUIRE((a.path().array() == b.path().array()).all());
+    REQUIRE(a.length() == b.length());
+    for (int i = 0; i < a.nodes(); ++i) {
+      REQUIRE(a.node_arc(i) == b.node_arc(i));
+      REQUIRE(a.deflection(i) == b.deflection(i));
+      REQUIRE((a.node(i) - b.path().row(i).transpose()).norm() == 0.0);
+      if (i + 1 < a.nodes()) REQUIRE((a.direction(i).array() == b.direction(i).array()).all());
+    }
+    REQUIRE((a.node_deflections().array() == b.node_deflections().array()).all());
+    for (int q = 0; q <= 8; ++q) {
+      const double s = a.length() * q / 8.0;
+      REQUIRE((a.backbone(s).array() == b.backbone(s).array()).all());
+      REQUIRE((a.backbone_arcs(a.start_arc() + s).array() == b.backbone_arcs(b.start_arc() + s).array()).all());
+      const double x = a.start_arc() + s;
+      REQUIRE(a.chord_ahead(x - L) == b.chord_ahead(x - L));
+    }
+  };
+  for (int trial = 0; trial < 24; ++trial) {
+    CAPTURE(trial);
+    const int links = 2 + trial % 7;
+    const NodeSpacing spacing = trial % 2 ? NodeSpacing::any : NodeSpacing::plan;
+    const Points path = random_path(rng, links, L, 6, 1.5);
+    FollowTheLeaderd m(path.topRows(links + 1), links, L, spacing);
+    for (Eigen::Index k = links + 1; k < path.rows(); ++k) {
+      m.push_node(path.row(k).transpose());
+      same(m, FollowTheLeaderd(path.topRows(k + 1), links, L, spacing));
+    }
+    same(m, FollowTheLeaderd(path, links, L, spacing));
+    for (Eigen::Index k = path.rows() - 1; k > links; --k) {
+      m.pop_node();
+      same(m, FollowTheLeaderd(path.topRows(k), links, L, spacing));
+    }
+    CHECK_THROWS_WITH(m.pop_node(), Catch::Contains("only the start backbone (links + 1 = " + std::to_string(links + 1)));
+  }
+}
+
+TEST_CASE("follow-the-leader: push_node rejects what check_path rejects and leaves the chain unchanged", "[follow_the_leader]") {
+  using Catch::Contains;
+  const double L = 128.5;
+  const Points start = make_chain(3, L, {});
+  FollowTheLeaderd m(start, 3, L);
+  auto at = [&](double turn, double len) {  // a node after the last one, turned by `turn`
+    const V2 last = m.node(m.nodes() - 1), d = m.direction(m.nodes() - 2);
+    return V2(last + len * V2(std::cos(turn) * d.x() - std::sin(turn) * d.y(), std::sin(turn) * d.x() + std::cos(turn) * d.y()));
+  };
+  const Points before = m.path();
+  const double end = m.end_arc();
+  auto unchanged = [&] {
+    CHECK((m.path().array() == before.array()).all());
+    CHECK(m.end_arc() == end);
+  };
+  CHECK_THROWS_WITH(m.push_node(at(1.6, L)), Contains("path[3]: node deflection 1.6"));
+  unchanged();
+  CHECK_THROWS_WITH(m.push_node(at(0.1, 1.01 * L)), Contains("path[3] -> path[4]: the last segment must be in (0, link_length"));
+  unchanged();
+  CHECK_THROWS_WITH(m.push_node(V2(NAN, 0.0)), Contains("path[4] = [nan, 0]: expected a finite point"));
+  unchanged();
+  CHECK_THROWS_WITH(m.push_node(V2(1e80, 0.0)), Contains("expected a finite point with |x| <= 1e+75"));
+  unchanged();
+  CHECK_THROWS_WITH(m.node(4), Contains("node index must be in [0, 3], got 4"));
+  // The plan rule: a shorter segment may only be the last one.
+  m.push_node(at(0.2, 0.5 * L));
+  CHECK_THROWS_WITH(m.push_node(at(0.1, L)), Contains("path[3] -> path[4]: consecutive nodes must be link_length"));
+  CHECK(m.nodes() == 5);
+  m.pop_node();
+  // A deflection bound below 90 degrees is enforced too; NodeSpacing::any admits short segments
+  // but not coincident nodes.
+  FollowTheLeaderd g(start, 3, L, NodeSpacing::any, 0.5);
+  CHECK_THROWS_WITH(g.push_node(g.node(3) + 0.5 * L * V2(std::cos(0.8), std::sin(0.8))), Contains("exceeds the limit 0.5"));
+  g.push_node(g.node(3) + 0.25 * L * g.direction(2));
+  g.push_node(g.node(4) + 0.25 * L * g.direction(3));
+  CHECK_THROWS_WITH(g.push_node(g.node(5)), Contains("path[5] -> path[6]: the nodes coincide"));
+  CHECK(g.nodes() == 6);
+  CHECK(g.end_arc() == Approx(3.5 * L));
+}

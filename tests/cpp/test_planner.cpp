@@ -1,11 +1,12 @@
-// The DSE local planner and its sweep geometry [planner]: chord search against FollowTheLeader,
-// the conservative sweep query against brute-force link sampling, the mid-slide joint example of
-// method-notes, the bundled scenes re-checked by an independent brute-force motion check, the
+// The DSE local planner and its sweep geometry [planner]: the planner's sweep queries (LinkSweep +
+// scene_clearance over a corner family, every shape type) against brute-force link sampling, the
+// mid-slide joint example of method-notes, the bundled scenes re-checked by an independent brute-force motion check, the
 // expanded baseline, determinism, limits and bad input.
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
-#include "hrmplan/planning/detail/sweep_query.hpp"
+#include "hrmplan/collision/scene_clearance.hpp"
+#include "hrmplan/planning/detail/motion_checks.hpp"
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 
@@ -19,8 +20,7 @@
 #include <string>
 
 using namespace hrmplan;
-using detail::ChainPath;
-using detail::V2;
+using V2 = Eigen::Vector2d;
 
 namespace {
 
@@ -106,34 +106,7 @@ MotionCheck brute_check(const Scene& sc, const Points2& path, int per_link = 100
 // ---------------------------------------------------------------------------------------------
 // Geometry of the planner
 
-TEST_CASE("planner chain: chord_behind matches the follow-the-leader backbone", "[planner]") {
-  auto rng = test::make_rng(401);
-  const double L = 128.5;
-  for (int trial = 0; trial < 30; ++trial) {
-    CAPTURE(trial);
-    std::vector<double> turns;
-    for (int k = 0; k < 6; ++k) turns.push_back(test::uniform(rng, -1.5, 1.5));
-    const Points2 p = chain(L, 8, turns);
-    const ChainPath cp(p);
-    const FollowTheLeaderd m(p, 8, L);
-    for (int k = 0; k <= 40; ++k) {
-      const double s = m.length() * k / 40.0;
-      const Points2 bb = m.backbone(s);
-      double x = cp.arc(8) + s;
-      for (int j = 8; j >= 1; --j) {
-        REQUIRE((cp.point(x) - V2(bb.row(j).transpose())).norm() < 1e-9 * L);
-        x = cp.chord_behind(x, L);
-        REQUIRE(x == x);
-      }
-      REQUIRE((cp.point(x) - V2(bb.row(0).transpose())).norm() < 1e-9 * L);
-    }
-  }
-  // Before node 0 the chord point does not exist.
-  const ChainPath cp(chain(L, 3, {}));
-  CHECK(std::isnan(cp.chord_behind(0.5 * L, L)));
-}
-
-TEST_CASE("planner sweep query: a conservative and tight bound against brute-force link sampling", "[planner]") {
+TEST_CASE("planner sweep query: LinkSweep of a corner family is conservative and tight against brute-force link sampling", "[planner]") {
   auto rng = test::make_rng(402);
   const double L = 100.0, hw = 10.0;
   for (int trial = 0; trial < 40; ++trial) {
@@ -142,7 +115,9 @@ TEST_CASE("planner sweep query: a conservative and tight bound against brute-for
     const std::vector<double> turns = {test::uniform(rng, -1.5707, 1.5707), test::uniform(rng, -1.5707, 1.5707),
                                        test::uniform(rng, -1.2, 1.2)};
     const Points2 p = chain(L, 2, turns);
-    const ChainPath cp(p);
+    // The planner's start-corner query: a 2-link motion, whose links lead over every arc in
+    // [arc(node 1), end] together.
+    const FollowTheLeaderd cp(p, 2, L, NodeSpacing::any);
     // Random shapes near the corners: circles, a triangle, an arc, a polyline.
     Scene sc;
     sc.robot = PlanarRobot{2, L, hw, kPi / 2};
@@ -160,23 +135,18 @@ TEST_CASE("planner sweep query: a conservative and tight bound against brute-for
     pl.points.resize(2, 2);
     pl.points << c.x() - 150, c.y() + test::uniform(rng, -150, 150), c.x() + 150, c.y() + test::uniform(rng, -150, 150);
     sc.walls.push_back(pl);
-    const auto shapes = detail::prepare_shapes(sc);
+    const PreparedScene shapes(sc);
 
-    const double x0 = cp.arc(2), x1 = cp.length();
+    const double x0 = cp.node_arc(1), x1 = cp.end_arc();
     // Brute force: 4000 link positions, exact distances (an upper bound of the true minimum).
     double brute = std::numeric_limits<double>::infinity();
     for (int k = 0; k <= 4000; ++k) {
       const double x = x0 + (x1 - x0) * k / 4000.0;
-      const double t = cp.chord_behind(x, L);
-      brute = std::min(brute, brute_segment_clearance(sc, cp.point(t), cp.point(x)));
+      const double t = cp.chord_behind(x);
+      brute = std::min(brute, brute_segment_clearance(sc, cp.point_at(t), cp.point_at(x)));
     }
-    detail::SweepSettings st;
-    st.link_length = L;
-    st.half_width = hw;
-    st.tolerance = 1e-3 * L;
-    st.decide = false;
-    st.threshold = std::numeric_limits<double>::infinity();
-    const detail::Hit h = detail::sweep_clearance(cp, x0, x1, shapes, st);
+    const LinkSweep sweep(cp, hw, 1e-3 * L);
+    const SceneClearance h = scene_clearance(sweep.region(), shapes);
     CAPTURE(brute, h.distance);
     if (brute > 0) {
       CHECK(h.distance <= brute + 1e-9);            // never larger than the truth
@@ -184,12 +154,13 @@ TEST_CASE("planner sweep query: a conservative and tight bound against brute-for
     } else {
       CHECK(h.distance <= 1e-9);  // a contact is never called safe
     }
-    // Decision mode agrees with the minimum (thresholds are clearances, so only for clear cases).
+    // With a cutoff (the planner's decisions) it agrees with the minimum (thresholds are
+    // clearances, so only for clear cases).
     if (brute > 1.0)
     for (double thr : {brute - 1.0, brute + 1.0}) {
-      st.decide = true;
-      st.threshold = thr;
-      const detail::Hit d = detail::sweep_clearance(cp, x0, x1, shapes, st);
+      ClearanceOptions<double> opt;
+      opt.cutoff = thr;
+      const SceneClearance d = scene_clearance(sweep.region(), shapes, opt);
       if (thr > brute) CHECK(d.distance <= thr);
       if (thr < brute - 3e-3 * L - 0.2) CHECK(d.distance > thr);
     }
@@ -201,31 +172,30 @@ TEST_CASE("planner sweep query: a corner cut that every node configuration misse
   // from the corner: every link lying on a segment misses it, the sliding link hits it.
   const double L = 128.5;
   const Points2 p = chain(L, 2, {kPi / 2, 0.0});
-  const ChainPath cp(p);
+  const FollowTheLeaderd cp(p, 2, L);
   Scene sc;
   sc.robot = PlanarRobot{2, L, 0.0, kPi / 2};
   const V2 corner = p.row(2).transpose();
   sc.obstacles.push_back(Circle{corner + 40.0 * V2(-1, 1).normalized() + V2(-3, 3), 5.0});
   for (Eigen::Index k = 0; k + 1 < p.rows(); ++k)
     REQUIRE(brute_segment_clearance(sc, p.row(k).transpose(), p.row(k + 1).transpose()) > 20.0);
-  detail::SweepSettings st;
-  st.link_length = L;
-  st.half_width = 0;
-  st.tolerance = 0.1;
-  st.threshold = 0;
-  const detail::Hit h = detail::sweep_clearance(cp, cp.arc(2), cp.arc(3), detail::prepare_shapes(sc), st);
+  // The corner_clearance() query of the planner: the tip moves from node 2 to node 3.
+  const LinkSweep sweep(cp, 0.0, 0.1, cp.node_arc(2), cp.node_arc(3));
+  ClearanceOptions<double> opt;
+  opt.cutoff = 0;
+  const SceneClearance h = scene_clearance(sweep.region(), PreparedScene(sc), opt);
   CHECK(h.distance < 0);
-  CHECK(h.shape == 0);
+  CHECK(h.kind == SceneClearance::Kind::Obstacle);
+  CHECK(h.index == 0);
 }
 
 TEST_CASE("planner joints: two 80-degree corners one link apart bend a joint to about 101 degrees", "[planner]") {
   const double L = 1.0;
   const double a = 80.0 * kPi / 180.0;
   const Points2 p = chain(L, 3, {a, a, 0.0, 0.0});
-  const ChainPath cp(p);
-  const double refined = detail::max_trailing_joint(cp, cp.arc(3), cp.length(), L, 24);
-  // Brute force over the follow-the-leader motion.
   const FollowTheLeaderd m(p, 3, L);
+  const double refined = detail::max_trailing_joint(m, m.node_arc(3), m.end_arc(), 24);
+  // Brute force over the follow-the-leader motion.
   double brute = 0;
   for (int k = 0; k <= 20000; ++k) brute = std::max(brute, m.joints(m.length() * k / 20000.0).cwiseAbs().maxCoeff());
   CAPTURE(refined * 180 / kPi, brute * 180 / kPi);

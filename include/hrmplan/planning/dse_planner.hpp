@@ -46,6 +46,12 @@
 /// the node chain's format rules, the conservative clearance of the entire sweep, every joint
 /// angle and self-overlap sampled along the motion. A plan failing that comes back failed.
 ///
+/// **Geometry.** The search's node chain is one FollowTheLeaderd grown and shrunk with
+/// push_node() / pop_node() (the library's one chord search); every clearance query (a corner,
+/// the start backbone and its corners, the baseline's centreline segments, the final
+/// verification) is a SweepRegion (LinkSweep of the motion, or exact segments) against the
+/// scene's PreparedScene through scene_clearance().
+///
 /// Determinism: a run is a pure function of the scene and the options (the reference optimiser is
 /// seeded by `seed`), unless the time limit stops it. "No plan" is a result, never an exception.
 

@@ -91,6 +91,8 @@ public:
                             NodeSpacing spacing = NodeSpacing::plan, Scalar max_deflection = Scalar(half_pi));
 
   const Points& path() const noexcept { return path_; }      ///< the node chain (K x 2)
+  /// Node i of the chain (0 <= i < K; throws InvalidArgument otherwise).
+  Vector2 node(int i) const;
   int links() const noexcept { return links_; }              ///< number of links
   int nodes() const noexcept { return int(path_.rows()); }   ///< number of nodes K
   Scalar link_length() const noexcept { return link_length_; }  ///< link length L
@@ -126,6 +128,20 @@ public:
   /// The frame sampling of formats.md: s = 0, step, 2 step, ... below length(), plus length()
   /// itself. `step` <= 0 means half a link (the default of the bundled plans).
   VectorX frame_s(Scalar step = Scalar(0)) const;
+
+  // ------------------------------------------------ a growing chain (a planner's search)
+  /// Appends node p to the end of the chain, as if the motion had been built from the longer
+  /// path: every query afterwards returns exactly (bitwise) what a FollowTheLeader built from
+  /// the whole path would. The new segment must satisfy `spacing()` (NodeSpacing::plan: the old
+  /// last segment must then be link_length within 1e-6 relative, the new one in (0,
+  /// link_length]; NodeSpacing::any: the new one longer than 1e-12 link_length), and the
+  /// deflection at the old last node must be at most max_deflection() (+1e-9 rad), the rules of
+  /// check_path(). O(K): the node arrays are copied (cheap next to any sweep query).
+  /// \throws InvalidArgument naming the node and the value; the motion is then unchanged.
+  void push_node(const Vector2& p);
+  /// Removes the last node: undoes push_node() exactly. The start backbone stays.
+  /// \throws InvalidArgument when only the start backbone (links+1 nodes) is left.
+  void pop_node();
 
   // ------------------------------------------------ arc positions (from path[0], path unit)
   /// Arc length of node i (0 <= i < K) from path[0].

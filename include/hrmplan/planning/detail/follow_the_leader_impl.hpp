@@ -136,6 +136,69 @@ FollowTheLeader<Scalar>::FollowTheLeader(const Points& path, int links, Scalar l
 }
 
 template <class Scalar>
+typename FollowTheLeader<Scalar>::Vector2 FollowTheLeader<Scalar>::node(int i) const {
+  if (i < 0 || i >= path_.rows())
+    detail::raise<InvalidArgument>("node: node index must be in [0, ", path_.rows() - 1, "], got ", i);
+  return path_.row(i).transpose();
+}
+
+template <class Scalar>
+void FollowTheLeader<Scalar>::push_node(const Vector2& p) {
+  using std::abs;
+  using std::isfinite;
+  const Eigen::Index k = path_.rows();  // the new node is path[k]
+  if (!(isfinite(p.x()) && isfinite(p.y())) || !(in_planar_range(p.x()) && in_planar_range(p.y())))
+    detail::raise<InvalidArgument>("push_node: path[", k, "] = [", p.x(), ", ", p.y(),
+                                   "]: expected a finite point with |x| <= ", max_planar_magnitude_text<Scalar>());
+  const Vector2 last = path_.row(k - 1).transpose();
+  const Vector2 d = p - last;
+  const Scalar len = d.norm();
+  // The same spacing and deflection rules as check_path() on the longer path.
+  const Scalar tol = Scalar(spacing_tolerance) * link_length_;
+  if (spacing_ == NodeSpacing::any) {
+    if (!(len > Scalar(1e-12) * link_length_))
+      detail::raise<InvalidArgument>("push_node: path[", k - 1, "] -> path[", k, "]: the nodes coincide (distance ", len,
+                                     "): expected distinct nodes");
+  } else {
+    if (!(len > Scalar(0)) || len > link_length_ + tol)
+      detail::raise<InvalidArgument>("push_node: path[", k - 1, "] -> path[", k, "]: the last segment must be in (0, link_length = ",
+                                     link_length_, "], got ", len);
+    if (k - 1 > links_ && abs(seg_len_[k - 2] - link_length_) > tol)
+      detail::raise<InvalidArgument>("push_node: path[", k - 2, "] -> path[", k - 1, "]: consecutive nodes must be link_length = ",
+                                     link_length_, " apart (within 1e-6 relative) before another node, got ", seg_len_[k - 2]);
+  }
+  const Scalar defl = detail::relative_angle<Scalar>((path_.row(k - 1) - path_.row(k - 2)).transpose(), d);
+  if (abs(defl) > max_deflection_ + Scalar(1e-9))
+    detail::raise<InvalidArgument>("push_node: path[", k - 1, "]: node deflection ", defl, " rad exceeds the limit ", max_deflection_,
+                                   " rad (min(joint limit, 90 deg)); above 90 deg the follow-the-leader motion jumps");
+  // As the constructor computes them, so that the arrays are bitwise those of the longer path.
+  path_.conservativeResize(k + 1, Eigen::NoChange);
+  path_.row(k) = p.transpose();
+  seg_len_.conservativeResize(k);
+  seg_len_[k - 1] = len;
+  dir_.conservativeResize(k, Eigen::NoChange);
+  dir_.row(k - 1) = (d / len).transpose();
+  cumulative_.conservativeResize(k + 1);
+  cumulative_[k] = cumulative_[k - 1] + len;
+  defl_.conservativeResize(k + 1);
+  defl_[k - 1] = defl;
+  defl_[k] = Scalar(0);
+}
+
+template <class Scalar>
+void FollowTheLeader<Scalar>::pop_node() {
+  const Eigen::Index k = path_.rows();
+  if (k <= links_ + 1)
+    detail::raise<InvalidArgument>("pop_node: only the start backbone (links + 1 = ", links_ + 1, " nodes) is left");
+  path_.conservativeResize(k - 1, Eigen::NoChange);
+  seg_len_.conservativeResize(k - 2);
+  dir_.conservativeResize(k - 2, Eigen::NoChange);
+  cumulative_.conservativeResize(k - 1);
+  defl_.conservativeResize(k - 1);
+  defl_[k - 2] = Scalar(0);
+}
+
+template <class Scalar>
 Scalar FollowTheLeader<Scalar>::node_s(int k) const {
   if (k < links_ || k >= path_.rows())
     detail::raise<InvalidArgument>("node_s: node index must be in [", links_, ", ", path_.rows() - 1, "], got ", k);
