@@ -185,26 +185,17 @@ Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool se
   Verdict v;
   const V2 Gi = path.node(i), c = path.node(i + 1);
   const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
-  // Collisions first: in clutter they are the common failure, and they give the witness.
-  if (su.opt.method == PlannerMethod::dse) {
-    const Hit h = corner_clearance(su, path, i);
-    if (h.distance <= su.margin) {
-      v.reason = Reason::collision;
-      v.hit = h;
-      v.has_witness = h.shape >= 0;
-      v.value = h.distance;
-      return v;
-    }
-  } else {
-    // Expanded obstacles: the node configuration's centreline against the grown obstacles/walls.
-    const Hit h = segment_clearance(su, Gi, c, su.expanded, su.margin);
-    if (h.distance <= su.margin) {
-      v.reason = Reason::collision;
-      v.hit = h;
-      v.has_witness = h.shape >= 0;
-      v.value = h.distance;
-      return v;
-    }
+  // Collisions first: in clutter they are the common failure, and they give the witness. The
+  // DSE method checks the corner's envelope; the expanded-obstacle baseline the node
+  // configuration's centreline against the grown obstacles/walls.
+  const Hit h = su.opt.method == PlannerMethod::dse ? corner_clearance(su, path, i)
+                                                    : segment_clearance(su, Gi, c, su.expanded, su.margin);
+  if (h.distance <= su.margin) {
+    v.reason = Reason::collision;
+    v.hit = h;
+    v.has_witness = h.shape >= 0;
+    v.value = h.distance;
+    return v;
   }
   // Joint angles along the step: 16 samples, refined only when the largest is near the limit
   // (a joint changes by far less than 0.25 rad between samples 1/15 of a link apart).
