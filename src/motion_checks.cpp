@@ -89,13 +89,16 @@ double max_trailing_joint(const FollowTheLeaderd& m, double x0, double x1, int s
 
 double self_clearance(const FollowTheLeaderd& m, double x, double half_width) {
   const int links = m.links();
-  std::vector<V2> bb(size_t(links) + 1);
+  // backbone() walks back segment by segment from the tip: no arc lookups per point.
+  const double s = std::clamp(x - m.start_arc(), 0.0, m.length());
+  FollowTheLeaderd::Points pts;
   try {
-    const Eigen::VectorXd arcs = m.backbone_arcs(x);
-    for (int k = 0; k <= links; ++k) bb[size_t(k)] = m.point_at(arcs[k]);
+    pts = m.backbone(s);
   } catch (const InvalidArgument&) {
     return std::numeric_limits<double>::quiet_NaN();
   }
+  std::vector<V2> bb(size_t(links) + 1);
+  for (int k = 0; k <= links; ++k) bb[size_t(k)] = pts.row(k).transpose();
   double best = std::numeric_limits<double>::infinity();
   const double reach = m.link_length() + 2 * half_width;  // two links farther apart than this cannot meet
   for (int a = 0; a < links; ++a) {

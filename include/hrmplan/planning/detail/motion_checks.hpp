@@ -22,7 +22,7 @@ double max_trailing_joint(const FollowTheLeaderd& motion, double x0, double x1, 
                           double refine_above = 0.0);
 
 /// Smallest distance minus 2 half_width between non-neighbour links of the backbone with the tip
-/// at arc x (from path[0]; motion.links()+1 points by FollowTheLeader::backbone_arcs); +inf when
+/// at arc x (from path[0]; the FollowTheLeader::backbone at s = x - start_arc); +inf when
 /// there are no such pairs, NaN when the backbone would start before path[0].
 double self_clearance(const FollowTheLeaderd& motion, double x, double half_width);
 
