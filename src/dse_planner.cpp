@@ -396,7 +396,9 @@ struct Search {
     path = ChainPath(su.scene.start_backbone);
     start_nodes = path.size();
     ref_length = reference.rows() >= 2 ? polyline_length<double>(reference) : 0.0;
-    const int max_nodes = su.opt.max_nodes >= 0 ? su.opt.max_nodes : int(3 * ref_length / su.L) + 20;
+    // In double first: a reference of a huge workspace would overflow int (nodes beyond 1e8 are
+    // unreachable within any iteration limit anyway).
+    const int max_nodes = su.opt.max_nodes >= 0 ? su.opt.max_nodes : int(std::min(3 * ref_length / su.L, 1e8)) + 20;
 
     Level root;
     root.node = path.size() - 1;
@@ -531,14 +533,26 @@ std::string verify_motion(const Setup& su, const ChainPath& path, PlannerResult&
   res.min_clearance = h.distance;
   // Joint angles: the interior joints of the family, refined per stretch, and the frames of the
   // motion as FollowTheLeader computes them (the first joint is relative to the base heading).
+  // The verification belongs to the call's time budget too: a very long chain that cannot be
+  // verified in time is not returned as reached ("time limit", with where it stopped).
+  auto late = [&] { return ms_since(su.t0) > su.deadline_ms; };
+  auto late_msg = [&](const std::string& where) {
+    return detail::concat("time limit: ", fmt(su.opt.time_limit * 1000, 1), " ms used up during the final verification of the ",
+                          n - (su.links + 1), "-node plan (", where, "); the node chain reached the target but is not verified");
+  };
+  if (late()) return late_msg("before the joint checks");
   double jmax = 0;
-  for (int i = 2; i + 1 < n; ++i) jmax = std::max(jmax, detail::max_trailing_joint(path, path.arc(i), path.arc(i + 1), su.L, 32));
+  for (int i = 2; i + 1 < n; ++i) {
+    jmax = std::max(jmax, detail::max_trailing_joint(path, path.arc(i), path.arc(i + 1), su.L, 32));
+    if ((i & 15) == 0 && late()) return late_msg(detail::concat("joint check at node index ", i, " of ", n));
+  }
   const FollowTheLeaderd motion(pts, su.links, su.L);
   const double S = motion.length();
   const int samples = std::max(2, int(std::ceil(S / su.L * 64)));
   double self = kInf;
   for (int k = 0; k <= samples; ++k) {
     const double s = S * k / samples;
+    if ((k & 255) == 255 && late()) return late_msg(detail::concat("motion sample at tip arc ", fmt(s), " of ", fmt(S)));
     const Eigen::VectorXd q = motion.joints(s);
     jmax = std::max(jmax, q.cwiseAbs().maxCoeff());
     if (su.hw > 0 && k % 2 == 0) {
@@ -607,7 +621,9 @@ void local_impl(const Scene& scene, const Points2& reference, const PlannerOptio
     res.verify_time_ms = ms_since(tv);
     if (!bad.empty()) {
       res.status = PlanStatus::failed;
-      res.message = "internal verification rejected the plan (a planner bug, please report): " + bad;
+      res.message = bad.rfind("time limit:", 0) == 0
+                        ? bad
+                        : "internal verification rejected the plan (a planner bug, please report): " + bad;
     }
   }
 }

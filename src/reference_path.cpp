@@ -226,17 +226,24 @@ public:
         if (d >= reach) continue;
         if (d < thr || d <= 0.0) violation += thr - d + (d <= 0.0 ? r : 0.0);
         // Integral of the squared clearance deficit along the segment (trapezoid, exact distances).
-        const int n = std::max(1, int(std::ceil(len / p_.step)));
+        // Outside the primitive's box grown by `reach` both integrands are 0, so a long segment
+        // (a huge workspace) is sampled only over the parameter interval inside that box: the
+        // cost of an evaluation stays bounded by the primitive's size, not the segment's length.
+        double t0 = 0.0, t1 = 1.0;
+        double n_full = std::ceil(len / p_.step);
+        if (n_full > kMaxSamplesUnclipped) clip_to_box(a, b, prim.box, reach, t0, t1);
+        const double sub = (t1 - t0) * len;
+        const int n = int(std::clamp(std::ceil(sub / p_.step), 1.0, double(kMaxSamplesPerSegment)));
         double acc = 0.0, pen = 0.0;
         for (int i = 0; i <= n; ++i) {
-          const double dp = prim.point(a + (double(i) / n) * (b - a));
+          const double dp = prim.point(a + (t0 + (t1 - t0) * double(i) / n) * (b - a));
           const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
           const double deficit = std::max(0.0, reach - dp) / p_.band;
           acc += wgt * deficit * deficit;
           pen += wgt * std::max(0.0, thr - dp);
         }
-        clear_int += acc * len / n;
-        violation += pen * len / n / p_.link_length;
+        clear_int += acc * sub / n;
+        violation += pen * sub / n / p_.link_length;
       }
     }
     c.min_distance = min_d;  // exact only below r_tip + band (callers needing it exactly use World)
@@ -284,6 +291,28 @@ public:
   }
 
 private:
+  /// Segments sampled with at most this many points are integrated whole (the usual case, so
+  /// ordinary scenes keep their exact historical costs); longer ones are clipped first.
+  static constexpr double kMaxSamplesUnclipped = 256;
+  /// Hard cap on the samples of one segment-primitive pair (a clipped piece is at most the size
+  /// of the primitive's box grown by reach; beyond this the step grows instead).
+  static constexpr int kMaxSamplesPerSegment = 1 << 16;
+
+  /// Clips the parameter interval [t0, t1] of a + t (b - a) to the box grown by `pad` (slab
+  /// method); an empty intersection leaves a degenerate interval (the caller's d >= reach test
+  /// has already skipped segments that never come near).
+  static void clip_to_box(const V& a, const V& b, const Aabb& box, double pad, double& t0, double& t1) {
+    for (int k = 0; k < 2; ++k) {
+      const double lo = box.lo[k] - pad, hi = box.hi[k] + pad, d = b[k] - a[k];
+      if (d == 0.0) continue;
+      double ta = (lo - a[k]) / d, tb = (hi - a[k]) / d;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (!(t1 > t0)) t1 = t0;
+  }
+
   const World& world_;
   CostParams p_;
 };
@@ -300,7 +329,10 @@ struct GridOutcome {
 
 class GridPlanner {
 public:
-  GridPlanner(const World& world, const Aabb& region, double h, double r_tip, double band)
+  /// `h` must keep the cell count within the caller's budget (grid_cell_size()). Filling the
+  /// clearances stops at `deadline` (checked every grid row of every primitive); search() then
+  /// reports the time limit.
+  GridPlanner(const World& world, const Aabb& region, double h, double r_tip, double band, Clock::time_point deadline)
       : world_(world), r_(r_tip), band_(band), h_(h) {
     origin_ = region.lo;
     nx_ = std::max(2, int(std::ceil((region.hi.x() - region.lo.x()) / h)) + 1);
@@ -313,11 +345,16 @@ public:
       const int i1 = std::min(nx_ - 1, int(std::ceil((p.box.hi.x() + cap - origin_.x()) / h)));
       const int j0 = std::max(0, int(std::floor((p.box.lo.y() - cap - origin_.y()) / h)));
       const int j1 = std::min(ny_ - 1, int(std::ceil((p.box.hi.y() + cap - origin_.y()) / h)));
-      for (int j = j0; j <= j1; ++j)
+      for (int j = j0; j <= j1; ++j) {
         for (int i = i0; i <= i1; ++i) {
           double& c = clear_[idx(i, j)];
           c = std::min(c, p.point(centre(i, j)));
         }
+        if (Clock::now() > deadline) {
+          build_timed_out_ = true;
+          return;
+        }
+      }
     }
   }
 
@@ -326,6 +363,12 @@ public:
   /// A* from `w1` to `goal` (both free points). Deadline checked every 1024 expansions.
   GridOutcome search(const V& w1, const V& goal, Clock::time_point deadline) const {
     GridOutcome out;
+    if (build_timed_out_) {
+      out.timed_out = true;
+      out.message = detail::concat("time limit reached while building the grid (resolution ", h_, ", ", nx_, " x ", ny_,
+                                   " cells)");
+      return out;
+    }
     const std::size_t n = clear_.size();
     std::vector<double> g(n, kInf);
     std::vector<std::int32_t> parent(n, -1);
@@ -443,15 +486,28 @@ private:
   double r_, band_, h_;
   V origin_;
   int nx_ = 0, ny_ = 0;
+  bool build_timed_out_ = false;
   std::vector<double> clear_;
 };
+
+/// Cell size for a region of extent `ext`: at least `h`, and large enough that the grid's
+/// (ceil(ex/h)+1) x (ceil(ey/h)+1) cells stay within `max_cells` (a huge workspace is coarsened,
+/// never allocated cell by cell; the count is computed in double, so no int overflow).
+double grid_cell_size(const V& ext, double h, int max_cells) {
+  const double m = double(max_cells);
+  h = std::max({h, std::sqrt(ext.x() * ext.y() / m), std::max(ext.x(), ext.y()) / (0.5 * m - 2.0)});
+  auto count = [&](double hh) { return (std::ceil(ext.x() / hh) + 1) * (std::ceil(ext.y() / hh) + 1); };
+  for (int k = 0; k < 200 && count(h) > m; ++k) h *= 1.02;
+  return h;
+}
 
 /// Greedy shortcutting: from each kept vertex, extend to the farthest vertex that a straight
 /// segment reaches with at least the clearance of the stretch it replaces (capped at r_tip + band)
 /// less `slack` (one grid cell: a straight chord cannot keep the clearance of cell centres that
 /// follow a curved wall), and never less than r_tip.
-std::vector<V> shortcut(const World& world, const std::vector<V>& in, double r, double band, double slack) {
-  if (in.size() <= 2) return in;
+std::vector<V> shortcut(const World& world, const std::vector<V>& in, double r, double band, double slack,
+                        Clock::time_point deadline) {
+  if (in.size() <= 2 || Clock::now() > deadline) return in;
   std::vector<double> cl(in.size());
   for (std::size_t k = 0; k < in.size(); ++k) cl[k] = world.point_distance(in[k]);
   std::vector<V> out{in.front()};
@@ -459,7 +515,8 @@ std::vector<V> shortcut(const World& world, const std::vector<V>& in, double r, 
   while (i + 1 < in.size()) {
     std::size_t j = i + 1;
     double stretch = std::min(cl[i], cl[j]);
-    while (j + 1 < in.size()) {
+    // Past the deadline, stop extending: every kept edge is already free (grid edges are).
+    while (j + 1 < in.size() && ((j & 63) != 0 || Clock::now() <= deadline)) {
       const double need = std::max(r, std::min(r + band, std::min(stretch, cl[j + 1])) - slack);
       if (!(world.segment_distance(in[i], in[j + 1], need) >= need)) break;
       stretch = std::min(stretch, cl[j + 1]);
@@ -474,9 +531,10 @@ std::vector<V> shortcut(const World& world, const std::vector<V>& in, double r, 
 /// Removes interior vertices (never the tip, the first-segment end or the end) while that does
 /// not raise the cost J: it takes out the cell-centre wiggles that shortcutting must keep where
 /// the path follows a curved wall.
-std::vector<V> prune(const Evaluator& eval, std::vector<V> p) {
+std::vector<V> prune(const Evaluator& eval, std::vector<V> p, Clock::time_point deadline) {
+  if (Clock::now() > deadline) return p;
   double cost = eval(p).total;
-  for (std::size_t i = 2; i + 1 < p.size();) {
+  for (std::size_t i = 2; i + 1 < p.size() && Clock::now() <= deadline;) {
     std::vector<V> q = p;
     q.erase(q.begin() + std::ptrdiff_t(i));
     const double c = eval(q).total;
@@ -494,8 +552,9 @@ std::vector<V> prune(const Evaluator& eval, std::vector<V> p) {
 /// (halved up to twice when the fillet is not free), so that the turn spreads over more than a
 /// link. The first vertex (the start tip) stays; a fillet at the second keeps its first point on
 /// the first segment, so the path still leaves along the last link.
-std::vector<V> fillet(const World& world, const std::vector<V>& in, double r, double allow, double link_length) {
-  if (in.size() <= 2) return in;
+std::vector<V> fillet(const World& world, const std::vector<V>& in, double r, double allow, double link_length,
+                      Clock::time_point deadline) {
+  if (in.size() <= 2 || Clock::now() > deadline) return in;
   std::vector<V> out{in[0]};
   const double r0 = 1.1 * link_length / allow;
   for (std::size_t k = 1; k + 1 < in.size(); ++k) {
@@ -503,7 +562,7 @@ std::vector<V> fillet(const World& world, const std::vector<V>& in, double r, do
     const V u1 = q - p, u2 = n - q;
     const double l1 = u1.norm(), l2 = u2.norm();
     const double th = (l1 > 0 && l2 > 0) ? std::atan2(u1.x() * u2.y() - u1.y() * u2.x(), u1.dot(u2)) : 0.0;
-    if (std::abs(th) < 0.05) {
+    if (std::abs(th) < 0.05 || Clock::now() > deadline) {  // past the deadline: keep the corner as is
       out.push_back(q);
       continue;
     }
@@ -607,7 +666,12 @@ public:
       std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pcost[a] < pcost[b]; });
       double acc = 0.0;
       for (int r = 0; r < N; ++r) cum_rank[std::size_t(r)] = (acc += double(N - r));
+      bool late = false;
       for (int i = 0; i < N; ++i) {
+        if (i > 0 && Clock::now() > deadline) {
+          late = true;  // the iteration is not complete; it is not counted
+          break;
+        }
         const std::size_t ii = std::size_t(i);
         auto& xi = x[ii];
         auto& vi = v[ii];
@@ -683,6 +747,7 @@ public:
             gbest = pb[q];
           }
       }
+      if (late) break;
     }
     out.iterations = t;
     out.best = decode(gbest);
@@ -1006,18 +1071,19 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
   {
     const V ext = region.hi - region.lo;
     double h = options.grid_resolution > 0 ? options.grid_resolution : std::max(r, 0.05 * L) / 2;
-    h = std::max(h, std::sqrt(ext.x() * ext.y() / options.max_grid_cells));
+    h = grid_cell_size(ext, h, options.max_grid_cells);
     for (int level = 0; level < 2; ++level) {
       const Clock::time_point tl = Clock::now();
-      GridPlanner gp(world, region, h, r, cp.band);
+      GridPlanner gp(world, region, h, r, cp.band, deadline);
       GridOutcome go = gp.search(w1, end, deadline);
       if (go.found) {
-        std::vector<V> p = shortcut(world, go.path, r, cp.band, 0.0);
-        p = shortcut(world, p, r, cp.band, 0.0);
+        // Post-processing stops improving at the deadline; the path it returns is free either way.
+        std::vector<V> p = shortcut(world, go.path, r, cp.band, 0.0, deadline);
+        p = shortcut(world, p, r, cp.band, 0.0, deadline);
         p.insert(p.begin(), tip);
-        p = prune(eval, p);
-        p = fillet(world, p, r, cp.allow, L);
-        p = prune(eval, p);
+        p = prune(eval, p, deadline);
+        p = fillet(world, p, r, cp.allow, L, deadline);
+        p = prune(eval, p, deadline);
         grid_path = std::move(p);
         break;
       }
@@ -1032,7 +1098,7 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
       // fits in the cell budget and, at about 4x the coarse grid's time, in the time left.
       const double hf = h / 2;
       const double coarse = seconds_since(tl);
-      if (go.timed_out || ext.x() * ext.y() / (hf * hf) > options.max_grid_cells ||
+      if (go.timed_out || (std::ceil(ext.x() / hf) + 1) * (std::ceil(ext.y() / hf) + 1) > double(options.max_grid_cells) ||
           Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(5 * coarse)) >
               deadline) {
         if (!go.timed_out) grid_message += "; no time left for a finer grid";

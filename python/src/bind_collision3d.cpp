@@ -207,12 +207,24 @@ void bind_collision3d(py::module_& m) {
            "[center, size, rotation 3x3 row-major]; cylinders: (M, 8) [center, axis, radius, length].")
       .def_property_readonly("size", &CollisionWorld3::size, "number of obstacles")
       .def("__len__", &CollisionWorld3::size)
-      .def("nearest", &CollisionWorld3::nearest, "corner"_a, "Nearest obstacle to the corner's body (broad phase).")
-      .def("nearest_naive", &CollisionWorld3::nearest_naive, "corner"_a, "Same by the loop over all obstacles.")
-      .def("distances", [](const CollisionWorld3& w, const CornerVolume3& c) { return results_dict(w.distances(c)); },
+      // Queries are const and thread-safe (swept_volume3.hpp) and release the GIL.
+      .def("nearest", &CollisionWorld3::nearest, "corner"_a, py::call_guard<py::gil_scoped_release>(),
+           "Nearest obstacle to the corner's body (broad phase).")
+      .def("nearest_naive", &CollisionWorld3::nearest_naive, "corner"_a, py::call_guard<py::gil_scoped_release>(),
+           "Same by the loop over all obstacles.")
+      .def("distances",
+           [](const CollisionWorld3& w, const CornerVolume3& c) {
+             std::vector<Distance3> r;
+             {
+               py::gil_scoped_release release;
+               r = w.distances(c);
+             }
+             return results_dict(r);
+           },
            "corner"_a, "Distances to every obstacle: dict of arrays distance (M,), index (M,), on_body (M, 3),\n"
            "on_obstacle (M, 3), exact (M,).")
       .def("collides", [](const CollisionWorld3& w, const CornerVolume3& c) { return w.collides(c); }, "corner"_a,
+           py::call_guard<py::gil_scoped_release>(),
            "True when the body touches or overlaps any obstacle.");
 
   m.def(

@@ -66,16 +66,20 @@ py::object clearance_batch(const SweepRegion<double>& r, const Arr& circles, boo
   auto d = dist.mutable_unchecked<1>();
   auto b = on_body.mutable_unchecked<2>();
   auto o = on_other.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < m; ++i) {
+  for (py::ssize_t i = 0; i < m; ++i)
     if (!(c(i, 2) >= 0) || !std::isfinite(c(i, 0)) || !std::isfinite(c(i, 1)) || !std::isfinite(c(i, 2)))
       detail::raise("circles[", i, "]: expected finite [x, y, radius] with radius >= 0, got [", c(i, 0), ", ", c(i, 1),
                     ", ", c(i, 2), "]");
+  {
+  py::gil_scoped_release release;  // the batch is pure C++ on buffers the call holds
+  for (py::ssize_t i = 0; i < m; ++i) {
     const Clearance<double> h = circle_clearance(r, Eigen::Vector2d(c(i, 0), c(i, 1)), c(i, 2));
     d(i) = h.distance;
     b(i, 0) = h.on_body.x();
     b(i, 1) = h.on_body.y();
     o(i, 0) = h.on_other.x();
     o(i, 1) = h.on_other.y();
+  }
   }
   if (!witnesses) return std::move(dist);
   return py::make_tuple(dist, on_body, on_other);
@@ -157,9 +161,16 @@ chords (0: 16 per 90 degrees). Same frame and units as safety_envelope.)doc");
       "chain_safety_envelopes",
       [](const Arr& nodes, double link_length, double half_width, int samples, double max_deflection) {
         check_samples(samples);
-        const CornerChain<double> chain(points2(nodes, "nodes", 3), link_length, half_width, max_deflection);
-        const PointsX2<double> all = chain.sample(samples, half_width > 0);
-        py::array_t<double> out({py::ssize_t(chain.size()), py::ssize_t(samples), py::ssize_t(2)});
+        const PointsX2<double> pts = points2(nodes, "nodes", 3);
+        std::size_t corners = 0;
+        PointsX2<double> all;
+        {
+          py::gil_scoped_release release;
+          const CornerChain<double> chain(pts, link_length, half_width, max_deflection);
+          all = chain.sample(samples, half_width > 0);
+          corners = chain.size();
+        }
+        py::array_t<double> out({py::ssize_t(corners), py::ssize_t(samples), py::ssize_t(2)});
         std::copy(all.data(), all.data() + all.size(), out.mutable_data());
         return out;
       },
@@ -249,7 +260,9 @@ reported as clearance > 0.)doc")
       "link_sweep",
       [](const Arr& path, int links, double link_length, double half_width, double tolerance, std::optional<double> tip_from,
          std::optional<double> tip_to, double max_deflection) {
-        const FollowTheLeaderd motion(points2(path, "path", 2), links, link_length, NodeSpacing::any, max_deflection);
+        const PointsX2<double> pts = points2(path, "path", 2);
+        py::gil_scoped_release release;  // the sweep of a long chain is the expensive part
+        const FollowTheLeaderd motion(pts, links, link_length, NodeSpacing::any, max_deflection);
         const double nan = std::numeric_limits<double>::quiet_NaN();
         const LinkSweep s(motion, half_width, default_tolerance(tolerance, link_length), tip_from.value_or(nan),
                           tip_to.value_or(nan));

@@ -355,13 +355,25 @@ void bind_io(py::module_& m) {
     if (auto* s2 = std::get_if<Scene>(&s)) return py::cast(std::move(*s2));
     return py::cast(std::get<Scene3>(std::move(s)));
   };
-  m.def("read_scene", [any_to_py](const std::filesystem::path& path) { return any_to_py(read_any_scene(path.string())); },
+  // Readers, parsers and writers are pure C++ and release the GIL while they run.
+  m.def("read_scene",
+        [any_to_py](const std::filesystem::path& path) {
+          AnyScene s = [&] {
+            py::gil_scoped_release release;
+            return read_any_scene(path.string());
+          }();
+          return any_to_py(std::move(s));
+        },
         "path"_a,
         "Reads a scene file (hrmplan-scene/1). Returns a Scene (dimension 2) or a Scene3 (dimension 3). "
         "Raises FormatError naming the file and key path on bad input.");
   m.def("parse_scene",
         [any_to_py](const std::string& text, const std::string& source_name) {
-          return any_to_py(parse_any_scene(text, source_name));
+          AnyScene s = [&] {
+            py::gil_scoped_release release;
+            return parse_any_scene(text, source_name);
+          }();
+          return any_to_py(std::move(s));
         },
         "text"_a, "source_name"_a = "<scene>",
         "Parses scene JSON text; `source_name` names it in errors (and is where mesh paths are relative to).");
@@ -372,11 +384,14 @@ void bind_io(py::module_& m) {
   m.def("format_scene", [](const Scene& s) { return format_scene(s); }, "scene"_a, "The JSON text of a scene.");
   m.def("format_scene", [](const Scene3& s) { return format_scene(s); }, "scene"_a);
   m.def("write_scene", [](const std::filesystem::path& p, const Scene& s) { write_scene(p.string(), s); }, "path"_a,
+        py::call_guard<py::gil_scoped_release>(),
         "scene"_a, "Writes a scene file atomically (validated first; nothing written on error).");
-  m.def("write_scene", [](const std::filesystem::path& p, const Scene3& s) { write_scene(p.string(), s); }, "path"_a, "scene"_a);
+  m.def("write_scene", [](const std::filesystem::path& p, const Scene3& s) { write_scene(p.string(), s); }, "path"_a, "scene"_a,
+        py::call_guard<py::gil_scoped_release>());
 
   m.def("read_plan",
         [](const std::filesystem::path& path, const Scene* scene) {
+          py::gil_scoped_release release;
           return scene ? read_plan(path.string(), *scene) : read_plan(path.string());
         },
         "path"_a, "scene"_a = nullptr,
@@ -384,6 +399,7 @@ void bind_io(py::module_& m) {
         "Raises FormatError naming the file and key path on bad input.");
   m.def("parse_plan",
         [](const std::string& text, const std::string& source_name, const Scene* scene) {
+          py::gil_scoped_release release;
           Plan p = parse_plan(text, source_name);
           if (scene) check_plan_matches_scene(p, *scene, source_name);
           return p;
@@ -395,6 +411,7 @@ void bind_io(py::module_& m) {
         "Checks a Plan against the format's rules; raises FormatError.");
   m.def("format_plan", &format_plan, "plan"_a, "The JSON text of a plan.");
   m.def("write_plan", [](const std::filesystem::path& p, const Plan& plan) { write_plan(p.string(), plan); }, "path"_a,
+        py::call_guard<py::gil_scoped_release>(),
         "plan"_a, "Writes a plan file atomically (validated first; nothing written on error).");
 
   // ----------------------------------------------------------------------------- the motion

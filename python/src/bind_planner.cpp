@@ -25,7 +25,10 @@ Scene scene_of(const py::object& obj) {
   if (py::isinstance<Scene>(obj)) return obj.cast<Scene>();
   if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
     const std::string path = py::str(py::module_::import("os").attr("fspath")(obj));
-    AnyScene any = read_any_scene(path);
+    AnyScene any = [&] {
+      py::gil_scoped_release release;  // file reading and parsing are pure C++
+      return read_any_scene(path);
+    }();
     if (auto* s = std::get_if<Scene>(&any)) return std::move(*s);
     detail::raise<FormatError>(path, ": dimension: the planner is planar (dimension 2), got a 3-D scene");
   }
@@ -149,7 +152,8 @@ void bind_planner(py::module_& m) {
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify);
-        const PlannerResult r = run_planner(s, o);
+        py::gil_scoped_release release;  // planning and the frames are pure C++
+        const PlannerResult r = plan_dse(s, o);
         return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
@@ -172,9 +176,10 @@ void bind_planner(py::module_& m) {
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify);
+        py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const Scene s = read_scene(scene_path.string());
-        const PlannerResult r = run_planner(s, o);
-        const Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
+        const PlannerResult r = plan_dse(s, o);
+        Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
         write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename
         return p;
       },

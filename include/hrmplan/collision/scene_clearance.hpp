@@ -12,7 +12,9 @@
 
 namespace hrmplan {
 
-/// A Scene's obstacles and walls prepared once for many clearance queries.
+/// A Scene's obstacles and walls prepared once for many clearance queries. Immutable after
+/// construction (no caches): scene_clearance() / chain_clearance() on one shared PreparedScene
+/// are safe from many threads at once.
 class PreparedScene {
 public:
   /// \throws InvalidArgument for a degenerate obstacle or wall (names its index)

@@ -173,6 +173,14 @@ private:
 
 /// Many obstacles prepared once (FCL objects in a dynamic AABB tree broad phase) for repeated
 /// nearest-obstacle queries of corner bodies.
+///
+/// Threads: immutable after construction; the const queries may run on one shared world (and
+/// shared corners) from many threads at once. They only read the FCL objects: FCL 0.7's
+/// distance/collide take const objects, the broad phase's distance() traverses the tree without
+/// changing it, BVH models are OBBRSS (queried in place; FCL copies only AABB models), its
+/// function tables are C++11 function-local statics (thread-safe initialisation), and every query
+/// keeps its request/result/solver on the stack. tests/cpp/test_threads.cpp checks concurrent
+/// answers against sequential ones.
 class CollisionWorld3 {
 public:
   /// \throws InvalidArgument naming the index of a degenerate shape

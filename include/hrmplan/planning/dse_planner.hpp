@@ -48,6 +48,33 @@
 ///
 /// Determinism: a run is a pure function of the scene and the options (the reference optimiser is
 /// seeded by `seed`), unless the time limit stops it. "No plan" is a result, never an exception.
+///
+/// **Limits: how a run ends.** Every call returns within about `time_limit` (plus one candidate
+/// evaluation or one grid row of overrun) with status failed and a message that starts with the
+/// limit that ended it and says where the search stood ("stuck at node G_k (x, y), p% along the
+/// reference, d from the target: ..."):
+///   - `time limit: ...`: the clock, checked before every candidate node, inside the reference
+///     planner (every 1024 A* expansions, every grid row of every obstacle while the grid is
+///     filled, every PS-ABC individual, every shortcut/prune/fillet step) and during the final
+///     verification (then the message says the chain reached the target unverified);
+///   - `iteration limit: N candidate evaluations; ...`: max_iterations (each candidate counts once,
+///     its look-ahead rotations included, so a run is bounded by max_iterations x (2
+///     look_ahead_tries + 2) corner checks);
+///   - `backtrack limit: N nodes removed again; ...`: max_backtracks;
+///   - `stuck at ...`: every candidate of the start tip was tried; `no reference path: ...` (with
+///     the reference planner's reason, e.g. "time limit reached in the grid search" or "no corridor
+///     wide enough ... the closest reachable point is ..."); `the start configuration is not
+///     valid: ...` (naming the touching link).
+/// Memory is bounded too: the grid has at most `reference.max_grid_cells` cells (a huge workspace
+/// is coarsened, the count computed in double), the node chain at most `max_nodes` nodes, and
+/// the cost of one reference evaluation does not grow with a segment's length.
+///
+/// **Threads.** plan_dse(), plan_local() and plan_reference_path() keep all state on the call's
+/// stack: no globals, static caches or shared RNGs (each run seeds its own std::mt19937_64). Scenes,
+/// robots and options are plain values read through const references, so one Scene may be planned
+/// from many threads at once; the results equal one-by-one planning bit for bit whenever
+/// iteration limits (not the clock) end the runs (tests/cpp/test_threads.cpp). The Python
+/// bindings release the GIL for the whole call (reading the scene file included).
 
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/reference_path.hpp"

@@ -1,0 +1,228 @@
+"""Bounded planning from Python (issue 5, part 4): hrmplan.plan / plan_file / plan_dse and the
+``hrmplan plan`` command return a failed result with the reason (time limit, iteration limit, where
+it got stuck) on impossible and huge scenes, within the time limit plus a loose slack (it proves
+boundedness, not speed: CI is loaded), never raise for a plan that cannot be found; and the long
+C++ calls release the GIL (a background thread keeps counting while they run)."""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import hrmplan
+from hrmplan import cli
+
+L = 128.5
+SLACK = 1.0  # seconds beyond the time limit: a bound on the call, not a speed target
+
+
+def backbone(tip, heading, links=8):
+    u = np.array([math.cos(heading), math.sin(heading)])
+    return np.array([np.asarray(tip, float) - (links - k) * L * u for k in range(links + 1)])
+
+
+def scene_of(d):
+    d = {"format": "hrmplan-scene/1", **d}
+    return hrmplan.parse_scene(json.dumps(d))
+
+
+def cavity_dict():
+    return hrmplan.scenes.bundled_scene_dict("cavity")
+
+
+def enclosed_target_scene():
+    d = cavity_dict()
+    tx, ty = d["target"]
+    d["obstacles"] = list(d["obstacles"]) + [
+        {"type": "circle", "center": [tx + 110 * math.cos(a), ty + 110 * math.sin(a)], "radius": 30.0}
+        for a in np.linspace(0, 2 * math.pi, 16, endpoint=False)]
+    return scene_of(d)
+
+
+def colliding_start_scene():
+    d = cavity_dict()
+    bb = np.asarray(d["start"]["backbone"], float)
+    mid = 0.5 * (bb[3] + bb[4])
+    d["obstacles"] = list(d["obstacles"]) + [{"type": "circle", "center": mid.tolist(), "radius": 40.0}]
+    return scene_of(d)
+
+
+def huge_cluttered_dict(n=3000):
+    rng = np.random.default_rng(12345)
+    xy = rng.uniform(2000, 1e6 - 2000, (n, 2))
+    r = rng.uniform(20, 400, n)
+    return {"start": {"backbone": backbone((0, 0), 0.0).tolist()}, "target": [1e6, 1e6],
+            "obstacles": [{"type": "circle", "center": c.tolist(), "radius": float(rr)} for c, rr in zip(xy, r)]}
+
+
+IMPOSSIBLE = {
+    "impossible_gap": (lambda: hrmplan.bundled_scene("impossible_gap"), "no reference path"),
+    "enclosed_target": (enclosed_target_scene, "no reference path"),
+    "colliding_start": (colliding_start_scene, "start configuration"),
+}
+
+
+def timed(f, *a, **k):
+    t0 = time.perf_counter()
+    out = f(*a, **k)
+    return out, time.perf_counter() - t0
+
+
+@pytest.mark.parametrize("name", list(IMPOSSIBLE))
+@pytest.mark.parametrize("method", ["dse", "expanded"])
+def test_impossible_scenes_fail_with_the_reason_for_every_entry_point(name, method, tmp_path):
+    build, reason = IMPOSSIBLE[name]
+    scene = build()
+    limit = 0.5
+    r, t = timed(hrmplan.plan_dse, scene, method=method, time_limit=limit)
+    assert not r and reason in r.message and t < limit + SLACK, (r.message, t)
+    assert r.path.shape[0] >= scene.robot.links + 1
+    p, t = timed(hrmplan.plan, scene, method=method, time_limit=limit)
+    assert not p.status and reason in p.message and t < limit + SLACK
+    src = tmp_path / "s.scene.json"
+    hrmplan.write_scene(src, scene)
+    out = tmp_path / "p.plan.json"
+    p, t = timed(hrmplan.plan_file, src, out, method=method, time_limit=limit)
+    assert not p.status and reason in p.message and t < limit + SLACK
+    assert hrmplan.read_plan(out).status == hrmplan.PlanStatus.failed
+
+
+def test_huge_cluttered_scene_stops_at_its_time_limit(tmp_path):
+    scene = scene_of(huge_cluttered_dict())
+    for method in ("dse", "expanded"):
+        r, t = timed(hrmplan.plan_dse, scene, method=method, time_limit=0.05, max_iterations=10**8)
+        assert not r, r.message
+        assert "time limit" in r.message, r.message
+        assert t < 0.05 + SLACK, t
+    # The reference planner alone, asked for a 1e-2 grid cell over 1e12 square units: coarsened.
+    res, t = timed(hrmplan.plan_reference, start=backbone((0, 0), 0.0), target=np.array([1e6, 1e6]),
+                   circles=np.array([[o.center[0], o.center[1], o.radius] for o in scene.obstacles[:500]]),
+                   time_limit=0.05, grid_resolution=0.01, max_iterations=10**6)
+    assert t < 0.05 + SLACK
+    assert res.found or res.message
+
+
+def test_max_iterations_one_gives_iteration_limit_and_where():
+    scene = hrmplan.bundled_scene("cavity")
+    r = hrmplan.plan_dse(scene, max_iterations=1, time_limit=30.0)
+    assert not r and r.iterations == 1
+    assert r.message.startswith("iteration limit: 1 candidate evaluations"), r.message
+    assert "stuck at" in r.message and "% along the reference" in r.message
+
+
+def test_cli_plan_is_bounded_and_writes_a_failed_plan(tmp_path, capsys):
+    src = tmp_path / "huge.scene.json"
+    src.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(1000)}))
+    out = tmp_path / "huge.plan.json"
+    t0 = time.perf_counter()
+    code = cli.main(["plan", str(src), "-o", str(out), "--time-limit", "0.05"])
+    assert time.perf_counter() - t0 < 0.05 + SLACK + 1.0  # + reading the file
+    assert code == 1
+    plan = json.loads(out.read_text())
+    assert plan["status"] == "failed" and "time limit" in plan["message"]
+    code = cli.main(["plan", hrmplan.bundled_scene_path("cavity"), "-o", str(tmp_path / "c.plan.json"),
+                     "--max-iterations", "1"])
+    assert code == 1
+    assert json.loads((tmp_path / "c.plan.json").read_text())["message"].startswith("iteration limit")
+    capsys.readouterr()
+
+
+# ------------------------------------------------------------------------------- the GIL
+
+class Counter:
+    """Counts in a background thread as fast as the GIL lets it."""
+
+    def __init__(self):
+        self.n = 0
+        self.stop = False
+        self.t = threading.Thread(target=self.run, daemon=True)
+
+    def run(self):
+        while not self.stop:
+            self.n += 1
+
+    def __enter__(self):
+        self.t.start()
+        while self.n == 0:
+            time.sleep(0.001)
+        return self
+
+    def __exit__(self, *exc):
+        self.stop = True
+        self.t.join()
+
+
+def counts_during(f):
+    with Counter() as c:
+        before = c.n
+        t0 = time.perf_counter()
+        out = f()
+        dt = time.perf_counter() - t0
+        during = c.n - before
+    return out, during, dt
+
+
+def test_planning_releases_the_gil():
+    # A call of a few hundred ms (the time limit ends it): a thread holding the GIL for the whole
+    # call would leave the counter where it was (CPython switches threads only between bytecodes).
+    scene = scene_of(huge_cluttered_dict())
+    for f in (lambda: hrmplan.plan_dse(scene, time_limit=0.3, max_iterations=10**8),
+              lambda: hrmplan.plan(scene, time_limit=0.3, max_iterations=10**8)):
+        out, during, dt = counts_during(f)
+        assert dt > 0.2 and during > 1000, (during, dt)
+
+
+def test_two_threads_plan_at_once_while_a_third_counts():
+    scene = hrmplan.bundled_scene("zigzag")
+    ref = hrmplan.plan_dse(scene, seed=3, time_limit=60.0, max_iterations=20000)
+    results = [None, None]
+    barrier = threading.Barrier(2)
+
+    def work(i):
+        barrier.wait()
+        results[i] = hrmplan.plan_dse(scene, seed=3, time_limit=60.0, max_iterations=20000)
+
+    def both():
+        ts = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+
+    _, during, dt = counts_during(both)
+    assert during > 1000, (during, dt)
+    for r in results:
+        assert r.status == ref.status and r.message == ref.message
+        np.testing.assert_array_equal(r.path, ref.path)
+
+
+def test_other_long_calls_release_the_gil(tmp_path):
+    # Batch kinematics, cables, envelope batches, link sweeps, 3-D world queries and file readers:
+    # each big call lets the counter run (only whether it advances is checked, not how fast).
+    arm = hrmplan.Hrm.paper()
+    Q = np.random.default_rng(0).uniform(-1, 1, (200_000, 16))
+    _, during, _ = counts_during(lambda: arm.backbone(Q))
+    assert during > 0
+    _, during, _ = counts_during(lambda: arm.cable_lengths(Q))
+    assert during > 0
+    nodes = hrmplan.arc_node_chain(np.array([0.0, 0.0]), 3000.0, 0.0, 6.0, L)
+    _, during, _ = counts_during(lambda: hrmplan.chain_safety_envelopes(nodes, L, 25.0, samples=2000))
+    assert during > 0
+    chain = hrmplan.plan_dse(hrmplan.bundled_scene("cavity"), seed=1, time_limit=30.0).path
+    _, during, _ = counts_during(lambda: [hrmplan.link_sweep(chain, 8, L, 25.0) for _ in range(20)])
+    assert during > 0
+    big = tmp_path / "big.scene.json"
+    big.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(20000)}))
+    _, during, _ = counts_during(lambda: [hrmplan.read_scene(big) for _ in range(3)])
+    assert during > 0
+    rng = np.random.default_rng(1)
+    spheres = np.hstack([rng.uniform(-2000, 2000, (3000, 3)), rng.uniform(10, 50, (3000, 1))])
+    world = hrmplan.CollisionWorld3(spheres=spheres)
+    corner = hrmplan.CornerVolume3([-140.0, 0, 0], [0.0, 0, 0], [100.0, 100.0, 0], L, 25.0)
+    _, during, _ = counts_during(lambda: [world.distances(corner) for _ in range(30)])
+    assert during > 0
