@@ -39,7 +39,7 @@ Scene scene_of(const py::object& obj) {
 PlannerOptions make_options(const std::string& method, std::uint64_t seed, double time_limit, long long max_iterations,
                             int max_backtracks, int max_nodes, double delta_theta, int tries, double clearance_margin,
                             double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-                            bool verify) {
+                            bool verify, double reference_time_limit) {
   PlannerOptions o;
   o.method = planner_method_from_string(method);
   o.seed = seed;
@@ -55,6 +55,10 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   o.look_ahead = look_ahead;
   o.look_ahead_tries = look_ahead_tries;
   o.verify = verify;
+  if (!(reference_time_limit > 0) || !std::isfinite(reference_time_limit))
+    detail::raise<InvalidArgument>("reference_time_limit: expected a finite number of seconds > 0, got ",
+                                   reference_time_limit);
+  o.reference.time_limit = reference_time_limit;  // capped by time_limit in plan_dse
   validate_planner_options(o);
   return o;
 }
@@ -71,7 +75,9 @@ const char* kOptionsDoc =
     "evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next "
     "node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 "
     "link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
-    "look_ahead_tries; verify (re-verify the whole motion before returning reached).";
+    "look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, "
+    "the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise "
+    "it for runs that must be reproducible on a loaded machine).";
 
 }  // namespace
 
@@ -126,17 +132,17 @@ void bind_planner(py::module_& m) {
       [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-         bool verify) {
+         bool verify, double reference_time_limit) {
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
         return run_planner(s, o);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
                    "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -147,11 +153,11 @@ void bind_planner(py::module_& m) {
       [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-         bool verify, double frame_step, bool frames, bool arm_joints) {
+         bool verify, double reference_time_limit, double frame_step, bool frames, bool arm_joints) {
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
         py::gil_scoped_release release;  // planning and the frames are pure C++
         const PlannerResult r = plan_dse(s, o);
         return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
@@ -159,7 +165,8 @@ void bind_planner(py::module_& m) {
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true, "frame_step"_a = 0.0, "frames"_a = true, "arm_joints"_a = true,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "frame_step"_a = 0.0,
+      "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
                    "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
                    "per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. "
@@ -172,10 +179,11 @@ void bind_planner(py::module_& m) {
       [](const std::filesystem::path& scene_path, const std::filesystem::path& out_path, const std::string& method,
          std::uint64_t seed, double time_limit, long long max_iterations, int max_backtracks, int max_nodes,
          double delta_theta, int tries, double clearance_margin, double joint_margin, double sweep_tolerance,
-         bool look_ahead, int look_ahead_tries, bool verify, double frame_step, bool frames, bool arm_joints) {
+         bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double frame_step, bool frames,
+         bool arm_joints) {
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
         py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const Scene s = read_scene(scene_path.string());
         const PlannerResult r = plan_dse(s, o);
@@ -186,7 +194,8 @@ void bind_planner(py::module_& m) {
       "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0,
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0,
-      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "frame_step"_a = 0.0, "frames"_a = true,
+      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
+      "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "
       "status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises "

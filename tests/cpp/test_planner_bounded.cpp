@@ -77,8 +77,9 @@ TEST_CASE("bounded: impossible scenes fail with a reason within the time limit f
   std::vector<Case> cases;
   cases.push_back({"impossible_gap", read_scene(scene_file("impossible_gap")), "no reference path"});
   cases.push_back({"enclosed target", enclosed_target_scene(), "no reference path"});
-  Scene colliding = test::cavity_scene();
-  colliding.obstacles.push_back(Circle{Eigen::Vector2d(-500.0, 1250.0), 40.0});  // across link 4 of the start
+  // The L corner (where both methods find a reference) with a disc across link 4 of the start.
+  Scene colliding = test::l_corner_scene();
+  colliding.obstacles.push_back(Circle{Eigen::Vector2d(-450.0, 0.0), 40.0});
   cases.push_back({"colliding start", colliding, "start configuration"});
   for (const Case& c : cases) {
     for (PlannerMethod method : {PlannerMethod::dse, PlannerMethod::expanded}) {
@@ -112,7 +113,8 @@ TEST_CASE("bounded: the reference planner alone says why and returns within its 
       const double t = seconds_of([&] { REQUIRE_NOTHROW(r = plan_reference_path(*sc, o)); });
       CAPTURE(r.message, t);
       CHECK_FALSE(r.found);
-      CHECK(contains(r.message, "no corridor wide enough"));
+      // Under the sanitizers the grid search itself may run out of its 0.2 s.
+      CHECK((contains(r.message, "no corridor wide enough") || (test::kSanitized && contains(r.message, "time limit"))));
       CHECK(t < o.time_limit + kSlack);
     }
   }

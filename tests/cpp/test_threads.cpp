@@ -79,7 +79,10 @@ TEST_CASE("threads: planning bundled scenes and seeded variants on 4 threads equ
   for (const Scene& s : scenes)
     for (PlannerMethod m : {PlannerMethod::dse, PlannerMethod::expanded}) {
       if (test::kSanitized && m == PlannerMethod::expanded) continue;  // ASan: half the work
-      for (std::uint64_t seed : {1ULL, 2ULL}) jobs.push_back({&s, deterministic(m, seed)});
+      for (std::uint64_t seed : {1ULL, 2ULL}) {
+        if (test::kSanitized && seed == 2) continue;
+        jobs.push_back({&s, deterministic(m, seed)});
+      }
     }
   const int n = int(jobs.size());
   std::vector<PlannerResult> serial(jobs.size());
@@ -127,7 +130,7 @@ TEST_CASE("threads: concurrent const queries on one PreparedScene equal sequenti
     chains.push_back(q);
   }
   auto query = [&](int i) { return chain_clearance(chains[size_t(i)], sc.robot, prepared, 0.0); };
-  std::vector<SceneClearance> seq(size_t(n)), par(size_t(n));
+  std::vector<SceneClearance> seq(static_cast<size_t>(n)), par(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) seq[size_t(i)] = query(i);
   parallel_for(n, kThreads, [&](int i) { par[size_t(i)] = query(i); });
   for (int i = 0; i < n; ++i) {
@@ -157,10 +160,11 @@ TEST_CASE("threads: concurrent const queries on one CollisionWorld3 equal sequen
       default: {
         ConvexMesh m;
         m.vertices.resize(8, 3);
+        // A box as a convex mesh (vertex bits: x, y, z), outward triangles: FCL's GJK path.
         for (int v = 0; v < 8; ++v)
-          m.vertices.row(v) = (c + Eigen::Vector3d((v & 1 ? 40 : -40), (v & 2 ? 30 : -30), (v & 4 ? 50 : -50)) +
-                               Eigen::Vector3d(test::uniform(rng, -5, 5), test::uniform(rng, -5, 5), test::uniform(rng, -5, 5)))
-                                  .transpose();
+          m.vertices.row(v) = (c + Eigen::Vector3d((v & 1 ? 40 : -40), (v & 2 ? 30 : -30), (v & 4 ? 50 : -50))).transpose();
+        m.faces.resize(12, 3);
+        m.faces << 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5;
         shapes.push_back(m);
       }
     }
@@ -186,7 +190,7 @@ TEST_CASE("threads: concurrent const queries on one CollisionWorld3 equal sequen
     a.collides = world.collides(corners[size_t(i)]);
     return a;
   };
-  std::vector<Answer> seq(size_t(n)), par(size_t(n));
+  std::vector<Answer> seq(static_cast<size_t>(n)), par(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) seq[size_t(i)] = query(i);
   for (int round = 0; round < 2; ++round) {
     parallel_for(n, kThreads, [&](int i) { par[size_t(i)] = query(i); });

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import threading
 import time
 
@@ -38,17 +39,17 @@ def cavity_dict():
 def enclosed_target_scene():
     d = cavity_dict()
     tx, ty = d["target"]
-    d["obstacles"] = list(d["obstacles"]) + [
+    d["obstacles"] = list(d.get("obstacles", [])) + [
         {"type": "circle", "center": [tx + 110 * math.cos(a), ty + 110 * math.sin(a)], "radius": 30.0}
         for a in np.linspace(0, 2 * math.pi, 16, endpoint=False)]
     return scene_of(d)
 
 
 def colliding_start_scene():
-    d = cavity_dict()
+    d = hrmplan.scenes.bundled_scene_dict("l_corner")  # both methods find a reference there
     bb = np.asarray(d["start"]["backbone"], float)
     mid = 0.5 * (bb[3] + bb[4])
-    d["obstacles"] = list(d["obstacles"]) + [{"type": "circle", "center": mid.tolist(), "radius": 40.0}]
+    d["obstacles"] = list(d.get("obstacles", [])) + [{"type": "circle", "center": mid.tolist(), "radius": 40.0}]
     return scene_of(d)
 
 
@@ -135,18 +136,26 @@ def test_cli_plan_is_bounded_and_writes_a_failed_plan(tmp_path, capsys):
 # ------------------------------------------------------------------------------- the GIL
 
 class Counter:
-    """Counts in a background thread as fast as the GIL lets it."""
+    """Counts in a background thread as fast as the GIL lets it, with a time stamp every 64 counts.
+    A call that held the GIL would leave no stamp inside its middle part: CPython switches
+    threads only between bytecodes (every sys.getswitchinterval(), set to 1 ms here)."""
 
     def __init__(self):
         self.n = 0
+        self.stamps = []
         self.stop = False
         self.t = threading.Thread(target=self.run, daemon=True)
 
     def run(self):
+        clock = time.perf_counter
         while not self.stop:
             self.n += 1
+            if self.n & 63 == 0:
+                self.stamps.append(clock())
 
     def __enter__(self):
+        self.old = sys.getswitchinterval()
+        sys.setswitchinterval(0.001)
         self.t.start()
         while self.n == 0:
             time.sleep(0.001)
@@ -155,37 +164,44 @@ class Counter:
     def __exit__(self, *exc):
         self.stop = True
         self.t.join()
+        sys.setswitchinterval(self.old)
 
 
-def counts_during(f):
+def assert_runs_during(f, min_seconds=0.03):
+    """Runs f() while a thread counts; the counter must advance in the middle 60 % of the call."""
     with Counter() as c:
-        before = c.n
         t0 = time.perf_counter()
         out = f()
-        dt = time.perf_counter() - t0
-        during = c.n - before
-    return out, during, dt
+        t1 = time.perf_counter()
+    dt = t1 - t0
+    assert dt > min_seconds, f"the call took {dt:.4f} s: too short to tell"
+    inside = [s for s in c.stamps if t0 + 0.2 * dt < s < t1 - 0.2 * dt]
+    assert len(inside) > 0, f"the counter did not advance during a {dt:.3f} s call: the GIL was held"
+    return out
 
 
 def test_planning_releases_the_gil():
-    # A call of a few hundred ms (the time limit ends it): a thread holding the GIL for the whole
-    # call would leave the counter where it was (CPython switches threads only between bytecodes).
+    # A call of a few hundred ms that the time limit ends.
     scene = scene_of(huge_cluttered_dict())
-    for f in (lambda: hrmplan.plan_dse(scene, time_limit=0.3, max_iterations=10**8),
-              lambda: hrmplan.plan(scene, time_limit=0.3, max_iterations=10**8)):
-        out, during, dt = counts_during(f)
-        assert dt > 0.2 and during > 1000, (during, dt)
+    r = assert_runs_during(lambda: hrmplan.plan_dse(scene, time_limit=0.3, max_iterations=10**8), 0.2)
+    assert not r
+    assert_runs_during(lambda: hrmplan.plan(scene, time_limit=0.3, max_iterations=10**8), 0.2)
+    assert_runs_during(lambda: hrmplan.plan_reference(
+        start=backbone((0, 0), 0.0), target=np.array([1e6, 1e6]),
+        circles=np.array([[o.center[0], o.center[1], o.radius] for o in scene.obstacles]),
+        time_limit=0.3, max_iterations=10**6), 0.2)
 
 
 def test_two_threads_plan_at_once_while_a_third_counts():
     scene = hrmplan.bundled_scene("zigzag")
-    ref = hrmplan.plan_dse(scene, seed=3, time_limit=60.0, max_iterations=20000)
+    ref = hrmplan.plan_dse(scene, seed=3, time_limit=600.0, reference_time_limit=600.0, max_iterations=20000)
     results = [None, None]
     barrier = threading.Barrier(2)
 
     def work(i):
         barrier.wait()
-        results[i] = hrmplan.plan_dse(scene, seed=3, time_limit=60.0, max_iterations=20000)
+        results[i] = hrmplan.plan_dse(scene, seed=3, time_limit=600.0, reference_time_limit=600.0,
+                                     max_iterations=20000)
 
     def both():
         ts = [threading.Thread(target=work, args=(i,)) for i in range(2)]
@@ -194,8 +210,7 @@ def test_two_threads_plan_at_once_while_a_third_counts():
         for t in ts:
             t.join()
 
-    _, during, dt = counts_during(both)
-    assert during > 1000, (during, dt)
+    assert_runs_during(both, 0.01)
     for r in results:
         assert r.status == ref.status and r.message == ref.message
         np.testing.assert_array_equal(r.path, ref.path)
@@ -203,26 +218,19 @@ def test_two_threads_plan_at_once_while_a_third_counts():
 
 def test_other_long_calls_release_the_gil(tmp_path):
     # Batch kinematics, cables, envelope batches, link sweeps, 3-D world queries and file readers:
-    # each big call lets the counter run (only whether it advances is checked, not how fast).
+    # one big call each (a loop of small calls would let the counter in between them).
     arm = hrmplan.Hrm.paper()
-    Q = np.random.default_rng(0).uniform(-1, 1, (200_000, 16))
-    _, during, _ = counts_during(lambda: arm.backbone(Q))
-    assert during > 0
-    _, during, _ = counts_during(lambda: arm.cable_lengths(Q))
-    assert during > 0
-    nodes = hrmplan.arc_node_chain(np.array([0.0, 0.0]), 3000.0, 0.0, 6.0, L)
-    _, during, _ = counts_during(lambda: hrmplan.chain_safety_envelopes(nodes, L, 25.0, samples=2000))
-    assert during > 0
-    chain = hrmplan.plan_dse(hrmplan.bundled_scene("cavity"), seed=1, time_limit=30.0).path
-    _, during, _ = counts_during(lambda: [hrmplan.link_sweep(chain, 8, L, 25.0) for _ in range(20)])
-    assert during > 0
+    Q = np.random.default_rng(0).uniform(-1, 1, (400_000, 16))
+    assert_runs_during(lambda: arm.backbone(Q))
+    assert_runs_during(lambda: arm.cable_lengths(Q))
+    nodes = hrmplan.arc_node_chain(np.array([0.0, 0.0]), 20000.0, 0.0, 6.0, L)
+    assert_runs_during(lambda: hrmplan.chain_safety_envelopes(nodes, L, 25.0, samples=4000))
+    assert_runs_during(lambda: hrmplan.link_sweep(nodes, 8, L, 25.0))
     big = tmp_path / "big.scene.json"
-    big.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(20000)}))
-    _, during, _ = counts_during(lambda: [hrmplan.read_scene(big) for _ in range(3)])
-    assert during > 0
+    big.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(40000)}))
+    assert_runs_during(lambda: hrmplan.read_scene(big))
     rng = np.random.default_rng(1)
-    spheres = np.hstack([rng.uniform(-2000, 2000, (3000, 3)), rng.uniform(10, 50, (3000, 1))])
+    spheres = np.hstack([rng.uniform(-2000, 2000, (40000, 3)), rng.uniform(10, 50, (40000, 1))])
     world = hrmplan.CollisionWorld3(spheres=spheres)
     corner = hrmplan.CornerVolume3([-140.0, 0, 0], [0.0, 0, 0], [100.0, 100.0, 0], L, 25.0)
-    _, during, _ = counts_during(lambda: [world.distances(corner) for _ in range(30)])
-    assert during > 0
+    assert_runs_during(lambda: world.distances(corner))

@@ -12,7 +12,9 @@ import numpy as np
 import hrmplan
 
 L = 128.5
-DETERMINISTIC = dict(time_limit=600.0, max_iterations=20000)
+# Only iteration limits end these runs (the clock, with 4 threads on a loaded machine, would not be
+# reproducible): the reference planner gets a far time limit as well.
+DETERMINISTIC = dict(time_limit=600.0, reference_time_limit=600.0, max_iterations=20000)
 
 
 def jobs():
