@@ -11,10 +11,17 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <system_error>
 
 #include <unistd.h>
 
 namespace hrmplan::detail::json_io {
+
+namespace {
+/// The text of an errno value. std::strerror may share a static buffer between threads;
+/// std::generic_category().message() gives the same text without shared state.
+std::string errno_text(int e) { return std::generic_category().message(e); }
+}  // namespace
 
 std::string fmt(double v) {
   if (std::isnan(v)) return "nan";
@@ -99,7 +106,7 @@ json parse_text(const std::string& text, const std::string& file) {
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) raise<FormatError>(path, ": cannot open file: ", std::strerror(errno));
+  if (!in) raise<FormatError>(path, ": cannot open file: ", errno_text(errno));
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) raise<FormatError>(path, ": cannot read file");
@@ -115,7 +122,7 @@ void atomic_write(const std::string& path, const std::string& text) {
   const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                               std::to_string(rd()));
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) raise<Error>("cannot write '", path, "': ", std::strerror(errno));
+  if (!f) raise<Error>("cannot write '", path, "': ", errno_text(errno));
   bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   ok = (std::fflush(f) == 0) && ok;
   ok = (::fsync(::fileno(f)) == 0) && ok;
@@ -124,7 +131,7 @@ void atomic_write(const std::string& path, const std::string& text) {
   std::error_code ec;
   if (!ok) {
     fs::remove(tmp, ec);
-    raise<Error>("cannot write '", path, "': ", std::strerror(err));
+    raise<Error>("cannot write '", path, "': ", errno_text(err));
   }
   fs::rename(tmp, target, ec);
   if (ec) {

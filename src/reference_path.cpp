@@ -230,7 +230,7 @@ public:
         // (a huge workspace) is sampled only over the parameter interval inside that box: the
         // cost of an evaluation stays bounded by the primitive's size, not the segment's length.
         double t0 = 0.0, t1 = 1.0;
-        double n_full = std::ceil(len / p_.step);
+        const double n_full = std::ceil(len / p_.step);
         if (n_full > kMaxSamplesUnclipped) clip_to_box(a, b, prim.box, reach, t0, t1);
         const double sub = (t1 - t0) * len;
         const int n = int(std::clamp(std::ceil(sub / p_.step), 1.0, double(kMaxSamplesPerSegment)));

@@ -167,13 +167,21 @@ class Counter:
         sys.setswitchinterval(self.old)
 
 
-def assert_runs_during(f, min_seconds=0.03):
-    """Runs f() while a thread counts; the counter must advance in the middle 60 % of the call."""
-    with Counter() as c:
-        t0 = time.perf_counter()
-        out = f()
-        t1 = time.perf_counter()
-    dt = t1 - t0
+def assert_runs_during(f, min_seconds=0.03, prepare=None):
+    """Runs f() while a thread counts; the counter must advance in the middle 60 % of the call.
+    With `prepare`, the call is f(prepare(k)) (the input made outside the timed call), k doubled
+    until the call lasts min_seconds."""
+    scale = 1
+    while True:
+        arg = prepare(scale) if prepare else None
+        with Counter() as c:
+            t0 = time.perf_counter()
+            out = f(arg) if prepare else f()
+            t1 = time.perf_counter()
+        dt = t1 - t0
+        if dt > min_seconds or not prepare or scale >= 64:
+            break
+        scale *= 2
     assert dt > min_seconds, f"the call took {dt:.4f} s: too short to tell"
     inside = [s for s in c.stamps if t0 + 0.2 * dt < s < t1 - 0.2 * dt]
     assert len(inside) > 0, f"the counter did not advance during a {dt:.3f} s call: the GIL was held"
@@ -220,17 +228,31 @@ def test_other_long_calls_release_the_gil(tmp_path):
     # Batch kinematics, cables, envelope batches, link sweeps, 3-D world queries and file readers:
     # one big call each (a loop of small calls would let the counter in between them).
     arm = hrmplan.Hrm.paper()
-    Q = np.random.default_rng(0).uniform(-1, 1, (400_000, 16))
-    assert_runs_during(lambda: arm.backbone(Q))
-    assert_runs_during(lambda: arm.cable_lengths(Q))
-    nodes = hrmplan.arc_node_chain(np.array([0.0, 0.0]), 20000.0, 0.0, 6.0, L)
-    assert_runs_during(lambda: hrmplan.chain_safety_envelopes(nodes, L, 25.0, samples=4000))
-    assert_runs_during(lambda: hrmplan.link_sweep(nodes, 8, L, 25.0))
-    big = tmp_path / "big.scene.json"
-    big.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(40000)}))
-    assert_runs_during(lambda: hrmplan.read_scene(big))
-    rng = np.random.default_rng(1)
-    spheres = np.hstack([rng.uniform(-2000, 2000, (40000, 3)), rng.uniform(10, 50, (40000, 1))])
-    world = hrmplan.CollisionWorld3(spheres=spheres)
-    corner = hrmplan.CornerVolume3([-140.0, 0, 0], [0.0, 0, 0], [100.0, 100.0, 0], L, 25.0)
-    assert_runs_during(lambda: world.distances(corner))
+    rng = np.random.default_rng(0)
+
+    def configurations(k):
+        return rng.uniform(-1, 1, (100_000 * k, 16))
+
+    assert_runs_during(arm.backbone, prepare=configurations)
+    assert_runs_during(arm.cable_lengths, prepare=configurations)
+
+    def chain(k):
+        return hrmplan.arc_node_chain(np.array([0.0, 0.0]), 5000.0 * k, 0.0, 6.0, L)
+
+    assert_runs_during(lambda c: hrmplan.chain_safety_envelopes(c, L, 25.0, samples=1000), prepare=chain)
+    assert_runs_during(lambda c: hrmplan.link_sweep(c, 8, L, 25.0), prepare=lambda k: chain(2 * k))
+
+    def big_file(k):
+        big = tmp_path / f"big{k}.scene.json"
+        big.write_text(json.dumps({"format": "hrmplan-scene/1", **huge_cluttered_dict(10000 * k)}))
+        return big
+
+    assert_runs_during(hrmplan.read_scene, prepare=big_file)
+
+    def world_and_corner(k):
+        n = 10000 * k
+        spheres = np.hstack([rng.uniform(-2000, 2000, (n, 3)), rng.uniform(10, 50, (n, 1))])
+        world = hrmplan.CollisionWorld3(spheres=spheres)
+        return world, hrmplan.CornerVolume3([-140.0, 0, 0], [0.0, 0, 0], [100.0, 100.0, 0], L, 25.0)
+
+    assert_runs_during(lambda wc: wc[0].distances(wc[1]), prepare=world_and_corner)
