@@ -57,7 +57,9 @@ struct Aabb {
   double gap(const V& qlo, const V& qhi) const {
     const double dx = std::max({0.0, lo.x() - qhi.x(), qlo.x() - hi.x()});
     const double dy = std::max({0.0, lo.y() - qhi.y(), qlo.y() - hi.y()});
-    return std::hypot(dx, dy);
+    // Not std::hypot: this runs for every primitive of every segment query (segments x obstacles)
+    // and glibc's hypot costs several times a sqrt; |coordinates| <= 1e75 keeps the squares finite.
+    return std::sqrt(dx * dx + dy * dy);
   }
 };
 
@@ -640,6 +642,10 @@ public:
     // Initial colony: the seed itself, then perturbations of growing spread around it.
     for (int i = 0; i < N; ++i) {
       auto& xi = x[std::size_t(i)];
+      if (i > 0 && Clock::now() > deadline) {  // no time: the colony is what was evaluated so far
+        for (int k = i; k < N; ++k) pb[std::size_t(k)] = x[std::size_t(k)];
+        break;
+      }
       if (i > 0) {
         const double s = sigma0 * double(i) / double(std::max(1, N - 1));
         xi[0] += 0.5 * s * gauss(rng);
@@ -1121,7 +1127,9 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
     best_cost = grid_cost;
     method = "grid";
   }
-  const bool run_psabc = options.max_iterations > 0 &&
+  // PS-ABC only with time left (out of time it could not improve the grid path, and its first
+  // colony alone would cost population x segments x obstacles).
+  const bool run_psabc = options.max_iterations > 0 && Clock::now() <= deadline &&
                          (options.method == ReferenceMethod::psabc ||
                           (options.method == ReferenceMethod::automatic && !grid_path.empty()));
   if (run_psabc) {
