@@ -92,6 +92,7 @@ Shape3 to_shape(const py::handle& o) {
   if (py::isinstance<Box>(o)) return o.cast<Box>();
   if (py::isinstance<Mesh>(o)) {
     const Mesh m = o.cast<Mesh>();
+    py::gil_scoped_release release;  // reading a mesh file is pure C++
     return read_mesh(m.resolved_path.empty() ? m.file : m.resolved_path);
   }
   detail::raise("obstacle: expected a Sphere, Cylinder, Box or Mesh, got ", std::string(py::str(py::type::of(o))));
@@ -198,6 +199,7 @@ void bind_collision3d(py::module_& m) {
              if (!obstacles.is_none())
                for (const auto& o : obstacles) shapes.push_back(to_shape(o));
              for (auto& s : numpy_shapes(spheres, boxes, cylinders)) shapes.push_back(std::move(s));
+             py::gil_scoped_release release;  // building the FCL objects and the broad phase is pure C++
              return CollisionWorld3(std::move(shapes));
            }),
            "scene"_a = py::none(), py::kw_only(), "obstacles"_a = py::none(), "spheres"_a = py::none(),
@@ -252,7 +254,10 @@ void bind_collision3d(py::module_& m) {
   m.def(
       "read_mesh",
       [](const std::string& path) {
-        const TriangleMesh t = read_mesh(path);
+        const TriangleMesh t = [&] {
+          py::gil_scoped_release release;  // file reading and parsing are pure C++
+          return read_mesh(path);
+        }();
         return py::make_tuple(t.vertices, t.triangles);
       },
       "path"_a, "Reads an STL (ASCII/binary) or OBJ file: (vertices (N, 3) float, triangles (F, 3) int).");
