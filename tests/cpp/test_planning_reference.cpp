@@ -4,6 +4,7 @@
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/planning/reference_path.hpp"
+#include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
 #include <chrono>
@@ -175,7 +176,10 @@ TEST_CASE("a wall across the cavity: found = false, promptly, saying why", "[ref
     CAPTURE(hrmplan::to_string(m), r.message, dt);
     REQUIRE_FALSE(r.found);
     REQUIRE(r.waypoints.rows() == 0);
-    REQUIRE(r.message.find("no corridor wide enough for the tip disc") != std::string::npos);
+    // Under ASan on a loaded machine the grid search itself can use up the 0.25 s; then the
+    // reason is the time limit (seen in CI: 2 runs of 3 with load 12 on 2 cores).
+    const bool timed_out = hrmplan::test::kSanitized && r.message.find("time limit") != std::string::npos;
+    REQUIRE((timed_out || r.message.find("no corridor wide enough for the tip disc") != std::string::npos));
     REQUIRE(dt < o.time_limit + 0.2);  // scaled by the limit, with slack for a loaded machine
     REQUIRE(r.time_ms == Approx(1e3 * dt).margin(50.0));
   }
