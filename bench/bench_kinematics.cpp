@@ -158,11 +158,13 @@ void BM_hrm_batch(benchmark::State& st) {
   const long N = st.range(0);
   const auto qv = random_q(int(N), 2);
   const Eigen::Map<const Hrmd::Rows> Q(qv.data(), N, 16);
-  Hrmd::Rows out(N, What == 0 ? 144 : What == 1 ? 27 : 16);
+  Hrmd::Rows out(N, What == 0 ? 144 : What == 1 ? 27 : What == 2 ? 16 : 96);
   for (auto _ : st) {
     if (What == 0) m.frames_batch(Q, out);
     if (What == 1) m.backbone_batch(Q, out);
     if (What == 2) m.tip_pose_batch(Q, out);
+    if (What == 3) m.space_jacobian_batch(Q, out);
+    if (What == 4) m.body_jacobian_batch(Q, out);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
@@ -210,6 +212,8 @@ BENCHMARK(BM_baseline_eigen_poe_frames_batch)->Arg(1024);
 BENCHMARK_TEMPLATE(BM_hrm_batch, 0)->Name("BM_hrm_frames_batch")->Arg(1024)->Arg(10000);
 BENCHMARK_TEMPLATE(BM_hrm_batch, 1)->Name("BM_hrm_backbone_batch")->Arg(1024)->Arg(10000);
 BENCHMARK_TEMPLATE(BM_hrm_batch, 2)->Name("BM_hrm_tip_pose_batch")->Arg(1024)->Arg(10000);
+BENCHMARK_TEMPLATE(BM_hrm_batch, 3)->Name("BM_hrm_space_jacobian_batch")->Arg(1024)->Arg(10000);
+BENCHMARK_TEMPLATE(BM_hrm_batch, 4)->Name("BM_hrm_body_jacobian_batch")->Arg(1024);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

@@ -9,10 +9,20 @@
 // HRM_MADD of the AVX2/AVX-512 kernels, so within one kernel every lane rounds the same way and
 // a batch equals a loop of single calls bit for bit; AVX2 and AVX-512 give the same bits, the
 // baseline kernel (no FMA) differs from them in the last bits (about 1e-13 mm).
+// Outputs leave the lanes through store8 (hrm_lanes.inc): an in-register 8x8 transpose on
+// AVX-512 and 4x4 transposes on AVX2, so every configuration's frames, points, Jacobian rows and
+// joint angles are written eight consecutive doubles at a time instead of scalar by scalar.
+// Besides FK the kernels compute the tip Jacobians lane-parallel (jac_batch) and the backbone
+// inverse (inv_batch, with a branch-free atan2).
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <type_traits>
+#include <vector>
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>  // AVX-512 intrinsics, used only inside the avx512 target region
+#endif
 
 #include "hrmplan/kinematics/hrm_model.hpp"
 
@@ -31,6 +41,13 @@ void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs,
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
   fk_single<double, PolySinCos>(sh, q, p, f, t);
 }
+void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
+  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
+}
+void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
+  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
+}
+double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
 void sincos_n(const double* x, double* s, double* c, long n) {
   long i = 0;
   for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
@@ -43,6 +60,7 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 #define HRM_MADD(a, b, c) __builtin_fma((a), (b), (c))
+#define HRM_AVX2_TRANSPOSE 1  // store8 transposes 4x4 blocks in registers
 namespace isa_avx2 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
@@ -52,18 +70,27 @@ void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs,
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
   fk_single<double, PolySinCos>(sh, q, p, f, t);
 }
+void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
+  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
+}
+void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
+  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
+}
+double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
 void sincos_n(const double* x, double* s, double* c, long n) {
   long i = 0;
   for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
   for (; i < n; ++i) PolySinCos::apply<1>(x + i, s + i, c + i);
 }
 }  // namespace isa_avx2
+#undef HRM_AVX2_TRANSPOSE
 #undef HRM_MADD
 #pragma GCC pop_options
 
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma,prefer-vector-width=512")
 #define HRM_MADD(a, b, c) __builtin_fma((a), (b), (c))
+#define HRM_AVX512_TRANSPOSE 1  // store8 transposes the 8 lanes in registers
 namespace isa_avx512 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
@@ -73,12 +100,20 @@ void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs,
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
   fk_single<double, PolySinCos>(sh, q, p, f, t);
 }
+void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
+  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
+}
+void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
+  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
+}
+double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
 void sincos_n(const double* x, double* s, double* c, long n) {
   long i = 0;
   for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
   for (; i < n; ++i) PolySinCos::apply<1>(x + i, s + i, c + i);
 }
 }  // namespace isa_avx512
+#undef HRM_AVX512_TRANSPOSE
 #undef HRM_MADD
 #pragma GCC pop_options
 #endif
@@ -90,6 +125,9 @@ struct Kernels {
                    double*, long);
   void (*fk_one)(const isa_base::LaneShape<double>&, const double*, double*, double*, double*);
   void (*sincos_n)(const double*, double*, double*, long);
+  void (*jac_batch)(const isa_base::LaneShape<double>&, long, const double*, long, double*, long, bool);
+  void (*inv_batch)(const isa_base::LaneShape<double>&, long, const double*, long, double*, long);
+  double (*atan2_one)(double, double);
 };
 
 // The three LaneShape types are layout-identical plain structs; the kernels take the baseline
@@ -107,6 +145,12 @@ void avx2_batch(const Shape& sh, long n, const double* q, long qs, double* p, lo
 void avx2_one(const Shape& sh, const double* q, double* p, double* f, double* t) {
   isa_avx2::fk_one(as<isa_avx2::LaneShape<double>>(sh), q, p, f, t);
 }
+void avx2_jac(const Shape& sh, long n, const double* q, long qs, double* j, long js, bool body) {
+  isa_avx2::jac_batch(as<isa_avx2::LaneShape<double>>(sh), n, q, qs, j, js, body);
+}
+void avx2_inv(const Shape& sh, long n, const double* p, long ps, double* q, long qs) {
+  isa_avx2::inv_batch(as<isa_avx2::LaneShape<double>>(sh), n, p, ps, q, qs);
+}
 void avx512_batch(const Shape& sh, long n, const double* q, long qs, double* p, long ps, double* f, long fs,
                   double* t, long ts) {
   isa_avx512::fk_batch(as<isa_avx512::LaneShape<double>>(sh), n, q, qs, p, ps, f, fs, t, ts);
@@ -114,12 +158,19 @@ void avx512_batch(const Shape& sh, long n, const double* q, long qs, double* p, 
 void avx512_one(const Shape& sh, const double* q, double* p, double* f, double* t) {
   isa_avx512::fk_one(as<isa_avx512::LaneShape<double>>(sh), q, p, f, t);
 }
+void avx512_jac(const Shape& sh, long n, const double* q, long qs, double* j, long js, bool body) {
+  isa_avx512::jac_batch(as<isa_avx512::LaneShape<double>>(sh), n, q, qs, j, js, body);
+}
+void avx512_inv(const Shape& sh, long n, const double* p, long ps, double* q, long qs) {
+  isa_avx512::inv_batch(as<isa_avx512::LaneShape<double>>(sh), n, p, ps, q, qs);
+}
 #endif
 
-const Kernels kBase{"baseline", &isa_base::fk_batch, &isa_base::fk_one, &isa_base::sincos_n};
+const Kernels kBase{"baseline", &isa_base::fk_batch, &isa_base::fk_one, &isa_base::sincos_n, &isa_base::jac_batch, &isa_base::inv_batch,
+                    &isa_base::atan2_one};
 #ifdef HRMPLAN_HAVE_X86_DISPATCH
-const Kernels kAvx2{"avx2", &avx2_batch, &avx2_one, &isa_avx2::sincos_n};
-const Kernels kAvx512{"avx512", &avx512_batch, &avx512_one, &isa_avx512::sincos_n};
+const Kernels kAvx2{"avx2", &avx2_batch, &avx2_one, &isa_avx2::sincos_n, &avx2_jac, &avx2_inv, &isa_avx2::atan2_one};
+const Kernels kAvx512{"avx512", &avx512_batch, &avx512_one, &isa_avx512::sincos_n, &avx512_jac, &avx512_inv, &isa_avx512::atan2_one};
 #endif
 
 bool cpu_has(const std::string& name) {
@@ -183,6 +234,20 @@ void hrm_fk_batch_double(int pairs, double link_length, double tip_offset, const
                          double* frames, long f_stride, double* tip, long t_stride) {
   const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
   active()->fk_batch(sh, count, q, q_stride, points, p_stride, frames, f_stride, tip, t_stride);
+}
+
+void hrm_inverse_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
+                              long count, const double* points, long p_stride, double* q, long q_stride) {
+  const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
+  active()->inv_batch(sh, count, points, p_stride, q, q_stride);
+}
+
+double atan2_poly(double y, double x) { return active()->atan2_one(y, x); }
+
+void hrm_jacobian_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
+                               long count, const double* q, long q_stride, double* jac, long j_stride, bool body) {
+  const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
+  active()->jac_batch(sh, count, q, q_stride, jac, j_stride, body);
 }
 
 }  // namespace detail

@@ -256,8 +256,10 @@ private:
   void fk_batch_raw(Eigen::Index count, const Scalar* q, Eigen::Index q_stride, Scalar* points,
                     Eigen::Index p_stride, Scalar* frames, Eigen::Index f_stride, Scalar* tip,
                     Eigen::Index t_stride) const;
-  void jacobian_from_frames(const Scalar* frames, Scalar* J, Eigen::Index col_stride, bool body) const;
+  void jacobian_batch_raw(Eigen::Index count, const Scalar* q, Eigen::Index q_stride, Scalar* J,
+                          Eigen::Index j_stride, bool body) const;
   void inverse_raw(const Scalar* points, Scalar* q, Scalar rel_tol, Eigen::Index row) const;
+  void check_backbone_raw(const Scalar* points, Scalar rel_tol, Eigen::Index row) const;
 
   HrmParameters params_;
   int n_;
@@ -284,6 +286,16 @@ void hrm_fk_double(int pairs, double link_length, double tip_offset, const unsig
 void hrm_fk_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                          long count, const double* q, long q_stride, double* points, long p_stride,
                          double* frames, long f_stride, double* tip, long t_stride);
+/// Batched backbone inverse of validated backbones (finite, consecutive points one link apart):
+/// points row c at points + c * p_stride (3(n+1) values), angles to q + c * q_stride (2n).
+void hrm_inverse_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
+                              long count, const double* points, long p_stride, double* q, long q_stride);
+/// The kernels' branch-free atan2 (exposed for its accuracy test).
+double atan2_poly(double y, double x);
+/// Batched tip-frame Jacobians (J_s, or J_b if \p body), row-major 6 x 2n per configuration at
+/// jac + c * j_stride, computed lane-parallel inside the FK sweep; count = 1 is the single call.
+void hrm_jacobian_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
+                               long count, const double* q, long q_stride, double* jac, long j_stride, bool body);
 }  // namespace detail
 
 extern template class Hrm<double>;

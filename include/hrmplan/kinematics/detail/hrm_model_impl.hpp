@@ -252,71 +252,35 @@ void Hrm<Scalar>::tip_pose_batch(const Eigen::Ref<const Rows>& Q, Eigen::Ref<Row
   fk_batch_raw(Q.rows(), Q.data(), Q.outerStride(), nullptr, 0, nullptr, 0, out.data(), out.outerStride());
 }
 
-// J(r, j) is written at J[r * row_stride + j]... expressed through col_stride: for a column-major
-// 6 x 2n matrix col_stride = 6 and rows are contiguous; for the row-major batch layout rows are
-// 2n apart. We pass the column stride and derive the row stride from it.
 template <class Scalar>
-void Hrm<Scalar>::jacobian_from_frames(const Scalar* F, Scalar* J, Eigen::Index col_stride, bool body) const {
-  const Eigen::Index row_stride = col_stride == 6 ? 1 : 2 * n_;
-  const Scalar* E = F + 16 * n_;  // tip pose
-  auto rot = [](const Scalar* T, int r, int c) { return T[4 * r + c]; };
-  auto put = [&](int j, const Vector3<Scalar>& v, const Vector3<Scalar>& w) {
-    for (int r = 0; r < 3; ++r) {
-      J[r * row_stride + j * col_stride] = v(r);
-      J[(r + 3) * row_stride + j * col_stride] = w(r);
-    }
-  };
-  const Vector3<Scalar> pE(E[3], E[7], E[11]);
-  for (int k = 0; k < n_; ++k) {
-    const Scalar* Fk = F + 16 * k;
-    const Vector3<Scalar> pk(Fk[3], Fk[7], Fk[11]);
-    const bool yp = yaw_pitch_[std::size_t(k)] != 0;
-    // First axis: pair k's first unit axis in link k-1's frame (R_{-1} = I); second: in link k's.
-    Vector3<Scalar> w1, w2;
-    if (k == 0) {
-      w1 = yp ? Vector3<Scalar>(0, 0, 1) : Vector3<Scalar>(0, -1, 0);
-    } else {
-      const Scalar* Fp = F + 16 * (k - 1);
-      w1 = yp ? Vector3<Scalar>(rot(Fp, 0, 2), rot(Fp, 1, 2), rot(Fp, 2, 2))
-              : Vector3<Scalar>(-rot(Fp, 0, 1), -rot(Fp, 1, 1), -rot(Fp, 2, 1));
-    }
-    w2 = yp ? Vector3<Scalar>(-rot(Fk, 0, 1), -rot(Fk, 1, 1), -rot(Fk, 2, 1))
-            : Vector3<Scalar>(rot(Fk, 0, 2), rot(Fk, 1, 2), rot(Fk, 2, 2));
-    const Vector3<Scalar> w[2] = {w1, w2};
-    for (int j = 0; j < 2; ++j) {
-      if (!body) {
-        put(2 * k + j, pk.cross(w[j]), w[j]);  // v = -omega x p
-      } else {
-        // Ad_{T^-1} [v; w] = [R^T (v - pE x w); R^T w] with v = pk x w.
-        const Vector3<Scalar> vs = (pk - pE).cross(w[j]);
-        Vector3<Scalar> vb, wb;
-        for (int r = 0; r < 3; ++r) {
-          vb(r) = rot(E, 0, r) * vs(0) + rot(E, 1, r) * vs(1) + rot(E, 2, r) * vs(2);
-          wb(r) = rot(E, 0, r) * w[j](0) + rot(E, 1, r) * w[j](1) + rot(E, 2, r) * w[j](2);
-        }
-        put(2 * k + j, vb, wb);
-      }
-    }
+void Hrm<Scalar>::jacobian_batch_raw(Eigen::Index count, const Scalar* q, Eigen::Index q_stride, Scalar* J,
+                                     Eigen::Index j_stride, bool body) const {
+  if constexpr (std::is_same<Scalar, double>::value) {
+    detail::hrm_jacobian_batch_double(n_, d_l_, tip_, yaw_pitch_.data(), long(count), q, long(q_stride), J,
+                                      long(j_stride), body);
+  } else {
+    const detail::generic::LaneShape<Scalar> sh{n_, d_l_, tip_, yaw_pitch_.data()};
+    for (Eigen::Index c = 0; c < count; ++c)
+      detail::generic::fk_single<Scalar, detail::generic::StdSinCos>(sh, q + c * q_stride, nullptr, nullptr, nullptr,
+                                                                     J + c * j_stride, body);
   }
 }
 
+// The single calls are the count = 1 batch (same kernel, same bits); the kernel writes 6 x 2n
+// row-major, the returned Jacobian is column-major.
 template <class Scalar>
 typename Hrm<Scalar>::Jacobian Hrm<Scalar>::space_jacobian(const Eigen::Ref<const JointVector>& q) const {
   check_joints(q);
-  detail::FrameScratch<Scalar> F(n_);
-  fk_raw(q.data(), nullptr, F.data(), nullptr);
-  Jacobian J(6, 2 * n_);
-  jacobian_from_frames(F.data(), J.data(), 6, false);
+  Eigen::Matrix<Scalar, 6, Eigen::Dynamic, Eigen::RowMajor> J(6, 2 * n_);
+  jacobian_batch_raw(1, q.data(), 0, J.data(), 0, false);
   return J;
 }
 
 template <class Scalar>
 typename Hrm<Scalar>::Jacobian Hrm<Scalar>::body_jacobian(const Eigen::Ref<const JointVector>& q) const {
   check_joints(q);
-  detail::FrameScratch<Scalar> F(n_);
-  fk_raw(q.data(), nullptr, F.data(), nullptr);
-  Jacobian J(6, 2 * n_);
-  jacobian_from_frames(F.data(), J.data(), 6, true);
+  Eigen::Matrix<Scalar, 6, Eigen::Dynamic, Eigen::RowMajor> J(6, 2 * n_);
+  jacobian_batch_raw(1, q.data(), 0, J.data(), 0, true);
   return J;
 }
 
@@ -324,22 +288,14 @@ template <class Scalar>
 void Hrm<Scalar>::space_jacobian_batch(const Eigen::Ref<const Rows>& Q, Eigen::Ref<Rows> out) const {
   check_batch(Q, "Q");
   check_out(out, Q.rows(), 12 * n_, "out");
-  detail::FrameScratch<Scalar> F(n_);
-  for (Eigen::Index c = 0; c < Q.rows(); ++c) {
-    fk_raw(Q.data() + c * Q.outerStride(), nullptr, F.data(), nullptr);
-    jacobian_from_frames(F.data(), out.data() + c * out.outerStride(), 1, false);
-  }
+  jacobian_batch_raw(Q.rows(), Q.data(), Q.outerStride(), out.data(), out.outerStride(), false);
 }
 
 template <class Scalar>
 void Hrm<Scalar>::body_jacobian_batch(const Eigen::Ref<const Rows>& Q, Eigen::Ref<Rows> out) const {
   check_batch(Q, "Q");
   check_out(out, Q.rows(), 12 * n_, "out");
-  detail::FrameScratch<Scalar> F(n_);
-  for (Eigen::Index c = 0; c < Q.rows(); ++c) {
-    fk_raw(Q.data() + c * Q.outerStride(), nullptr, F.data(), nullptr);
-    jacobian_from_frames(F.data(), out.data() + c * out.outerStride(), 1, true);
-  }
+  jacobian_batch_raw(Q.rows(), Q.data(), Q.outerStride(), out.data(), out.outerStride(), true);
 }
 
 namespace detail {
@@ -454,12 +410,9 @@ Scalar Hrm<Scalar>::default_backbone_tolerance() {
 }
 
 template <class Scalar>
-void Hrm<Scalar>::inverse_raw(const Scalar* P, Scalar* q, Scalar rel_tol, Eigen::Index row) const {
+void Hrm<Scalar>::check_backbone_raw(const Scalar* P, Scalar rel_tol, Eigen::Index row) const {
   using std::abs;
-  using std::atan2;
-  using std::cos;
   using std::isfinite;
-  using std::sin;
   using std::sqrt;
   auto where = [&](int k) {
     return row < 0 ? detail::concat("points[", k, "]") : detail::concat("points[", row, ", ", k, "]");
@@ -467,15 +420,15 @@ void Hrm<Scalar>::inverse_raw(const Scalar* P, Scalar* q, Scalar rel_tol, Eigen:
   // A relative tolerance of 1 or more would admit zero-length links (no direction to invert).
   if (!(rel_tol >= Scalar(0) && rel_tol < Scalar(1)))
     detail::raise("rel_tol: expected a relative tolerance in [0, 1), got ", rel_tol);
-  for (int k = 0; k <= n_; ++k)
-    for (int i = 0; i < 3; ++i)
-      if (!isfinite(P[3 * k + i]))
-        detail::raise(where(k), ": expected finite coordinates, got ", P[3 * k + i], " at component ", i);
+  if (!detail::all_finite(P, 3 * (n_ + 1)))
+    for (int k = 0; k <= n_; ++k)
+      for (int i = 0; i < 3; ++i)
+        if (!isfinite(P[3 * k + i]))
+          detail::raise(where(k), ": expected finite coordinates, got ", P[3 * k + i], " at component ", i);
   const Scalar r0 = sqrt(P[0] * P[0] + P[1] * P[1] + P[2] * P[2]);
   if (r0 > rel_tol * d_l_)
     detail::raise(where(0), ": expected the base origin (pair 0's centre, within ", rel_tol * d_l_, "), got (",
                   P[0], ", ", P[1], ", ", P[2], ")");
-  Scalar R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   for (int k = 0; k < n_; ++k) {
     const Scalar d[3] = {P[3 * k + 3] - P[3 * k], P[3 * k + 4] - P[3 * k + 1], P[3 * k + 5] - P[3 * k + 2]};
     const Scalar len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -484,6 +437,23 @@ void Hrm<Scalar>::inverse_raw(const Scalar* P, Scalar* q, Scalar rel_tol, Eigen:
       detail::raise(where(k + 1), ": distance to ", row < 0 ? detail::concat("points[", k, "]") : detail::concat("point ", k),
                     " is ", len, ", expected ", k + 1 < n_ ? "link_length " : "tip_offset ", expect,
                     " (relative tolerance ", rel_tol, ")");
+  }
+}
+
+template <class Scalar>
+void Hrm<Scalar>::inverse_raw(const Scalar* P, Scalar* q, Scalar rel_tol, Eigen::Index row) const {
+  using std::atan2;
+  using std::sqrt;
+  check_backbone_raw(P, rel_tol, row);
+  if constexpr (std::is_same<Scalar, double>::value) {
+    // the vectorised kernel (count = 1: the same operations as a batch)
+    detail::hrm_inverse_batch_double(n_, d_l_, tip_, yaw_pitch_.data(), 1, P, 0, q, 0);
+    return;
+  }
+  Scalar R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int k = 0; k < n_; ++k) {
+    const Scalar d[3] = {P[3 * k + 3] - P[3 * k], P[3 * k + 4] - P[3 * k + 1], P[3 * k + 5] - P[3 * k + 2]};
+    const Scalar len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     // u = R^T d / len, the link direction in link k-1's frame.
     Scalar u[3];
     for (int i = 0; i < 3; ++i) u[i] = (R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2]) / len;
@@ -541,8 +511,15 @@ void Hrm<Scalar>::joints_from_backbone_batch(const Eigen::Ref<const Rows>& P, Ei
   if (P.cols() != 3 * (n_ + 1))
     detail::raise("points: expected shape (N, ", 3 * (n_ + 1), "), got (", P.rows(), ", ", P.cols(), ")");
   check_out(out, P.rows(), 2 * n_, "out");
-  for (Eigen::Index c = 0; c < P.rows(); ++c)
-    inverse_raw(P.data() + c * P.outerStride(), out.data() + c * out.outerStride(), rel_tol, c);
+  if constexpr (std::is_same<Scalar, double>::value) {
+    // validate every row first (messages name the row), then the vectorised kernel
+    for (Eigen::Index c = 0; c < P.rows(); ++c) check_backbone_raw(P.data() + c * P.outerStride(), rel_tol, c);
+    detail::hrm_inverse_batch_double(n_, d_l_, tip_, yaw_pitch_.data(), long(P.rows()), P.data(),
+                                     long(P.outerStride()), out.data(), long(out.outerStride()));
+  } else {
+    for (Eigen::Index c = 0; c < P.rows(); ++c)
+      inverse_raw(P.data() + c * P.outerStride(), out.data() + c * out.outerStride(), rel_tol, c);
+  }
 }
 
 template <class Scalar>
