@@ -53,11 +53,16 @@ def main():
     Q = np.random.default_rng(0).uniform(-1.5, 1.5, size=(n, 16))
     P = model.backbone(Q)
     assert np.allclose(numpy_poe_backbone(Q[:100]), P[:100], atol=1e-9)
+    F_out = np.empty((n, 9, 4, 4))
+    J_out = np.empty((n, 6, 16))
     rows = [
         ("backbone (N,16) -> (N,9,3)", lambda: model.backbone(Q)),
         ("tip_pose (N,16) -> (N,4,4)", lambda: model.tip_pose(Q)),
         ("frames (N,16) -> (N,9,4,4)", lambda: model.frames(Q)),
         ("space_jacobian (N,16) -> (N,6,16)", lambda: model.space_jacobian(Q)),
+        ("body_jacobian (N,16) -> (N,6,16)", lambda: model.body_jacobian(Q)),
+        ("frames, out= reused (N,9,4,4)", lambda: model.frames(Q, out=F_out)),
+        ("space_jacobian, out= reused (N,6,16)", lambda: model.space_jacobian(Q, out=J_out)),
         ("joints_from_backbone (N,9,3) -> (N,16)", lambda: model.joints_from_backbone(P)),
         ("numpy-vectorised POE backbone (reference)", lambda: numpy_poe_backbone(Q)),
     ]

@@ -76,13 +76,42 @@ void run(py::ssize_t n, F&& f) {
   }
 }
 
+/// The caller's output array `out=` (None: a new array): it must be a writeable C-contiguous
+/// float64 ndarray of exactly the result's shape that does not overlap the input. Reusing one
+/// saves the allocation and the kernel's first-touch page faults of a fresh array (for a 10k batch
+/// of frames, 11.5 MB).
+Array out_array(const py::object& out_obj, py::ssize_t n, const std::vector<py::ssize_t>& tail, const Array& in) {
+  if (out_obj.is_none()) return make(n, tail);
+  std::vector<py::ssize_t> shape;
+  if (n >= 0) shape.push_back(n);
+  shape.insert(shape.end(), tail.begin(), tail.end());
+  std::string want = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) want += (i ? ", " : "") + std::to_string(shape[i]);
+  want += shape.size() == 1 ? ",)" : ")";
+  if (!py::isinstance<py::array>(out_obj))
+    detail::raise("out: expected a numpy array of shape ", want, ", got ",
+                  std::string(py::str(py::type::of(out_obj).attr("__name__"))));
+  py::array a = py::reinterpret_borrow<py::array>(out_obj);
+  if (!a.dtype().is(py::dtype::of<double>()))
+    detail::raise("out: expected dtype float64, got ", std::string(py::str(a.dtype())));
+  if (!(a.flags() & py::array::c_style)) detail::raise("out: expected a C-contiguous array");
+  if (!a.writeable()) detail::raise("out: expected a writeable array");
+  bool same = a.ndim() == py::ssize_t(shape.size());
+  for (py::ssize_t i = 0; same && i < a.ndim(); ++i) same = a.shape(i) == shape[std::size_t(i)];
+  if (!same) detail::raise("out: expected shape ", want, ", got ", shape_str(a));
+  const char* o0 = static_cast<const char*>(a.data());
+  const char* i0 = reinterpret_cast<const char*>(in.data());
+  if (o0 < i0 + in.nbytes() && i0 < o0 + a.nbytes()) detail::raise("out: must not overlap the input q");
+  return py::reinterpret_borrow<Array>(a);
+}
+
 // Q (16,) or (N, 16) -> out of shape (tail) or (N, tail), via a batch member.
 template <class Method>
 Array fk_call(const Hrmd& m, const py::handle& q_obj, const std::vector<py::ssize_t>& out_tail, py::ssize_t out_cols,
-              Method method) {
+              Method method, const py::object& out_obj = py::none()) {
   const Array q = as_real(q_obj, "q");
   const py::ssize_t n = batch_size(q, {m.num_joints()}, "q");
-  Array out = make(n, out_tail);
+  Array out = out_array(out_obj, n, out_tail, q);
   const ConstRowMap Q = rows_of(q, n, m.num_joints());
   RowMap O = rows_of(out, n, out_cols);
   // Error messages of the batch calls say "Q[c, j]"; a single call's say "q[j]".
@@ -219,33 +248,44 @@ Raises InvalidArgument naming the bad parameter.)doc");
 
   c.def(
       "backbone",
-      [](const Hrmd& h, const py::handle& q) {
-        return fk_call(h, q, {h.num_points(), 3}, 3 * h.num_points(), &Hrmd::backbone_batch);
+      [](const Hrmd& h, const py::handle& q, const py::object& out) {
+        return fk_call(h, q, {h.num_points(), 3}, 3 * h.num_points(), &Hrmd::backbone_batch, out);
       },
-      py::arg("q"), "Backbone points in the base frame: q (16,) -> (9, 3); (N, 16) -> (N, 9, 3).");
+      py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
+      "Backbone points in the base frame: q (16,) -> (9, 3); (N, 16) -> (N, 9, 3). out: optional float64 "
+      "array of the result's shape to write into (returned).");
   c.def(
       "frames",
-      [](const Hrmd& h, const py::handle& q) {
-        return fk_call(h, q, {h.num_points(), 4, 4}, 16 * h.num_points(), &Hrmd::frames_batch);
+      [](const Hrmd& h, const py::handle& q, const py::object& out) {
+        return fk_call(h, q, {h.num_points(), 4, 4}, 16 * h.num_points(), &Hrmd::frames_batch, out);
       },
-      py::arg("q"),
+      py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
       "Link frames F_0..F_n (F_k at pair k's centre, +x along link k; F_n = tip pose): (16,) -> (9, 4, 4); "
-      "(N, 16) -> (N, 9, 4, 4).");
+      "(N, 16) -> (N, 9, 4, 4). out: optional float64 array of the result's shape to write into (returned).");
   c.def(
-      "tip_pose", [](const Hrmd& h, const py::handle& q) { return fk_call(h, q, {4, 4}, 16, &Hrmd::tip_pose_batch); },
-      py::arg("q"), "T_B_E(q) (eq. 1): (16,) -> (4, 4); (N, 16) -> (N, 4, 4).");
+      "tip_pose",
+      [](const Hrmd& h, const py::handle& q, const py::object& out) {
+        return fk_call(h, q, {4, 4}, 16, &Hrmd::tip_pose_batch, out);
+      },
+      py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
+      "T_B_E(q) (eq. 1): (16,) -> (4, 4); (N, 16) -> (N, 4, 4). out: optional float64 array of the result's "
+      "shape to write into (returned).");
   c.def(
       "space_jacobian",
-      [](const Hrmd& h, const py::handle& q) {
-        return fk_call(h, q, {6, h.num_joints()}, 6 * h.num_joints(), &Hrmd::space_jacobian_batch);
+      [](const Hrmd& h, const py::handle& q, const py::object& out) {
+        return fk_call(h, q, {6, h.num_joints()}, 6 * h.num_joints(), &Hrmd::space_jacobian_batch, out);
       },
-      py::arg("q"), "Space Jacobian J_s, twist [v; omega] in B: (16,) -> (6, 16); (N, 16) -> (N, 6, 16).");
+      py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
+      "Space Jacobian J_s, twist [v; omega] in B: (16,) -> (6, 16); (N, 16) -> (N, 6, 16). out: optional "
+      "float64 array of the result's shape to write into (returned).");
   c.def(
       "body_jacobian",
-      [](const Hrmd& h, const py::handle& q) {
-        return fk_call(h, q, {6, h.num_joints()}, 6 * h.num_joints(), &Hrmd::body_jacobian_batch);
+      [](const Hrmd& h, const py::handle& q, const py::object& out) {
+        return fk_call(h, q, {6, h.num_joints()}, 6 * h.num_joints(), &Hrmd::body_jacobian_batch, out);
       },
-      py::arg("q"), "Body Jacobian J_b = Ad(T_B_E^-1) J_s: (16,) -> (6, 16); (N, 16) -> (N, 6, 16).");
+      py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
+      "Body Jacobian J_b = Ad(T_B_E^-1) J_s: (16,) -> (6, 16); (N, 16) -> (N, 6, 16). out: optional float64 "
+      "array of the result's shape to write into (returned).");
   c.def(
       "joints_from_backbone",
       [](const Hrmd& h, const py::handle& pts, std::optional<double> rel_tol) {
