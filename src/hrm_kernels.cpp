@@ -88,6 +88,10 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 #pragma GCC pop_options
 
 #pragma GCC push_options
+// GCC 12's avx512fintrin.h initialises its "undefined" pass-through operand from itself, which
+// -Wmaybe-uninitialized reports at every inlined unpack/shuffle (GCC PR 105593, fixed in 12.3/13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma,prefer-vector-width=512")
 #define HRM_MADD(a, b, c) __builtin_fma((a), (b), (c))
 #define HRM_AVX512_TRANSPOSE 1  // store8 transposes the 8 lanes in registers
@@ -115,6 +119,7 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 }  // namespace isa_avx512
 #undef HRM_AVX512_TRANSPOSE
 #undef HRM_MADD
+#pragma GCC diagnostic pop
 #pragma GCC pop_options
 #endif
 
