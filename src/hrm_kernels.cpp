@@ -21,7 +21,11 @@
 #include <type_traits>
 #include <vector>
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#include <immintrin.h>  // AVX-512 intrinsics, used only inside the avx512 target region
+// (-Wmaybe-uninitialized: see the AVX-512 region below; the reports point into this header)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>  // AVX2/AVX-512 intrinsics, used only inside their target regions
+#pragma GCC diagnostic pop
 #endif
 
 #include "hrmplan/kinematics/hrm_model.hpp"
