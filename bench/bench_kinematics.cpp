@@ -151,6 +151,21 @@ void BM_hrm_joints_from_backbone(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
+void BM_hrm_joints_from_backbone_batch(benchmark::State& st) {
+  const Hrmd m = Hrmd::paper();
+  const long N = st.range(0);
+  const auto qv = random_q(int(N), 3);
+  const Eigen::Map<const Hrmd::Rows> Q(qv.data(), N, 16);
+  Hrmd::Rows P(N, 27), out(N, 16);
+  m.backbone_batch(Q, P);
+  for (auto _ : st) {
+    m.joints_from_backbone_batch(P, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * N);
+}
+
 // Batched: N configurations per call; time reported per configuration via items.
 template <int What>
 void BM_hrm_batch(benchmark::State& st) {
@@ -214,6 +229,7 @@ BENCHMARK_TEMPLATE(BM_hrm_batch, 1)->Name("BM_hrm_backbone_batch")->Arg(1024)->A
 BENCHMARK_TEMPLATE(BM_hrm_batch, 2)->Name("BM_hrm_tip_pose_batch")->Arg(1024)->Arg(10000);
 BENCHMARK_TEMPLATE(BM_hrm_batch, 3)->Name("BM_hrm_space_jacobian_batch")->Arg(1024)->Arg(10000);
 BENCHMARK_TEMPLATE(BM_hrm_batch, 4)->Name("BM_hrm_body_jacobian_batch")->Arg(1024);
+BENCHMARK(BM_hrm_joints_from_backbone_batch)->Arg(1024);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
