@@ -51,9 +51,10 @@ target_compile_options(hrmplan_warnings INTERFACE
 file(GLOB HRMPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(hrmplan STATIC ${HRMPLAN_SOURCES})
 # The SIMD kinematics kernels must not fuse a*b+c (FMA) so that every instruction set, and a
-# batch versus a loop of single calls, give the same bits (see src/hrm_kernels.cpp).
+# batch versus a loop of single calls, give the same bits (see src/hrm_kernels.cpp). No errno
+# from sqrt either: with it GCC cannot vectorise the backbone inverse's lane loops.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hrm_kernels.cpp PROPERTIES
-  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>;$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
 add_library(hrmplan::hrmplan ALIAS hrmplan)
 set_target_properties(hrmplan PROPERTIES
   POSITION_INDEPENDENT_CODE ON   # it is linked into the Python module

@@ -256,6 +256,7 @@ private:
   void fk_batch_raw(Eigen::Index count, const Scalar* q, Eigen::Index q_stride, Scalar* points,
                     Eigen::Index p_stride, Scalar* frames, Eigen::Index f_stride, Scalar* tip,
                     Eigen::Index t_stride) const;
+  void jacobian_from_frames(const Scalar* frames, Scalar* J, Eigen::Index col_stride, bool body) const;
   void jacobian_batch_raw(Eigen::Index count, const Scalar* q, Eigen::Index q_stride, Scalar* J,
                           Eigen::Index j_stride, bool body) const;
   void inverse_raw(const Scalar* points, Scalar* q, Scalar rel_tol, Eigen::Index row) const;

@@ -314,8 +314,12 @@ HRM_LANES_INLINE void fk_chunk(const LaneShape<Scalar>& sh, const Scalar* q, lon
       const bool yp = sh.yaw_pitch[k] != 0;
       if (J.jac) {  // first axis of pair k: in link k-1's frame (R before the pair)
         Scalar(*w)[W] = js->axes + 6 * k;
+        // pair 0: the constant axis itself, (0, 0, 1) or (0, -1, 0) with +0 (negating the
+        // identity would give -0 and differ in sign bits from Hrm's single-call Jacobian)
+        const Scalar z0[3] = {Scalar(0), Scalar(0), Scalar(1)}, my0[3] = {Scalar(0), Scalar(-1), Scalar(0)};
         for (int i = 0; i < 3; ++i)
-          for (int l = 0; l < W; ++l) w[i][l] = yp ? R[3 * i + 2][l] : -R[3 * i + 1][l];
+          for (int l = 0; l < W; ++l)
+            w[i][l] = k == 0 ? (yp ? z0[i] : my0[i]) : (yp ? R[3 * i + 2][l] : -R[3 * i + 1][l]);
       }
       pair_step<Scalar, W>(R, c[2 * kk], s[2 * kk], c[2 * kk + 1], s[2 * kk + 1], yp);
       if (J.jac) {  // second axis: in link k's frame; the centre p_k
