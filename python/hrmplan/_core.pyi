@@ -1073,13 +1073,13 @@ class Hrm:
         """
         Arm joints of a plan in the arm's x-z plane: the -y joints get the planar relative angles (positive turns +x towards +z), z joints 0: (8,) -> (16,); (N, 8) -> (N, 16).
         """
-    def backbone(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def backbone(self, q: typing.Any, *, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Backbone points in the base frame: q (16,) -> (9, 3); (N, 16) -> (N, 9, 3).
+        Backbone points in the base frame: q (16,) -> (9, 3); (N, 16) -> (N, 9, 3). out: optional float64 array of the result's shape to write into (returned).
         """
-    def body_jacobian(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def body_jacobian(self, q: typing.Any, *, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Body Jacobian J_b = Ad(T_B_E^-1) J_s: (16,) -> (6, 16); (N, 16) -> (N, 6, 16).
+        Body Jacobian J_b = Ad(T_B_E^-1) J_s: (16,) -> (6, 16); (N, 16) -> (N, 6, 16). out: optional float64 array of the result's shape to write into (returned).
         """
     def cable_jacobian(self, q):
         """
@@ -1091,9 +1091,9 @@ class Hrm:
         
             q: (16,) or (N, 16) joint angles (rad, Table II order) -> (24,) or (N, 24), in mm.
         """
-    def frames(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def frames(self, q: typing.Any, *, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Link frames F_0..F_n (F_k at pair k's centre, +x along link k; F_n = tip pose): (16,) -> (9, 4, 4); (N, 16) -> (N, 9, 4, 4).
+        Link frames F_0..F_n (F_k at pair k's centre, +x along link k; F_n = tip pose): (16,) -> (9, 4, 4); (N, 16) -> (N, 9, 4, 4). out: optional float64 array of the result's shape to write into (returned).
         """
     def joints_from_backbone(self, points: typing.Any, rel_tol: typing.SupportsFloat | typing.SupportsIndex | None = None) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -1115,13 +1115,13 @@ class Hrm:
         """
         Inverse of arm_joints_from_planar: (16,) -> (8,); (N, 16) -> (N, 8). Raises if a z joint exceeds tol (rad).
         """
-    def space_jacobian(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def space_jacobian(self, q: typing.Any, *, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Space Jacobian J_s, twist [v; omega] in B: (16,) -> (6, 16); (N, 16) -> (N, 6, 16).
+        Space Jacobian J_s, twist [v; omega] in B: (16,) -> (6, 16); (N, 16) -> (N, 6, 16). out: optional float64 array of the result's shape to write into (returned).
         """
-    def tip_pose(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def tip_pose(self, q: typing.Any, *, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        T_B_E(q) (eq. 1): (16,) -> (4, 4); (N, 16) -> (N, 4, 4).
+        T_B_E(q) (eq. 1): (16,) -> (4, 4); (N, 16) -> (N, 4, 4). out: optional float64 array of the result's shape to write into (returned).
         """
     def to_json(self, path: str) -> None:
         """
