@@ -15,13 +15,16 @@ import hrmplan
 
 
 def median_ns_per_config(f, n, reps=15):
+    """(wall, CPU) medians in ns per configuration; on a machine shared with other builds the
+    CPU time of this thread (the call runs on it, GIL released or not) is the better measure."""
     f()  # warm-up
-    times = []
+    wall, cpu = [], []
     for _ in range(reps):
-        t0 = time.perf_counter_ns()
+        t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
         f()
-        times.append(time.perf_counter_ns() - t0)
-    return float(np.median(times)) / n
+        wall.append(time.perf_counter_ns() - t0)
+        cpu.append(time.thread_time_ns() - c0)
+    return float(np.median(wall)) / n, float(np.median(cpu)) / n
 
 
 def numpy_poe_backbone(Q, dl=128.5):
@@ -69,7 +72,8 @@ def main():
     print(f"hrmplan {hrmplan.__version__}, kernel {hrmplan.kinematics_isa()}, N = {n}")
     for name, f in rows:
         reps = 3 if "numpy" in name else 15
-        print(f"  {name:45s} {median_ns_per_config(f, n, reps):9.1f} ns per configuration")
+        w, c = median_ns_per_config(f, n, reps)
+        print(f"  {name:45s} {w:9.1f} ns wall {c:9.1f} ns CPU per configuration")
 
 
 if __name__ == "__main__":
