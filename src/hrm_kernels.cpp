@@ -20,7 +20,11 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+// The in-register transposes use intrinsics inside the `#pragma GCC target` regions: GCC only.
+// Clang ignores that pragma (its "avx2"/"avx512" namespaces are then baseline code, as before),
+// so under Clang (the sanitizer build) store8 keeps its portable scalar stores.
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+#define HRMPLAN_KERNEL_INTRINSICS 1
 // (-Wmaybe-uninitialized: see the AVX-512 region below; the reports point into this header)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -64,7 +68,9 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 #define HRM_MADD(a, b, c) __builtin_fma((a), (b), (c))
+#ifdef HRMPLAN_KERNEL_INTRINSICS
 #define HRM_AVX2_TRANSPOSE 1  // store8 transposes 4x4 blocks in registers
+#endif
 namespace isa_avx2 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
@@ -95,10 +101,14 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 // GCC 12's avx512fintrin.h initialises its "undefined" pass-through operand from itself, which
 // -Wmaybe-uninitialized reports at every inlined unpack/shuffle (GCC PR 105593, fixed in 12.3/13).
 #pragma GCC diagnostic push
+#ifdef HRMPLAN_KERNEL_INTRINSICS
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma,prefer-vector-width=512")
 #define HRM_MADD(a, b, c) __builtin_fma((a), (b), (c))
+#ifdef HRMPLAN_KERNEL_INTRINSICS
 #define HRM_AVX512_TRANSPOSE 1  // store8 transposes the 8 lanes in registers
+#endif
 namespace isa_avx512 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
