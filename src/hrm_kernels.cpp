@@ -42,12 +42,13 @@ constexpr int kLanes = 8;
 
 namespace isa_base {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
+#include "detail/hrm_single.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
               long fs, double* t, long ts) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
 }
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single<double, PolySinCos>(sh, q, p, f, t);
+  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
 }
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
@@ -73,12 +74,13 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 #endif
 namespace isa_avx2 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
+#include "detail/hrm_single.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
               long fs, double* t, long ts) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
 }
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single<double, PolySinCos>(sh, q, p, f, t);
+  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
 }
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
@@ -111,12 +113,13 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 #endif
 namespace isa_avx512 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
+#include "detail/hrm_single.inc"
 void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
               long fs, double* t, long ts) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
 }
 void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single<double, PolySinCos>(sh, q, p, f, t);
+  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
 }
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
