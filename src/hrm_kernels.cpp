@@ -51,7 +51,7 @@ void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, 
   fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
 }
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
-  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
+  jac_loop(sh, count, q, qs, j, js, body);  // faster than the lane kernel at this vector width
 }
 void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
   inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
@@ -83,7 +83,7 @@ void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, 
   fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
 }
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
-  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
+  jac_loop(sh, count, q, qs, j, js, body);  // faster than the lane kernel at this vector width
 }
 void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
   inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);

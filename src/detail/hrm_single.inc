@@ -38,3 +38,72 @@ void fk_single_straight(const LaneShape<Scalar>& sh, const Scalar* q, Scalar* po
   if (frames) store_pose<Scalar, 1>(R, p, 0, frames + 16 * n);
   if (tip) store_pose<Scalar, 1>(R, p, 0, tip);
 }
+
+/// Tip Jacobian (row-major 6 x 2n at J) from one configuration's n+1 frames (row-major 4x4 each):
+/// the operations of Hrm::jacobian_from_frames in the same order (pair 0's constant axis, axes
+/// from the frames' columns, p_k x w, and R_E^T ((p_k - p_E) x w) for the body Jacobian), so it
+/// gives the single call's bits. The AVX2 and baseline kernels batch Jacobians with it: there the
+/// lane-parallel version (fk_chunk) measured slower than this per-configuration loop (4-wide or
+/// 2-wide vectors do not pay for the staging and the transposes).
+template <class Scalar>
+void jac_from_frames(const LaneShape<Scalar>& sh, const Scalar* F, Scalar* J, bool body) {
+  const int n = sh.pairs, cols = 2 * n;
+  const Scalar* E = F + 16 * n;
+  const Scalar pE[3] = {E[3], E[7], E[11]};
+  for (int k = 0; k < n; ++k) {
+    const Scalar* Fk = F + 16 * k;
+    const Scalar pk[3] = {Fk[3], Fk[7], Fk[11]};
+    const bool yp = sh.yaw_pitch[k] != 0;
+    Scalar w[2][3];
+    if (k == 0) {
+      w[0][0] = Scalar(0);
+      w[0][1] = yp ? Scalar(0) : Scalar(-1);
+      w[0][2] = yp ? Scalar(1) : Scalar(0);
+    } else {
+      const Scalar* Fp = F + 16 * (k - 1);
+      for (int i = 0; i < 3; ++i) w[0][i] = yp ? Fp[4 * i + 2] : -Fp[4 * i + 1];
+    }
+    for (int i = 0; i < 3; ++i) w[1][i] = yp ? -Fk[4 * i + 1] : Fk[4 * i + 2];
+    for (int j = 0; j < 2; ++j) {
+      const int c = 2 * k + j;
+      const Scalar* wj = w[j];
+      Scalar a0 = pk[0], a1 = pk[1], a2 = pk[2];
+      if (body) {
+        a0 = a0 - pE[0];
+        a1 = a1 - pE[1];
+        a2 = a2 - pE[2];
+      }
+      const Scalar v0 = a1 * wj[2] - a2 * wj[1], v1 = a2 * wj[0] - a0 * wj[2], v2 = a0 * wj[1] - a1 * wj[0];
+      if (body) {
+        for (int r = 0; r < 3; ++r) {
+          J[r * cols + c] = E[r] * v0 + E[4 + r] * v1 + E[8 + r] * v2;
+          J[(r + 3) * cols + c] = E[r] * wj[0] + E[4 + r] * wj[1] + E[8 + r] * wj[2];
+        }
+      } else {
+        J[c] = v0;
+        J[cols + c] = v1;
+        J[2 * cols + c] = v2;
+        J[3 * cols + c] = wj[0];
+        J[4 * cols + c] = wj[1];
+        J[5 * cols + c] = wj[2];
+      }
+    }
+  }
+}
+
+/// Batched Jacobians as a loop of single FK + jac_from_frames (frames staged on the stack up to
+/// 32 pairs, on the heap beyond).
+inline void jac_loop(const LaneShape<double>& sh, long count, const double* q, long qs, double* J, long js,
+                     bool body) {
+  double stack[33 * 16];
+  std::vector<double> heap;
+  double* F = stack;
+  if (sh.pairs > 32) {
+    heap.resize(std::size_t(sh.pairs + 1) * 16);
+    F = heap.data();
+  }
+  for (long c = 0; c < count; ++c) {
+    fk_single_straight<double, PolySinCos>(sh, q + c * qs, nullptr, F, nullptr);
+    jac_from_frames<double>(sh, F, J + c * js, body);
+  }
+}
