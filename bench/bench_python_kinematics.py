@@ -15,13 +15,16 @@ import hrmplan
 
 
 def median_ns_per_config(f, n, reps=15):
+    """(wall, CPU) medians in ns per configuration; on a machine shared with other builds the
+    CPU time of this thread (the call runs on it, GIL released or not) is the better measure."""
     f()  # warm-up
-    times = []
+    wall, cpu = [], []
     for _ in range(reps):
-        t0 = time.perf_counter_ns()
+        t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
         f()
-        times.append(time.perf_counter_ns() - t0)
-    return float(np.median(times)) / n
+        wall.append(time.perf_counter_ns() - t0)
+        cpu.append(time.thread_time_ns() - c0)
+    return float(np.median(wall)) / n, float(np.median(cpu)) / n
 
 
 def numpy_poe_backbone(Q, dl=128.5):
@@ -53,18 +56,24 @@ def main():
     Q = np.random.default_rng(0).uniform(-1.5, 1.5, size=(n, 16))
     P = model.backbone(Q)
     assert np.allclose(numpy_poe_backbone(Q[:100]), P[:100], atol=1e-9)
+    F_out = np.empty((n, 9, 4, 4))
+    J_out = np.empty((n, 6, 16))
     rows = [
         ("backbone (N,16) -> (N,9,3)", lambda: model.backbone(Q)),
         ("tip_pose (N,16) -> (N,4,4)", lambda: model.tip_pose(Q)),
         ("frames (N,16) -> (N,9,4,4)", lambda: model.frames(Q)),
         ("space_jacobian (N,16) -> (N,6,16)", lambda: model.space_jacobian(Q)),
+        ("body_jacobian (N,16) -> (N,6,16)", lambda: model.body_jacobian(Q)),
+        ("frames, out= reused (N,9,4,4)", lambda: model.frames(Q, out=F_out)),
+        ("space_jacobian, out= reused (N,6,16)", lambda: model.space_jacobian(Q, out=J_out)),
         ("joints_from_backbone (N,9,3) -> (N,16)", lambda: model.joints_from_backbone(P)),
         ("numpy-vectorised POE backbone (reference)", lambda: numpy_poe_backbone(Q)),
     ]
     print(f"hrmplan {hrmplan.__version__}, kernel {hrmplan.kinematics_isa()}, N = {n}")
     for name, f in rows:
         reps = 3 if "numpy" in name else 15
-        print(f"  {name:45s} {median_ns_per_config(f, n, reps):9.1f} ns per configuration")
+        w, c = median_ns_per_config(f, n, reps)
+        print(f"  {name:45s} {w:9.1f} ns wall {c:9.1f} ns CPU per configuration")
 
 
 if __name__ == "__main__":
