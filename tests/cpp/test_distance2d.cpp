@@ -74,6 +74,28 @@ TEST_CASE("segment-segment distance matches sampling, 0 on crossing", "[geometry
   REQUIRE(hrmplan::segment_segment(V(0, 0), V(1, 0), V(2, 0), V(3, 0)).distance == Approx(1.0));
 }
 
+TEST_CASE("separate collinear segments of a rotated straight arm are never read as crossing", "[geometry]") {
+  // The links of a straight arm lie on one line; the orientation signs of its points are
+  // rounding noise (found by the random-scene property test: clearance -50 for links two apart).
+  auto rng = make_rng(3);
+  const double L = 128.5;
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double th = uniform(rng, -M_PI, M_PI);
+    const V o = random_point(rng, 1000.0), u(std::cos(th), std::sin(th));
+    std::vector<V> p;
+    // Positions as a motion computes them: on the line up to a few ulps of noise.
+    for (int i = 0; i <= 8; ++i) p.push_back(o + (double(i) * L) * u + 1e-13 * random_point(rng, 1.0));
+    for (int i = 0; i < 8; ++i)
+      for (int j = i + 2; j < 8; ++j) {
+        const double expect = double(j - i - 1) * L;
+        worst = std::max(worst, std::abs(hrmplan::segment_segment(p[size_t(i)], p[size_t(i) + 1], p[size_t(j)], p[size_t(j) + 1]).distance - expect));
+        REQUIRE_FALSE(hrmplan::segments_intersect(p[size_t(i)], p[size_t(i) + 1], p[size_t(j)], p[size_t(j) + 1]));
+      }
+  }
+  REQUIRE(worst < 1e-9);
+}
+
 TEST_CASE("disc distances are signed", "[geometry]") {
   REQUIRE(hrmplan::point_disc(V(3, 4), V(0, 0), 2.0).distance == Approx(3.0));
   REQUIRE(hrmplan::point_disc(V(0.5, 0), V(0, 0), 2.0).distance == Approx(-1.5));

@@ -277,6 +277,22 @@ TEST_CASE("planner: the same seed gives the same plan", "[planner]") {
   CHECK(a.iterations == b.iterations);
 }
 
+TEST_CASE("planner: at clearance margin 0 the final verification accepts a straight arm's valid plan", "[planner]") {
+  // Found by the random-scene property test (tests/python/test_no_false_safety.py): collinear
+  // non-neighbour links read as crossing (self clearance -50) from rounding noise in
+  // segments_intersect(), so a valid plan came back failed.
+  const Scene sc = read_scene(std::string(HRMPLAN_TEST_DATA_DIR) + "/regressions/cavity-38-margin0-verify.scene.json");
+  PlannerOptions o;
+  o.seed = 1;
+  o.time_limit = 60.0;
+  o.reference.time_limit = 60.0;
+  o.clearance_margin = 0.0;
+  const PlannerResult r = plan_dse(sc, o);
+  INFO(r.message);
+  REQUIRE(r.status == PlanStatus::reached);
+  CHECK(r.min_self_clearance > 0);
+}
+
 TEST_CASE("planner: a given reference (plan_local) and a non-paper robot", "[planner]") {
   // L-corner of the reference planner's tests with a 6-link robot of 90 mm links, half width 15,
   // joint limit 70 degrees: the start backbone is rebuilt for it.

@@ -379,10 +379,8 @@ def test_collinear_links_are_not_crossing():
         assert r.min_self_clearance == pytest.approx(L - 2 * HW, abs=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="open planner bug (reported, not fixed here): distance2d.hpp segments_intersect() "
-                   "reads rounding-noise orientations of collinear links as a crossing, so the final verification "
-                   "rejects a valid plan; conservative (a false failure, never a false safety)")
 def test_margin0_verification_accepts_its_valid_plan():
+    """Collinear links of a straight arm were read as crossing (distance2d segments_intersect, fixed)."""
     d = json.loads((REGRESSIONS / "cavity-38-margin0-verify.scene.json").read_text())
     unverified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, clearance_margin=0.0, verify=False)
     assert str(unverified.status) == "reached" and chk.check_plan(d, unverified).ok

@@ -53,6 +53,11 @@ Scalar orient(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const Vec2<Scalar>& 
 template <class Scalar>
 bool segments_intersect(const Vec2<Scalar>& a0, const Vec2<Scalar>& a1, const Vec2<Scalar>& b0,
                         const Vec2<Scalar>& b1) {
+  // Disjoint bounding boxes: no common point. Exact, and it keeps rounding noise in the signs
+  // below from reading two separate collinear segments (the links of a straight arm) as crossing.
+  if (std::max(a0.x(), a1.x()) < std::min(b0.x(), b1.x()) || std::max(b0.x(), b1.x()) < std::min(a0.x(), a1.x()) ||
+      std::max(a0.y(), a1.y()) < std::min(b0.y(), b1.y()) || std::max(b0.y(), b1.y()) < std::min(a0.y(), a1.y()))
+    return false;
   const Scalar d1 = orient(b0, b1, a0), d2 = orient(b0, b1, a1);
   const Scalar d3 = orient(a0, a1, b0), d4 = orient(a0, a1, b1);
   if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
