@@ -206,15 +206,12 @@ Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool se
     return v;
   }
   if (self_check && su.hw > 0) {
-    const int n = 8;
-    for (int k = 1; k <= n; ++k) {
-      const double s = x0 + (x1 - x0) * k / n;
-      const double d = detail::self_clearance(path, s, su.hw);
-      if (d == d && d <= su.margin) {
-        v.reason = Reason::self;
-        v.value = d;
-        return v;
-      }
+    // Certified between its 8 samples (a thin overlap between samples is not missed).
+    const double d = detail::certified_self_clearance(path, x0, x1, su.hw, su.margin, 8);
+    if (d == d && d <= su.margin) {
+      v.reason = Reason::self;
+      v.value = d;
+      return v;
     }
   }
   return v;
@@ -597,11 +594,16 @@ std::string verify_motion(const Setup& su, const FollowTheLeaderd& path, Planner
     if ((k & 255) == 255 && late()) return late_msg(detail::concat("motion sample at tip arc ", fmt(s), " of ", fmt(S)));
     const Eigen::VectorXd q = motion.joints(s);
     jmax = std::max(jmax, q.cwiseAbs().maxCoeff());
-    if (su.hw > 0 && k % 2 == 0) {
-      const double d = detail::self_clearance(path, path.start_arc() + s, su.hw);
+  }
+  // Self clearance certified between samples (every L/32 of tip travel), node step by node step.
+  if (su.hw > 0)
+    for (int i = su.links; i + 1 < n; ++i) {
+      if ((i & 15) == 0 && late()) return late_msg(detail::concat("self-clearance check at node index ", i, " of ", n));
+      const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
+      const int steps = std::max(2, int(std::ceil((x1 - x0) / su.L * 32)));
+      const double d = detail::certified_self_clearance(path, x0, x1, su.hw, 0.0, steps);
       if (d == d) self = std::min(self, d);
     }
-  }
   res.max_joint_angle = jmax;
   res.min_self_clearance = self;
   if (!(h.distance > 0))

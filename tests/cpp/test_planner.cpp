@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 
 using namespace hrmplan;
@@ -201,6 +202,43 @@ TEST_CASE("planner joints: two 80-degree corners one link apart bend a joint to 
   CAPTURE(refined * 180 / kPi, brute * 180 / kPi);
   CHECK(brute * 180 / kPi > 100.0);
   CHECK(refined == Approx(brute).margin(1e-6));
+}
+
+TEST_CASE("planner self clearance: certified between samples against dense brute-force sampling", "[planner]") {
+  // Curled random chains (self-overlap likely). A certified check may only prove a threshold the
+  // dense minimum is above; plain sampling at the same points misses some overlaps (found by the
+  // random-scene property test: a 0.71 mm overlap between the planner's 8 samples).
+  auto rng = hrmplan::test::make_rng(77);
+  const double L = 1.0, hw = 0.12;
+  int missed_by_plain = 0, proven_below = 0, cases = 0;
+  for (int c = 0; c < (hrmplan::test::kSanitized ? 20 : 80); ++c) {
+    std::vector<double> defl;
+    const double sign = c % 2 ? 1.0 : -1.0;
+    for (int i = 0; i < 6; ++i) defl.push_back(sign * hrmplan::test::uniform(rng, 0.4, 1.5));
+    const FollowTheLeaderd m(chain(L, 6, defl), 6, L);
+    const double x0 = m.start_arc(), x1 = m.end_arc();
+    double dense = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 6000; ++k) {
+      const double d = detail::self_clearance(m, x0 + (x1 - x0) * k / 6000.0, hw);
+      if (d == d) dense = std::min(dense, d);
+    }
+    if (!std::isfinite(dense)) continue;
+    ++cases;
+    CAPTURE(c, dense);
+    double plain = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 4; ++k) plain = std::min(plain, detail::self_clearance(m, x0 + (x1 - x0) * k / 4.0, hw));
+    missed_by_plain += plain > dense + 0.02;
+    // Never proves a threshold above the (dense, hence true-or-higher) minimum...
+    REQUIRE(detail::certified_self_clearance(m, x0, x1, hw, dense + 1e-9, 48) <= dense + 1e-9);
+    // ...and proves one a little below it (8 samples per link of travel, as the planner).
+    const double t = dense - 0.01;
+    const double got = detail::certified_self_clearance(m, x0, x1, hw, t, 48);  // 8 per link, as the planner
+    proven_below += got > t;
+  }
+  CAPTURE(cases, missed_by_plain, proven_below);
+  REQUIRE(cases >= 10);
+  CHECK(missed_by_plain >= 1);
+  CHECK(proven_below >= cases * 9 / 10);
 }
 
 TEST_CASE("planner: maximum expanded size is the paper's 89.25 mm", "[planner]") {

@@ -389,21 +389,28 @@ def test_margin0_verification_accepts_its_valid_plan():
 
 
 def test_self_overlap_between_the_planners_samples_is_caught():
-    """tests/data/regressions/near-start-740-self-overlap: without its final verification the
-    planner returns a plan whose links 1 and 8 overlap for only ~3.4 mm of tip travel; the referee
-    finds it (between its regular samples too), and the verified call does not say reached."""
+    """tests/data/regressions/near-start-740-self-overlap: the planner's search once checked self
+    overlap at 8 samples per step and accepted a step where links 1 and 8 overlap for only ~3.4 mm
+    of tip travel (its final verification caught it by luck). The search now certifies the self
+    clearance between its samples, so even without the final verification every plan it calls
+    reached passes the referee, and the verified call agrees."""
     d = json.loads((REGRESSIONS / "near-start-740-self-overlap.scene.json").read_text())
     unverified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0, verify=False)
-    assert str(unverified.status) == "reached"
-    r = chk.check_plan(d, unverified)
-    assert not r.ok and r.first_contact is not None and r.first_contact["kind"] == "link", r.problems
-    assert r.min_self_clearance < 0
-    # brute force: the overlap is real
-    path = np.asarray(unverified.path)
-    s = np.linspace(r.first_contact["s"] - 5, r.first_contact["s"] + 5, 401)
-    bb = brute_ftl(path, s)
-    a0, a1, b0, b1 = bb[:, 0], bb[:, 1], bb[:, 7], bb[:, 8]
-    gap = np.min([seg_point(a0, b0, b1), seg_point(a1, b0, b1), seg_point(b0, a0, a1), seg_point(b1, a0, a1)], axis=0)
-    assert gap.min() < 2 * HW
     verified = hrmplan.plan(parse(d), method="dse", seed=1, time_limit=10.0)
-    assert str(verified.status) == "failed" and "non-neighbour links" in verified.message
+    assert str(unverified.status) == str(verified.status)
+    if str(unverified.status) == "reached":
+        r = chk.check_plan(d, unverified)
+        assert r.ok, r.problems
+        assert r.min_self_clearance > 0
+        # brute force over the whole motion: no non-neighbour pair comes within 2 half widths
+        path = np.asarray(unverified.path)
+        arcs = np.concatenate([[0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+        s = np.linspace(0.0, arcs[-1] - arcs[LINKS], 4001)
+        bb = brute_ftl(path, s)
+        for a in range(bb.shape[1] - 1):
+            for b in range(a + 2, bb.shape[1] - 1):
+                a0, a1, b0, b1 = bb[:, a], bb[:, a + 1], bb[:, b], bb[:, b + 1]
+                gap = np.min([seg_point(a0, b0, b1), seg_point(a1, b0, b1), seg_point(b0, a0, a1), seg_point(b1, a0, a1)], axis=0)
+                assert gap.min() >= 2 * HW - 1e-2, (a, b, gap.min())  # brute force resolves ~1e-3 mm
+    else:
+        assert verified.message

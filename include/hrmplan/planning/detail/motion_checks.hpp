@@ -26,4 +26,17 @@ double max_trailing_joint(const FollowTheLeaderd& motion, double x0, double x1, 
 /// there are no such pairs, NaN when the backbone would start before path[0].
 double self_clearance(const FollowTheLeaderd& motion, double x, double half_width);
 
+/// Self clearance over the whole stretch of tip arcs [x0, x1], certified between samples: a
+/// backbone point slides along the path, so between two tip positions no point of a link moves
+/// more than the larger arc change D_a of its two end points, and a pair's distance changes by at
+/// most D_a + D_b. With `samples` uniform samples, each interval where some pair's bound
+/// max(value at either end) - D_a - D_b is not above `threshold` is halved (up to `max_depth`
+/// times). Returns the smallest sampled value
+/// when every interval is proven above `threshold`; otherwise a value <= threshold: the first
+/// sample at or below it, or the bound of an interval that could not be proven. Tip arcs whose
+/// backbone would start before path[0] are skipped (as self_clearance() gives NaN there); +inf
+/// when there are no non-neighbour pairs.
+double certified_self_clearance(const FollowTheLeaderd& motion, double x0, double x1, double half_width,
+                                double threshold, int samples, int max_depth = 16);
+
 }  // namespace hrmplan::detail
