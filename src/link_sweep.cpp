@@ -58,6 +58,14 @@ LinkSweep::LinkSweep(const FollowTheLeaderd& m, double half_width, double tolera
   if (!std::isfinite(a0) || !std::isfinite(a1) || a0 < m.start_arc() - slack || a1 > m.end_arc() + slack || a0 > a1)
     detail::raise("tip range [", a0, ", ", a1, "]: expected start_arc ", m.start_arc(), " <= tip_from <= tip_to <= end_arc ",
                   m.end_arc());
+  if (!(a1 > a0)) {  // no travel: the swept set is the links at rest
+    const Eigen::VectorXd arcs = m.backbone_arcs(a0);
+    for (Eigen::Index k = 0; k + 1 < arcs.size(); ++k) {
+      region_.add_segment(m.point_at(arcs[k]), m.point_at(arcs[k + 1]), -1);
+      ++stats_.segments;
+    }
+    return;
+  }
   const int K = m.nodes();
   const double snap = 1e-7;
 

@@ -273,6 +273,27 @@ TEST_CASE("the bundled two-pillars plan clears by about 3 mm", "[envelope]") {
   REQUIRE(res.distance == Approx(double(jp["stats"]["min_clearance"])).margin(0.05));
 }
 
+TEST_CASE("link sweep of a motion without travel is the links at rest", "[envelope]") {
+  // Found by fuzz_planner: tip_from == tip_to gave an empty region (clearance +inf).
+  const double L = 128.5, d = 25;
+  const P2 path = make_chain(3, L, {0.7, -0.4});
+  const hrmplan::FollowTheLeaderd m(path, 3, L, hrmplan::NodeSpacing::any);
+  for (const double tip : {m.start_arc(), 0.5 * (m.start_arc() + m.end_arc()), m.end_arc()}) {
+    CAPTURE(tip);
+    const hrmplan::LinkSweep sweep(m, d, 1e-3, tip, tip);
+    REQUIRE(sweep.region().pieces().size() == 3);
+    std::vector<Link> rest;
+    const auto arcs = m.backbone_arcs(tip);
+    for (int k = 0; k < 3; ++k) rest.push_back({m.point_at(arcs[k]), m.point_at(arcs[k + 1])});
+    auto rng = make_rng(71);
+    for (int q = 0; q < 50; ++q) {
+      const V2 ctr(uniform(rng, -200, 600), uniform(rng, -300, 300));
+      const double rad = uniform(rng, 0, 60);
+      REQUIRE(hrmplan::circle_clearance(sweep.region(), ctr, rad).distance == Approx(brute_circle(rest, ctr, rad, d)).margin(1e-9));
+    }
+  }
+}
+
 TEST_CASE("bad link sweeps are rejected with the value named", "[envelope]") {
   // (The chain checks themselves are in test_io_follow_the_leader.cpp.)
   using Catch::Contains;
