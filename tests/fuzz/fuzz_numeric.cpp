@@ -271,7 +271,8 @@ void fuzz_prediction(FuzzedDataProvider& in) {
     const double d = (g - before).norm();
     const bool last_end = (i + 1 == res.nodes.rows()) && res.status == hrmplan::PredictionStatus::reached_end;
     if (last_end) {
-      FUZZ_CHECK(d > 0 && d <= L * (1 + 1e-9) + 1e-12 * scale, "end node not within (0, L]: " + str(d));
+      // A link below the coordinates' resolution (numeric_range.hpp) may end on its predecessor.
+      FUZZ_CHECK((d > 0 || L <= 1e-12 * scale) && d <= L * (1 + 1e-9) + 1e-12 * scale, "end node not within (0, L]: " + str(d));
     } else {
       FUZZ_CHECK(std::abs(d - L) <= 1e-9 * L + 1e-12 * scale,
                  "node " + std::to_string(i) + " is " + str(d) + " from its predecessor, L = " + str(L));
