@@ -20,6 +20,10 @@
 /// chord_ahead, backbone_arcs) take and return arc lengths `x` measured from path[0], so the tip
 /// at `s` is at x = start_arc() + s. The chord searches are closed form (one quadratic per
 /// segment visited, in a cancellation-free form), so backbones are exact to rounding.
+/// Conditioning: at a node deflection of exactly 90 degrees the trailing root is tangential, so
+/// a rounding-size change of the chain (float vs double, or a 1-ulp change of a node) can move a
+/// trailing point by a good part of a link there (tests/fuzz/README.md); deflections a little
+/// below 90 degrees are well conditioned.
 ///
 /// This is the library's one implementation of the motion: plan frames, plan I/O, the planner,
 /// LinkSweep and chain_clearance all use it (python/hrmplan/check.py keeps an independent one on
