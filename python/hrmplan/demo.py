@@ -177,7 +177,9 @@ def _cavity_figure(path, scene, results, plans) -> None:
         if plan.message:
             import textwrap
 
-            title += "\n" + "\n".join(textwrap.wrap(plan.message, 95)[:3])
+            # The reason, not the whole diagnosis (the plan file has all of it).
+            reason = plan.message.split("; ")[0]
+            title += "\n" + "\n".join(textwrap.wrap(reason, 95, max_lines=3, placeholder=" ..."))
         ax.set_title(title, fontsize=8)
         ax.set_aspect("equal")
         ax.autoscale_view()
