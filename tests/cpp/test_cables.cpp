@@ -246,6 +246,47 @@ TEMPLATE_TEST_CASE("cable Jacobian matches central differences and is sparse", "
   }
 }
 
+TEMPLATE_TEST_CASE("cable length rates never exceed the holes' speed sqrt(rho^2 + h^2)", "[cables]", float, double) {
+  // The bound holds for the exact derivative everywhere (checked in double by central differences
+  // over the whole angle range, bends far beyond the physical range included); the kernel clamps
+  // to it, which matters only where a crossing's length passes near 0 (found by fuzz_float:
+  // float entry -5.1e9 against -26.7 in double).
+  using S = TestType;
+  using Vec = typename CableKinematics<S>::Vector;
+  using Mat = typename CableKinematics<S>::Matrix;
+  const CableLayout lay = CableLayout::paper();
+  const double bound = std::sqrt(lay.rho * lay.rho + lay.h * lay.h);
+  const CableKinematics<S> ck(lay, 8);
+  const CableKinematicsd ckd(lay, 8);
+  std::mt19937 rng(43);
+  double worst_fd = 0;
+  for (int t = 0; t < 40; ++t) {
+    const Eigen::VectorXd q = random_q(rng, 16, 3.1);
+    Mat J(24, 16);
+    ck.jacobian(Vec(q.cast<S>()), J);
+    REQUIRE(J.allFinite());
+    REQUIRE(double(J.cwiseAbs().maxCoeff()) <= bound * (1 + 1e-6));
+    const double e = 1e-6;
+    for (int i = 0; i < 16; ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += e;
+      qm[i] -= e;
+      worst_fd = std::max(worst_fd, ((ckd.lengths(qp) - ckd.lengths(qm)) / (2 * e)).cwiseAbs().maxCoeff());
+    }
+  }
+  CAPTURE(worst_fd, bound);
+  REQUIRE(worst_fd <= bound * (1 + 1e-6));
+  REQUIRE(worst_fd >= 0.5 * bound);  // the bound is not loose by orders of magnitude
+  // The fuzz_float input: q0 = float(-pi), the others float(-2 pi).
+  Vec q(16);
+  q.setConstant(S(-2 * 3.14159265358979323846));
+  q[0] = S(-3.14159265358979323846);
+  Mat J(24, 16);
+  ck.jacobian(q, J);
+  REQUIRE(J.allFinite());
+  REQUIRE(double(J.cwiseAbs().maxCoeff()) <= bound * (1 + 1e-6));
+}
+
 TEMPLATE_TEST_CASE("inverse round trip q -> lengths -> q", "[cables]", float, double) {
   using S = TestType;
   using Vec = typename CableKinematics<S>::Vector;

@@ -343,7 +343,7 @@ void fuzz_cables(FuzzedDataProvider& in) {
     qf[i] = float(small ? in.ConsumeFloatingPointInRange<double>(-0.6, 0.6) : fnum(in, kPi));
   // Compared only where eq. (4) is physical: every joint's bend acos(cos q_M cos q_N) below
   // max_bend_angle() (90 degrees here). Beyond it a crossing can pass through length 0, where the
-  // float Jacobian is wrong (known-bugs/float-cable-jacobian-zero-crossing, README).
+  // derivative is undefined and float and double differ (README finding 8).
   for (int k = 0; k < dof / 2; ++k)
     if (std::isfinite(qf[2 * k]) && std::isfinite(qf[2 * k + 1]) &&
         std::acos(std::cos(double(qf[2 * k])) * std::cos(double(qf[2 * k + 1]))) >= paperd.layout().max_bend_angle() * 0.95)

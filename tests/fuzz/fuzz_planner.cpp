@@ -314,9 +314,8 @@ void check_plan_result(const hrmplan::Scene& sc, const hrmplan::PlannerOptions& 
   const hrmplan::FollowTheLeaderd motion(path, links, L, hrmplan::NodeSpacing::plan, limit);
   if (sc.obstacles.empty() && sc.walls.empty()) return;
   if (!(motion.length() > 0)) {
-    // No travel (target within tolerance of the start tip). LinkSweep of a zero-length motion is
-    // empty (clearance +inf; known-bugs/planner-zero-travel-sweep-empty, README): check the links
-    // at rest directly.
+    // No travel (target within tolerance of the start tip): check the links at rest directly
+    // (LinkSweep of a zero-length motion was once empty, README finding 7).
     double rest = std::numeric_limits<double>::infinity();
     for (int k = 0; k < links; ++k)
       rest = std::min(rest, segment_scene_distance(path.row(k).transpose(), path.row(k + 1).transpose(), sc) - hw);

@@ -208,6 +208,13 @@ void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen:
   if (len)
     for (int c = 0; c < m_; ++c) len[c] = Scalar(0);
   detail::CableJointCoeffs<Scalar> co;
+  // |dL/dq| <= sqrt(rho^2 + h^2): a joint angle turns the upper hole about an axis through the
+  // joint centre, at distance sqrt(rho^2 + h^2) from it, and a distance changes no faster than
+  // an end point moves. d(L^2) / (2 L) cancels where a crossing's length passes near 0 (only
+  // beyond max_bend_angle()); in float the rounding of L^2 then gives huge quotients. Clamping
+  // to the bound changes nothing elsewhere (the exact value is within it).
+  const Scalar bound = sqrt(rho_ * rho_ + h_ * h_);
+  auto clamp_rate = [bound](Scalar v) { return std::clamp(v, -bound, bound); };
   for (int k = 0; k < n_; ++k) {
     Eigen::Array<Scalar, 2, 1> ang(q[2 * k], q[2 * k + 1]), s, c;
     detail::sincos_block(ang, s, c);
@@ -224,8 +231,8 @@ void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen:
         const Scalar Lk = sqrt(std::max(L2, Scalar(0)));
         if (len) len[cb] += Lk;
         if (Lk > Scalar(0)) {  // dL = d(L^2) / (2 L); no derivative where the holes meet
-          J[cb * rs + (2 * k) * cs] = dm / (Scalar(2) * Lk);
-          J[cb * rs + (2 * k + 1) * cs] = dn / (Scalar(2) * Lk);
+          J[cb * rs + (2 * k) * cs] = clamp_rate(dm / (Scalar(2) * Lk));
+          J[cb * rs + (2 * k + 1) * cs] = clamp_rate(dn / (Scalar(2) * Lk));
         }
       }
   }
