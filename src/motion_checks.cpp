@@ -16,18 +16,13 @@ namespace {
 using V2 = Eigen::Vector2d;
 
 /// The trailing end T of the link leading at x and the trailing end U of the link behind it;
-/// false when U would lie before path[0].
+/// false when U would lie before path[0]. chord_behind_point gives each point with its arc (no
+/// second search over the nodes, no exception on the undefined stretch).
 bool trailing_points(const FollowTheLeaderd& m, double x, V2& P, V2& T, V2& U) {
-  try {
-    const double t = m.chord_behind(x);
-    const double u = m.chord_behind(t);
-    P = m.point_at(x);
-    T = m.point_at(t);
-    U = m.point_at(u);
-    return true;
-  } catch (const InvalidArgument&) {
-    return false;
-  }
+  double t = 0, u = 0;
+  if (!m.chord_behind_point(x, t, T) || !m.chord_behind_point(t, u, U)) return false;
+  P = m.point_at(x);
+  return true;
 }
 
 /// Cosine of the trailing joint at x (both links have length L): the joint's |angle| grows as
@@ -92,50 +87,67 @@ namespace {
 /// Smallest distance minus 2 half_width between non-neighbour links of backbone points bb. When
 /// `pairs` is given it receives, for every non-neighbour pair (a, b > a + 1) in order, a lower
 /// bound of that pair's value (exact, or from the links' midpoints where the pair was skipped).
-double pair_clearance(const std::vector<V2>& bb, double link_length, double half_width,
-                      std::vector<double>* pairs = nullptr) {
-  const int links = int(bb.size()) - 1;
+double pair_clearance(const V2* bb, int links, double link_length, double half_width, double* pairs = nullptr) {
   double best = std::numeric_limits<double>::infinity();
-  if (pairs) pairs->clear();
   const double reach = link_length + 2 * half_width;  // two links farther apart than this cannot meet
+  size_t p = 0;
   for (int a = 0; a < links; ++a) {
     const V2 ma = 0.5 * (bb[size_t(a)] + bb[size_t(a) + 1]);
     for (int b = a + 2; b < links; ++b) {
       const V2 mb = 0.5 * (bb[size_t(b)] + bb[size_t(b) + 1]);
       const double far = (ma - mb).norm() - reach;  // a lower bound of the pair's value
       if (far >= best) {
-        if (pairs) pairs->push_back(far);
+        if (pairs) pairs[p++] = far;
         continue;
       }
       const double d = segment_segment<double>(bb[size_t(a)], bb[size_t(a) + 1], bb[size_t(b)], bb[size_t(b) + 1]).distance -
                        2 * half_width;
-      if (pairs) pairs->push_back(d);
+      if (pairs) pairs[p++] = d;
       best = std::min(best, d);
     }
   }
   return best;
 }
 
-/// A tip position's backbone arcs and self clearance (NaN clearance when undefined there).
-struct SelfSample {
-  double x = 0, value = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd arcs;
-  std::vector<double> pairs;  // per-pair lower bounds (pair_clearance order)
-};
+/// The samples of one certified_self_clearance() call in flat arrays (sample k: arcs at
+/// k (links+1), pair bounds at k pairs), reused between calls of a thread so that a sample
+/// allocates nothing once the arrays have grown.
+struct SelfSamples {
+  int links = 0;
+  size_t pairs = 0;
+  std::vector<double> x, value, arcs, bounds;
+  std::vector<V2> bb;  // scratch backbone points
 
-SelfSample self_sample(const FollowTheLeaderd& m, double x, double half_width) {
-  SelfSample out;
-  out.x = x;
-  try {
-    out.arcs = m.backbone_arcs(x);
-  } catch (const InvalidArgument&) {
-    return out;
+  void reset(int n_links) {
+    links = n_links;
+    pairs = n_links >= 3 ? size_t(n_links - 1) * size_t(n_links - 2) / 2 : 0;
+    x.clear();
+    value.clear();
+    arcs.clear();
+    bounds.clear();
+    bb.resize(size_t(n_links) + 1);
   }
-  std::vector<V2> bb(size_t(out.arcs.size()));
-  for (Eigen::Index k = 0; k < out.arcs.size(); ++k) bb[size_t(k)] = m.point_at(out.arcs[k]);
-  out.value = pair_clearance(bb, m.link_length(), half_width, &out.pairs);
-  return out;
-}
+  const double* arcs_of(size_t k) const { return arcs.data() + k * size_t(links + 1); }
+  const double* bounds_of(size_t k) const { return bounds.data() + k * pairs; }
+
+  /// Adds the sample at tip arc t: its backbone arcs (bitwise FollowTheLeader::backbone_arcs)
+  /// and self clearance (NaN when undefined there); returns its index.
+  size_t add(const FollowTheLeaderd& m, double t, double half_width) {
+    const size_t k = x.size();
+    x.push_back(t);
+    value.push_back(std::numeric_limits<double>::quiet_NaN());
+    arcs.resize(arcs.size() + size_t(links) + 1);
+    bounds.resize(bounds.size() + pairs);
+    double* a = arcs.data() + k * size_t(links + 1);
+    a[links] = t;
+    if (!std::isfinite(t)) return k;  // backbone_arcs throws there
+    bb[size_t(links)] = m.point_at(t);
+    for (int j = links - 1; j >= 0; --j)
+      if (!m.chord_behind_point(a[j + 1], a[j], bb[size_t(j)])) return k;
+    value[k] = pair_clearance(bb.data(), links, m.link_length(), half_width, bounds.data() + k * pairs);
+    return k;
+  }
+};
 
 }  // namespace
 
@@ -151,55 +163,62 @@ double self_clearance(const FollowTheLeaderd& m, double x, double half_width) {
   }
   std::vector<V2> bb(size_t(links) + 1);
   for (int k = 0; k <= links; ++k) bb[size_t(k)] = pts.row(k).transpose();
-  return pair_clearance(bb, m.link_length(), half_width);
+  return pair_clearance(bb.data(), links, m.link_length(), half_width);
 }
 
 double certified_self_clearance(const FollowTheLeaderd& m, double x0, double x1, double half_width, double threshold,
                                 int samples, int max_depth) {
   samples = std::max(samples, 1);
   double best = std::numeric_limits<double>::infinity();
-  std::vector<SelfSample> pts;
-  pts.reserve(size_t(samples) + 1);
+  thread_local SelfSamples pts;
+  pts.reset(m.links());
   for (int k = 0; k <= samples; ++k) {
-    pts.push_back(self_sample(m, x0 + (x1 - x0) * k / samples, half_width));
-    const double v = pts.back().value;
+    const size_t idx = pts.add(m, x0 + (x1 - x0) * k / samples, half_width);
+    const double v = pts.value[idx];
     if (v == v) {
       if (v <= threshold) return v;
       best = std::min(best, v);
     }
   }
   if (!(best < std::numeric_limits<double>::infinity())) return best;  // no pairs, or nothing defined
-  // Depth-first over the intervals: prove each, or halve it.
+  // Depth-first over the intervals (sample indices): prove each, or halve it.
   struct Interval {
-    SelfSample a, b;
+    size_t a, b;
     int depth;
   };
-  std::vector<Interval> todo;
-  for (int k = samples; k > 0; --k) todo.push_back({pts[size_t(k) - 1], pts[size_t(k)], 0});
+  thread_local std::vector<Interval> todo;
+  thread_local std::vector<double> moved;
+  todo.clear();
+  for (int k = samples; k > 0; --k) todo.push_back({size_t(k) - 1, size_t(k), 0});
+  const int links = pts.links;
+  moved.resize(size_t(std::max(links, 0)));
   while (!todo.empty()) {
-    Interval iv = std::move(todo.back());
+    const Interval iv = todo.back();
     todo.pop_back();
-    if (!(iv.a.value == iv.a.value) || !(iv.b.value == iv.b.value)) continue;  // undefined at an end
+    if (!(pts.value[iv.a] == pts.value[iv.a]) || !(pts.value[iv.b] == pts.value[iv.b])) continue;  // undefined at an end
     // Per pair: the larger end value minus how far each of its two links can move (the larger
     // arc change of a link's two end points).
-    const Eigen::Index links = iv.a.arcs.size() - 1;
-    Eigen::VectorXd moved(links);
-    for (Eigen::Index k = 0; k < links; ++k)
-      moved[k] = std::max(std::abs(iv.b.arcs[k] - iv.a.arcs[k]), std::abs(iv.b.arcs[k + 1] - iv.a.arcs[k + 1]));
+    const double* aa = pts.arcs_of(iv.a);
+    const double* ab = pts.arcs_of(iv.b);
+    for (int k = 0; k < links; ++k)
+      moved[size_t(k)] = std::max(std::abs(ab[k] - aa[k]), std::abs(ab[k + 1] - aa[k + 1]));
+    const double* pa = pts.bounds_of(iv.a);
+    const double* pb = pts.bounds_of(iv.b);
     double bound = std::numeric_limits<double>::infinity();
     size_t p = 0;
-    for (Eigen::Index a = 0; a < links; ++a)
-      for (Eigen::Index b = a + 2; b < links; ++b, ++p)
-        bound = std::min(bound, std::max(iv.a.pairs[p], iv.b.pairs[p]) - moved[a] - moved[b]);
+    for (int a = 0; a < links; ++a)
+      for (int b = a + 2; b < links; ++b, ++p)
+        bound = std::min(bound, std::max(pa[p], pb[p]) - moved[size_t(a)] - moved[size_t(b)]);
     if (bound > threshold) continue;
     if (iv.depth >= max_depth) return bound;
-    SelfSample mid = self_sample(m, 0.5 * (iv.a.x + iv.b.x), half_width);
-    if (mid.value == mid.value) {
-      if (mid.value <= threshold) return mid.value;
-      best = std::min(best, mid.value);
+    const size_t mid = pts.add(m, 0.5 * (pts.x[iv.a] + pts.x[iv.b]), half_width);
+    const double mv = pts.value[mid];
+    if (mv == mv) {
+      if (mv <= threshold) return mv;
+      best = std::min(best, mv);
     }
-    todo.push_back({mid, std::move(iv.b), iv.depth + 1});
-    todo.push_back({std::move(iv.a), std::move(mid), iv.depth + 1});
+    todo.push_back({mid, iv.b, iv.depth + 1});
+    todo.push_back({iv.a, mid, iv.depth + 1});
   }
   return best;
 }

@@ -427,3 +427,54 @@ TEST_CASE("follow-the-leader: push_node rejects what check_path rejects and leav
   CHECK(g.nodes() == 6);
   CHECK(g.end_arc() == Approx(3.5 * L));
 }
+
+TEST_CASE("follow-the-leader: chord_behind_point is bitwise chord_behind and point_at", "[follow_the_leader]") {
+  auto rng = hrmplan::test::make_rng(911);
+  const double L = 128.5;
+  const int chains = hrmplan::test::kSanitized ? 4 : 20;
+  const auto same = [](const V2& a, const V2& b) { return a.x() == b.x() && a.y() == b.y(); };
+  for (int c = 0; c < chains; ++c) {
+    // Plan spacing (every link one L) and short segments (links straddle nodes).
+    const bool any = c % 2 == 1;
+    Points path = random_path(rng, 4, L, 8, 1.4);
+    if (any) {
+      std::vector<double> defl, lengths;
+      for (int i = 0; i < 9; ++i) {
+        defl.push_back(hrmplan::test::uniform(rng, -1.4, 1.4));
+        lengths.push_back(L * hrmplan::test::uniform(rng, 0.05, 1.0));
+      }
+      path = make_chain(4, L, defl, lengths);
+    }
+    const FollowTheLeaderd m(path, 4, L, any ? NodeSpacing::any : NodeSpacing::plan);
+    std::vector<double> xs = {-1.0, 0.0, 0.5 * L, L, m.start_arc(), m.end_arc(), m.end_arc() + L, NAN, INFINITY};
+    for (int i = 0; i < m.nodes(); ++i) xs.push_back(m.node_arc(i));
+    for (int q = 0; q < 200; ++q) xs.push_back(hrmplan::test::uniform(rng, 0.0, m.end_arc()));
+    for (const double x : xs) {
+      CAPTURE(c, x);
+      double arc = -7;
+      V2 p(-7, -7);
+      bool threw = false;
+      double b = 0;
+      try {
+        b = m.chord_behind(x);
+      } catch (const hrmplan::InvalidArgument&) {
+        threw = true;
+      }
+      const bool ok = m.chord_behind_point(x, arc, p);
+      REQUIRE(ok == !threw);
+      if (!ok) {
+        CHECK(arc == -7);  // left unchanged
+        continue;
+      }
+      CHECK(arc == b);
+      CHECK(same(p, m.point_at(b)));
+      // Chained, as the joint check and the backbone walk use it.
+      double arc2 = 0;
+      V2 p2;
+      if (m.chord_behind_point(arc, arc2, p2)) {
+        CHECK(arc2 == m.chord_behind(b));
+        CHECK(same(p2, m.point_at(arc2)));
+      }
+    }
+  }
+}

@@ -167,6 +167,12 @@ public:
   /// only link_length within 1e-6 relative) is taken as path[0].
   /// \throws InvalidArgument for a non-finite x, or when that point would lie before path[0]
   Scalar chord_behind(Scalar x) const;
+  /// chord_behind() that also gives the point and never throws (for hot loops: the planner's
+  /// joint and self-overlap checks): on success `arc` is bitwise chord_behind(x) and `point`
+  /// bitwise point_at(arc), found without a second search over the nodes. Returns false (and
+  /// leaves both unchanged) exactly where chord_behind() throws: a non-finite or negative x, or
+  /// a point before path[0].
+  bool chord_behind_point(Scalar x, Scalar& arc, Vector2& point) const noexcept;
   /// Arc of the first point ahead of x at exactly one link_length from point_at(x); +infinity
   /// when there is none up to the last node.
   Scalar chord_ahead(Scalar x) const;
@@ -176,6 +182,8 @@ public:
   VectorX backbone_arcs(Scalar tip) const;
 
 private:
+  // segment_at(x) when x lies on segment `hint` (checked in O(1)), else the binary search.
+  int segment_at_hint(Scalar x, int hint) const noexcept;
   // The first point walking backwards from `from` (on segment from.segment, at most at from.u)
   // at exactly one link from `p`; false when it would lie before path[0] (by `*short_by`).
   bool search_behind(const PathPosition<Scalar>& from, const Vector2& p, PathPosition<Scalar>& out,

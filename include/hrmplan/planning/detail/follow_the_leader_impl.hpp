@@ -439,6 +439,32 @@ Scalar FollowTheLeader<Scalar>::chord_behind(Scalar x) const {
 }
 
 template <class Scalar>
+int FollowTheLeader<Scalar>::segment_at_hint(Scalar x, int hint) const noexcept {
+  // segment_at() is upper_bound - 1 clamped to [0, last]: on a non-decreasing array that is
+  // `hint` exactly when cumulative_[hint] <= x < cumulative_[hint + 1] (or hint is the last
+  // segment and cumulative_[hint] <= x).
+  const int last = int(path_.rows()) - 2;
+  if (hint >= 0 && hint <= last && cumulative_[hint] <= x && (hint == last || x < cumulative_[hint + 1])) return hint;
+  return segment_at(x);
+}
+
+template <class Scalar>
+bool FollowTheLeader<Scalar>::chord_behind_point(Scalar x, Scalar& arc, Vector2& point) const noexcept {
+  using std::isfinite;
+  // The same steps as chord_behind() + point_at(), with point_at(x) on the segment found once.
+  if (!isfinite(x) || !(x >= Scalar(0))) return false;
+  const int i = segment_at(x);
+  const Vector2 px = path_.row(i).transpose() + (x - cumulative_[i]) * dir_.row(i).transpose();
+  PathPosition<Scalar> out;
+  if (!search_behind({i, (x - cumulative_[i]) / seg_len_[i]}, px, out, nullptr)) return false;
+  const Scalar a = cumulative_[out.segment] + out.u * seg_len_[out.segment];
+  const int j = segment_at_hint(a, out.segment);
+  point = path_.row(j).transpose() + (a - cumulative_[j]) * dir_.row(j).transpose();
+  arc = a;
+  return true;
+}
+
+template <class Scalar>
 Scalar FollowTheLeader<Scalar>::chord_ahead(Scalar x) const {
   using std::sqrt;
   const Vector2 X = point_at(x);
