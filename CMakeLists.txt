@@ -53,7 +53,9 @@ add_library(hrmplan STATIC ${HRMPLAN_SOURCES})
 # The SIMD kinematics kernels must not fuse a*b+c (FMA) so that every instruction set, and a
 # batch versus a loop of single calls, give the same bits (see src/hrm_kernels.cpp). No errno
 # from sqrt either: with it GCC cannot vectorise the backbone inverse's lane loops.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hrm_kernels.cpp PROPERTIES
+# src/envelope_kernels.cpp likewise (its AVX2/AVX-512 loops equal the scalar CornerEnvelope::e2).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hrm_kernels.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/envelope_kernels.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>;$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
 add_library(hrmplan::hrmplan ALIAS hrmplan)
 set_target_properties(hrmplan PROPERTIES

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -58,6 +59,57 @@ void BM_EnvelopeBatch(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * n);
 }
 
+// The header's portable Eigen-block path (what sample_e1/e2<double> ran before the compiled,
+// run-time dispatched kernels of src/envelope_kernels.cpp; float still uses it).
+template <class S>
+void BM_EnvelopeBlocks(benchmark::State& st) {
+  const int n = int(st.range(0));
+  SampleData<S> d(n);
+  const auto& k = d.corner.constants();
+  using A = Eigen::Array<S, hrmplan::detail::kEnvelopeBlock<S>, 1>;
+  const bool inner = st.range(1) != 0;
+  for (auto _ : st) {
+    S* x = d.x.data();
+    S* y = d.y.data();
+    hrmplan::detail::run_blocks<S>(
+        d.t.data(), n,
+        [&k, inner](const A& tt, A& xx, A& yy) {
+          if (inner)
+            hrmplan::detail::e2_kernel<S>(tt, k, xx, yy);
+          else
+            hrmplan::detail::e1_kernel<S>(tt, k, xx, yy);
+        },
+        [x, y](Eigen::Index i, Eigen::Index r, const A& xx, const A& yy) { hrmplan::detail::store_soa(x, y, i, r, xx, yy); });
+    benchmark::DoNotOptimize(d.x.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * n);
+}
+
+// sample_e1/e2<double> with each compiled kernel forced (range(2): 0 baseline, 1 avx2, 2 avx512).
+void BM_EnvelopeIsa(benchmark::State& st) {
+  const int n = int(st.range(0));
+  SampleData<double> d(n);
+  const char* names[] = {"baseline", "avx2", "avx512"};
+  const std::string saved = hrmplan::detail::envelope_isa();
+  if (!hrmplan::detail::set_envelope_isa(names[st.range(2)])) {
+    st.SkipWithError("ISA not available on this CPU/compiler");
+    return;
+  }
+  for (auto _ : st) {
+    if (st.range(1) != 0)
+      hrmplan::sample_e2(d.corner, d.t.data(), n, d.x.data(), d.y.data());
+    else
+      hrmplan::sample_e1(d.corner, d.t.data(), n, d.x.data(), d.y.data());
+    benchmark::DoNotOptimize(d.x.data());
+    benchmark::ClobberMemory();
+  }
+  hrmplan::detail::set_envelope_isa(saved);
+  st.SetItemsProcessed(st.iterations() * n);
+  st.SetLabel(names[st.range(2)]);
+}
+BENCHMARK(BM_EnvelopeIsa)->ArgsProduct({{256, 65536}, {0, 1}, {0, 1, 2}})->ArgNames({"N", "E2", "isa"});
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int inner : {0, 1})
     for (int n : {16, 256, 4096, 65536, 100000}) b->Args({n, inner});
@@ -65,6 +117,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK_TEMPLATE(BM_EnvelopeScalar, double)->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_EnvelopeBlocks, double)->Apply(sizes);
 BENCHMARK_TEMPLATE(BM_EnvelopeBatch, double)->Apply(sizes);
 BENCHMARK_TEMPLATE(BM_EnvelopeScalar, float)->Apply(sizes);
 BENCHMARK_TEMPLATE(BM_EnvelopeBatch, float)->Apply(sizes);

@@ -13,9 +13,23 @@
 
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 namespace hrmplan {
+
+namespace detail {
+/// The compiled double samplers behind sample_e1/sample_e2<double> (src/envelope_kernels.cpp):
+/// E2 (inner) or E1 of the corner with constants `k` at t[0..n) into x, y. A SIMD kernel chosen
+/// at run time ("avx512", "avx2" or "baseline"; GCC x86 builds only, else always "baseline"),
+/// bit-identical to the scalar CornerEnvelope::e1/e2 at the default x86-64 flags.
+void envelope_sample_double(const CornerConstants<double>& k, bool inner, const double* t, long n, double* x,
+                            double* y);
+/// Which envelope kernel is active (HRMPLAN_ENVELOPE_ISA=baseline|avx2|avx512 lowers the start-up choice).
+const char* envelope_isa();
+/// Forces an envelope kernel (tests and benchmarks compare them); false if the CPU lacks it.
+bool set_envelope_isa(const std::string& name);
+}  // namespace detail
 
 /// E1 of `corner` at parameters t[0..n) (t = theta/alpha in [0, 1]) into x[i], y[i], corner frame.
 template <class Scalar>

@@ -2,6 +2,7 @@
 // Bodies of envelope_batch.hpp.
 
 #include <cmath>
+#include <type_traits>
 
 namespace hrmplan {
 namespace detail {
@@ -53,6 +54,10 @@ inline void store_soa(Scalar* x, Scalar* y, Eigen::Index i, Eigen::Index r,
 template <class Scalar>
 void sample_e1(const CornerEnvelope<Scalar>& corner, const Scalar* t, Eigen::Index n, Scalar* x, Scalar* y) {
   const auto& k = corner.constants();
+  if constexpr (std::is_same_v<Scalar, double>) {
+    detail::envelope_sample_double(k, false, t, long(n), x, y);  // run-time SIMD dispatch (src/)
+    return;
+  }
   using A = Eigen::Array<Scalar, detail::kEnvelopeBlock<Scalar>, 1>;
   detail::run_blocks<Scalar>(
       t, n, [&k](const A& tt, A& xx, A& yy) { detail::e1_kernel<Scalar>(tt, k, xx, yy); },
@@ -62,6 +67,10 @@ void sample_e1(const CornerEnvelope<Scalar>& corner, const Scalar* t, Eigen::Ind
 template <class Scalar>
 void sample_e2(const CornerEnvelope<Scalar>& corner, const Scalar* t, Eigen::Index n, Scalar* x, Scalar* y) {
   const auto& k = corner.constants();
+  if constexpr (std::is_same_v<Scalar, double>) {
+    detail::envelope_sample_double(k, true, t, long(n), x, y);  // run-time SIMD dispatch (src/)
+    return;
+  }
   using A = Eigen::Array<Scalar, detail::kEnvelopeBlock<Scalar>, 1>;
   detail::run_blocks<Scalar>(
       t, n, [&k](const A& tt, A& xx, A& yy) { detail::e2_kernel<Scalar>(tt, k, xx, yy); },
