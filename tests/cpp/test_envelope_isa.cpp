@@ -2,7 +2,7 @@
 // ISA path the CPU has (baseline SSE2, AVX2, AVX-512; forced one after the other) must equal the
 // scalar CornerEnvelope::e1/e2 sample by sample, in the plain, trimmed and fully-trimmed E2
 // regimes, at alpha = 0, tiny and small angles, and for every tail length (n mod 8).
-#include <catch2/catch_test_macros.hpp>
+#include <catch2/catch.hpp>
 
 #include "hrmplan/envelope/envelope_batch.hpp"
 #include "support/random.hpp"
