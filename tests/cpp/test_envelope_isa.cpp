@@ -61,7 +61,8 @@ TEST_CASE("envelope ISA kernels equal the scalar e1 and e2 on every path", "[env
       const double tol = kRelTol * (cs.L + cs.d);
       // Every tail length, plus a long run; t includes the ends 0 and 1 exactly.
       for (int n : {1, 2, 3, 5, 7, 8, 9, 15, 16, 17, 31, 33, 203}) {
-        std::vector<double> t(size_t(n)), x(size_t(n) + 1, -7.0), y(size_t(n) + 1, -7.0);
+        const size_t m = static_cast<size_t>(n);
+        std::vector<double> t(m), x(m + 1, -7.0), y(m + 1, -7.0);
         for (int i = 0; i < n; ++i) t[size_t(i)] = test::uniform(rng, 0.0, 1.0);
         t[0] = 0.0;
         if (n > 1) t[size_t(n) - 1] = 1.0;
