@@ -273,8 +273,16 @@ void check_reference(const hrmplan::Scene& sc, const hrmplan::ReferenceResult& r
   FUZZ_CHECK(std::abs(len - r.length) <= 1e-9 * std::max(len, scale), w + ": length " + str(r.length) + " != " + str(len));
   if (std::isfinite(dmin)) {
     FUZZ_CHECK(std::abs(dmin - r.min_distance) <= eps, w + ": min_distance " + str(r.min_distance) + " != recomputed " + str(dmin));
-    FUZZ_CHECK(dmin >= r.tip_radius - eps, w + ": the tip disc (r " + str(r.tip_radius) + ") comes within " + str(dmin) +
-                                              " of an obstacle or wall");
+    // The first segment may start closer than the tip radius when the start tip already is, but
+    // never closer than the start tip (reference_path.hpp); every other segment keeps the radius.
+    const double d_start = segment_scene_distance(tip, tip, sc);
+    for (Eigen::Index i = 0; i + 1 < P.rows(); ++i) {
+      const double d = segment_scene_distance(P.row(i).transpose(), P.row(i + 1).transpose(), sc);
+      const double need = i == 0 ? std::min(r.tip_radius, d_start) : r.tip_radius;
+      FUZZ_CHECK(d >= need - eps, w + ": segment " + std::to_string(i) + " of the path comes within " + str(d) +
+                                      " of an obstacle or wall; the tip disc has radius " + str(r.tip_radius) +
+                                      ", the start tip is " + str(d_start) + " from the nearest");
+    }
   }
 }
 
