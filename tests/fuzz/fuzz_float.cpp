@@ -133,7 +133,9 @@ void fuzz_distance(FuzzedDataProvider& in) {
   if (!ok) return;  // unchecked templates: anything goes outside the range, but no crash / UB
   if (verbose()) std::fprintf(stderr, "%s: float %.9g double %.17g scale %g\n", what, df, dd, scale);
   FUZZ_CHECK(std::isfinite(df), std::string(what) + ": non-finite float result from in-range input");
-  FUZZ_CHECK(std::abs(df - dd) <= 64 * kEpsF * scale,
+  // Plus an absolute floor: float squares of lengths below ~1e-19 underflow (FLT_MIN ~ 1.2e-38),
+  // so distances that small are resolved only to about sqrt(FLT_MIN).
+  FUZZ_CHECK(std::abs(df - dd) <= 64 * kEpsF * scale + 64 * std::sqrt(double(std::numeric_limits<float>::min())),
              std::string(what) + ": float " + str(df) + " vs double " + str(dd) + " (scale " + str(scale) + ")");
 }
 
