@@ -15,7 +15,8 @@
 // Clang (the sanitizer build) ignores `#pragma GCC target`; there only the baseline exists.
 #include "hrmplan/envelope/envelope_batch.hpp"
 
-#include <cstdlib>
+#include "detail/isa_dispatch.hpp"
+
 #include <string>
 
 namespace hrmplan {
@@ -72,61 +73,28 @@ const Kernels kAvx2{"avx2", &isa_avx2::sample_e1_n, &isa_avx2::sample_e2_n};
 const Kernels kAvx512{"avx512", &isa_avx512::sample_e1_n, &isa_avx512::sample_e2_n};
 #endif
 
-bool cpu_has(const std::string& name) {
+IsaDispatch<Kernels>& dispatch() {
 #ifdef HRMPLAN_HAVE_ENVELOPE_DISPATCH
-  __builtin_cpu_init();
-  if (name == "avx2") return __builtin_cpu_supports("avx2");
-  if (name == "avx512")
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2");
+  static IsaDispatch<Kernels> d({&kBase, &kAvx2, &kAvx512}, "HRMPLAN_ENVELOPE_ISA", false);
+#else
+  static IsaDispatch<Kernels> d({&kBase}, "HRMPLAN_ENVELOPE_ISA", false);
 #endif
-  return name == "baseline";
-}
-
-const Kernels* kernels_named(const std::string& name) {
-#ifdef HRMPLAN_HAVE_ENVELOPE_DISPATCH
-  if (name == "avx512") return &kAvx512;
-  if (name == "avx2") return &kAvx2;
-#endif
-  if (name == "baseline") return &kBase;
-  return nullptr;
-}
-
-const Kernels* choose() {
-  const Kernels* best = &kBase;
-  for (const char* name : {"avx2", "avx512"})
-    if (cpu_has(name)) best = kernels_named(name);
-  // An environment override may only lower the choice (never select what the CPU lacks).
-  if (const char* env = std::getenv("HRMPLAN_ENVELOPE_ISA")) {
-    const Kernels* k = kernels_named(env);
-    if (k && cpu_has(env)) best = k;
-  }
-  return best;
-}
-
-const Kernels*& active() {
-  static const Kernels* k = choose();
-  return k;
+  return d;
 }
 
 }  // namespace
 
-const char* envelope_isa() { return active()->name; }
+const char* envelope_isa() { return dispatch().active().name; }
 
-bool set_envelope_isa(const std::string& name) {
-  const Kernels* k = kernels_named(name);
-  if (!k || !cpu_has(name)) return false;
-  active() = k;
-  return true;
-}
+bool set_envelope_isa(const std::string& name) { return dispatch().select(name); }
 
 void envelope_sample_double(const CornerConstants<double>& k, bool inner, const double* t, long n, double* x,
                             double* y) {
   if (n <= 0) return;
   if (inner)
-    active()->e2(k, t, n, x, y);
+    dispatch().active().e2(k, t, n, x, y);
   else
-    active()->e1(k, t, n, x, y);
+    dispatch().active().e1(k, t, n, x, y);
 }
 
 }  // namespace detail

@@ -34,6 +34,8 @@
 
 #include "hrmplan/kinematics/hrm_model.hpp"
 
+#include "detail/isa_dispatch.hpp"
+
 namespace hrmplan {
 namespace detail {
 namespace {
@@ -195,81 +197,48 @@ const Kernels kAvx2{"avx2", &avx2_batch, &avx2_one, &isa_avx2::sincos_n, &avx2_j
 const Kernels kAvx512{"avx512", &avx512_batch, &avx512_one, &isa_avx512::sincos_n, &avx512_jac, &avx512_inv, &isa_avx512::atan2_one};
 #endif
 
-bool cpu_has(const std::string& name) {
+IsaDispatch<Kernels>& dispatch() {
 #ifdef HRMPLAN_HAVE_X86_DISPATCH
-  __builtin_cpu_init();
-  if (name == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (name == "avx512")
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static IsaDispatch<Kernels> d({&kBase, &kAvx2, &kAvx512}, "HRMPLAN_KINEMATICS_ISA", true);
+#else
+  static IsaDispatch<Kernels> d({&kBase}, "HRMPLAN_KINEMATICS_ISA", true);
 #endif
-  return name == "baseline";
-}
-
-const Kernels* kernels_named(const std::string& name) {
-#ifdef HRMPLAN_HAVE_X86_DISPATCH
-  if (name == "avx512") return &kAvx512;
-  if (name == "avx2") return &kAvx2;
-#endif
-  if (name == "baseline") return &kBase;
-  return nullptr;
-}
-
-const Kernels* choose() {
-  const Kernels* best = &kBase;
-  for (const char* name : {"avx2", "avx512"})
-    if (cpu_has(name)) best = kernels_named(name);
-  // An environment override may only lower the choice (never select what the CPU lacks).
-  if (const char* env = std::getenv("HRMPLAN_KINEMATICS_ISA")) {
-    const Kernels* k = kernels_named(env);
-    if (k && cpu_has(env)) best = k;
-  }
-  return best;
-}
-
-const Kernels*& active() {
-  static const Kernels* k = choose();
-  return k;
+  return d;
 }
 
 }  // namespace
 
-const char* kinematics_isa() { return active()->name; }
+const char* kinematics_isa() { return dispatch().active().name; }
 
-bool set_kinematics_isa(const std::string& name) {
-  const Kernels* k = kernels_named(name);
-  if (!k || !cpu_has(name)) return false;
-  active() = k;
-  return true;
-}
+bool set_kinematics_isa(const std::string& name) { return dispatch().select(name); }
 
-void sincos_poly(const double* x, double* s, double* c, long n) { active()->sincos_n(x, s, c, n); }
+void sincos_poly(const double* x, double* s, double* c, long n) { dispatch().active().sincos_n(x, s, c, n); }
 
 void hrm_fk_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                    const double* q, double* points, double* frames, double* tip) {
   const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
-  active()->fk_one(sh, q, points, frames, tip);
+  dispatch().active().fk_one(sh, q, points, frames, tip);
 }
 
 void hrm_fk_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                          long count, const double* q, long q_stride, double* points, long p_stride,
                          double* frames, long f_stride, double* tip, long t_stride) {
   const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
-  active()->fk_batch(sh, count, q, q_stride, points, p_stride, frames, f_stride, tip, t_stride);
+  dispatch().active().fk_batch(sh, count, q, q_stride, points, p_stride, frames, f_stride, tip, t_stride);
 }
 
 void hrm_inverse_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                               long count, const double* points, long p_stride, double* q, long q_stride) {
   const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
-  active()->inv_batch(sh, count, points, p_stride, q, q_stride);
+  dispatch().active().inv_batch(sh, count, points, p_stride, q, q_stride);
 }
 
-double atan2_poly(double y, double x) { return active()->atan2_one(y, x); }
+double atan2_poly(double y, double x) { return dispatch().active().atan2_one(y, x); }
 
 void hrm_jacobian_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                                long count, const double* q, long q_stride, double* jac, long j_stride, bool body) {
   const Shape sh{pairs, link_length, tip_offset, yaw_pitch};
-  active()->jac_batch(sh, count, q, q_stride, jac, j_stride, body);
+  dispatch().active().jac_batch(sh, count, q, q_stride, jac, j_stride, body);
 }
 
 }  // namespace detail
