@@ -14,16 +14,8 @@ set(FUZZ_SEEDS_numeric "")
 set(FUZZ_SEEDS_planner ${PROJECT_SOURCE_DIR}/python/hrmplan/data/scenes)
 set(FUZZ_SEEDS_float "")
 
-# Executions per timed run, with a fixed seed, so that the CI run is reproducible (a time budget
-# alone explores a machine-speed-dependent prefix); HRMPLAN_FUZZ_SECONDS stays an upper bound.
-# Sized from measured rates under ASan (about 10 s each on this 2-core machine).
-set(FUZZ_RUNS_scene 20000)
-set(FUZZ_RUNS_plan 60000)
-set(FUZZ_RUNS_robot 150000)
-set(FUZZ_RUNS_numeric 4000)
-set(FUZZ_RUNS_planner 1500)
-set(FUZZ_RUNS_float 20000)
-
+# The timed CI run fuzzes each harness for HRMPLAN_FUZZ_SECONDS (at least 60 s in .ci/test) with
+# a fixed -seed; tests/fuzz/campaign.sh runs the long campaigns (README.md here).
 foreach(name scene plan robot numeric planner float)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE hrmplan::hrmplan hrmplan_warnings)
@@ -44,7 +36,7 @@ foreach(name scene plan robot numeric planner float)
   if(HRMPLAN_FUZZ_SECONDS GREATER 0)
     # New inputs go to the first (scratch) corpus directory; the seeds are only read.
     add_test(NAME fuzz_${name}_run
-             COMMAND fuzz_${name} -seed=1 -runs=${FUZZ_RUNS_${name}} -max_total_time=${HRMPLAN_FUZZ_SECONDS}
+             COMMAND fuzz_${name} -seed=1 -max_total_time=${HRMPLAN_FUZZ_SECONDS}
                      -timeout=10 -rss_limit_mb=2048
                      -max_len=8192 -print_final_stats=1 -artifact_prefix=${artifacts} ${dict}
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${regress} ${FUZZ_SEEDS_${name}})
