@@ -1,6 +1,7 @@
-// Explicit double instantiation of the follow-the-leader motion.
+// Explicit double instantiations of the follow-the-leader motion (planar and in space).
 #include "hrmplan/planning/follow_the_leader.hpp"
 
 namespace hrmplan {
-template class FollowTheLeader<double>;
+template class FollowTheLeader<double, 2>;
+template class FollowTheLeader<double, 3>;
 }  // namespace hrmplan

@@ -1,20 +1,33 @@
 #pragma once
 /// \file
-/// The follow-the-leader motion of a node chain (formats.md, "Plan": the motion a plan means).
+/// The follow-the-leader motion of a node chain, planar or in space (formats.md, "Plan" and
+/// "3-D scenes and plans": the motion a plan means).
 ///
-/// Given the node chain G = `path` (K x 2: the start backbone's links+1 points, base first, then
-/// the nodes the tip visits), the tip slides along the path polyline from the start tip
+/// Given the node chain G = `path` (K x Dim: the start backbone's links+1 points, base first,
+/// then the nodes the tip visits), the tip slides along the path polyline from the start tip
 /// path[links] to the last node, and every other backbone point is the point of the polyline,
-/// searched backwards from its successor, at exactly one `link_length` (chord) from it.
+/// searched backwards from its successor, at exactly one `link_length` (chord) from it: a
+/// circle-segment intersection in the plane, a sphere-segment one in space (the same quadratic).
 /// Between nodes the links cut corners; that swept region is what the dynamic safety envelope
 /// (paper, Section 3, eq. 9) describes.
 ///
+/// One implementation for both dimensions (Dim = 2 or 3): every query is written with dot
+/// products only, so a planar chain embedded at z = const gives the planar motion to rounding.
+/// What only the plane has (signed deflections, relative planar joint angles) is available for
+/// Dim == 2 only; 3-D joint angles come from the arm model (planning/motion3_joints.hpp).
+///
 /// Conventions: `s` is the tip's arc length along the path from path[links] (path unit), in
-/// [0, length()]. A backbone is (links+1) x 2, base first. The base pose is the base point plus
-/// the heading (rad) of the path segment it lies on (a point exactly on a node counts as on the
-/// segment that leaves the node, except at the very end of the path). Joint angles are the
-/// `links` relative planar angles: the first from the base heading to link 1, each next from link
-/// k-1 to link k, counter-clockwise positive, in (-pi, pi].
+/// [0, length()]. A backbone is (links+1) x Dim, base first. The base pose is the base point's
+/// x, y plus the heading (rad) atan2(dy, dx) of the path segment it lies on (a point exactly on a
+/// node counts as on the segment that leaves the node, except at the very end of the path); in
+/// 3-D the base point's z is z0 = path[0].z on every valid plan (the base-plane rule of
+/// formats.md, checked by the plan reader, not here). Planar joint angles are the `links`
+/// relative angles: the first from the base heading to link 1, each next from link k-1 to link
+/// k, counter-clockwise positive, in (-pi, pi].
+///
+/// Node deflection: the angle between the directions of the two segments at a node; signed
+/// (counter-clockwise positive) in the plane, unsigned in [0, pi] in space. Valid chains have
+/// every |deflection| <= 90 degrees (above it the motion jumps).
 ///
 /// Arc positions: the low-level queries the link sweep needs (node_arc, point_at, chord_behind,
 /// chord_ahead, backbone_arcs) take and return arc lengths `x` measured from path[0], so the tip
@@ -34,6 +47,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace hrmplan {
@@ -57,15 +71,23 @@ enum class NodeSpacing {
   any,
 };
 
-/// The follow-the-leader motion of one node chain. Immutable once built; thread-safe to query.
-template <class Scalar>
+/// The follow-the-leader motion of one node chain in Dim = 2 or 3 dimensions. Immutable once
+/// built (but for push_node/pop_node); thread-safe to query.
+template <class Scalar, int Dim = 2>
 class FollowTheLeader {
+  static_assert(Dim == 2 || Dim == 3, "FollowTheLeader: Dim must be 2 or 3");
+  // Enables a member for the plane only.
+  template <int D>
+  using Planar = std::enable_if_t<D == 2, int>;
+
 public:
-  using Points = Eigen::Matrix<Scalar, Eigen::Dynamic, 2, Eigen::RowMajor>;   ///< N x 2 points
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;                                ///< a point
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;                                ///< x, y, heading
+  static constexpr int dimension = Dim;  ///< 2 (planar) or 3 (space)
+  using Points = Eigen::Matrix<Scalar, Eigen::Dynamic, Dim, Eigen::RowMajor>;  ///< N x Dim points
+  using Point = Eigen::Matrix<Scalar, Dim, 1>;                                ///< a point (or direction)
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;                                ///< a planar vector
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;                                ///< a base pose x, y, heading
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;                   ///< a list of numbers
-  /// N x (2 (links+1)) row-major: one flattened backbone (x0, y0, x1, y1, ...) per row.
+  /// N x (Dim (links+1)) row-major: one flattened backbone (x0, y0, [z0,] x1, ...) per row.
   using BackboneRows = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   /// Relative tolerance on node spacing (formats.md: link_length within 1e-6 relative).
@@ -75,7 +97,7 @@ public:
 
   /// Builds the motion of `path` after validate_path(); throws InvalidArgument naming the bad
   /// node, the value and what was expected.
-  /// \param path K x 2 node chain, K >= links + 1 (path unit).
+  /// \param path K x Dim node chain, K >= links + 1 (path unit).
   /// \param links number of links (>= 2).
   /// \param link_length link length L (> 0, path unit).
   /// \param spacing which node spacings are valid (NodeSpacing::plan: formats.md).
@@ -93,10 +115,13 @@ public:
   /// check_path() that throws InvalidArgument with the reason.
   static void validate_path(const Points& path, int links, Scalar link_length,
                             NodeSpacing spacing = NodeSpacing::plan, Scalar max_deflection = Scalar(half_pi));
+  /// The deflection at the node between segment directions (or segments) a and b: signed
+  /// (counter-clockwise positive, in (-pi, pi]) for Dim 2, unsigned in [0, pi] for Dim 3.
+  static Scalar deflection_between(const Point& a, const Point& b);
 
-  const Points& path() const noexcept { return path_; }      ///< the node chain (K x 2)
+  const Points& path() const noexcept { return path_; }      ///< the node chain (K x Dim)
   /// Node i of the chain (0 <= i < K; throws InvalidArgument otherwise).
-  Vector2 node(int i) const;
+  Point node(int i) const;
   int links() const noexcept { return links_; }              ///< number of links
   int nodes() const noexcept { return int(path_.rows()); }   ///< number of nodes K
   Scalar link_length() const noexcept { return link_length_; }  ///< link length L
@@ -113,20 +138,28 @@ public:
   /// Where the tip is at arc length s (throws InvalidArgument outside [0, length()] + 1e-9 L).
   PathPosition<Scalar> tip_position(Scalar s) const;
   /// The polyline point at a position.
-  Vector2 point(const PathPosition<Scalar>& p) const;
+  Point point(const PathPosition<Scalar>& p) const;
   /// Positions of all links+1 backbone points at tip arc length s (base first). Throws
   /// InvalidArgument when a point would lie before path[0] (the motion is undefined there).
   std::vector<PathPosition<Scalar>> positions(Scalar s) const;
 
-  /// The (links+1) x 2 backbone at tip arc length s.
+  /// The (links+1) x Dim backbone at tip arc length s.
   Points backbone(Scalar s) const;
-  /// Base point and heading (x, y, rad) at tip arc length s.
+  /// Base point x, y and heading (rad) at tip arc length s (in 3-D the base's z is path[0].z on a
+  /// valid plan).
   Vector3 base(Scalar s) const;
-  /// The `links` relative joint angles (rad, in (-pi, pi]) at tip arc length s.
+  /// Backbone and base at once (one backward search).
+  void pose(Scalar s, Points& backbone, Vector3& base) const;
+  /// The heading (rad) of a backbone whose base lies at `base_position`: atan2 of the xy of the
+  /// segment it lies on.
+  Scalar heading_at(const PathPosition<Scalar>& base_position) const;
+  /// The `links` relative joint angles (rad, in (-pi, pi]) at tip arc length s (planar only).
+  template <int D = Dim, Planar<D> = 0>
   VectorX joints(Scalar s) const;
-  /// Backbone, base and joints at once (one backward search).
+  /// Backbone, base and planar joints at once (one backward search; planar only).
+  template <int D = Dim, Planar<D> = 0>
   void state(Scalar s, Points& backbone, Vector3& base, VectorX& joints) const;
-  /// Backbones at many s, one flattened backbone per row: returns N x 2 (links+1).
+  /// Backbones at many s, one flattened backbone per row: returns N x Dim (links+1).
   BackboneRows backbones(const VectorX& s) const;
 
   /// The frame sampling of formats.md: s = 0, step, 2 step, ... below length(), plus length()
@@ -142,7 +175,7 @@ public:
   /// deflection at the old last node must be at most max_deflection() (+1e-9 rad), the rules of
   /// check_path(). O(K): the node arrays are copied (cheap next to any sweep query).
   /// \throws InvalidArgument naming the node and the value; the motion is then unchanged.
-  void push_node(const Vector2& p);
+  void push_node(const Point& p);
   /// Removes the last node: undoes push_node() exactly. The start backbone stays.
   /// \throws InvalidArgument when only the start backbone (links+1 nodes) is left.
   void pop_node();
@@ -152,16 +185,17 @@ public:
   Scalar node_arc(int i) const;
   Scalar start_arc() const noexcept { return cumulative_[links_]; }  ///< tip arc at the start (path[links])
   Scalar end_arc() const noexcept { return cumulative_[cumulative_.size() - 1]; }  ///< tip arc at the end (last node)
-  /// Signed deflection (rad, counter-clockwise positive, in (-pi, pi]) at node i: the turn from
-  /// segment i-1 to segment i; 0 at the two end nodes (0 <= i < K).
+  /// Deflection (rad) at node i: the turn from segment i-1 to segment i, signed
+  /// (counter-clockwise positive, in (-pi, pi]) in the plane, unsigned (in [0, pi]) in space; 0
+  /// at the two end nodes (0 <= i < K).
   Scalar deflection(int node) const;
   /// Unit direction of segment i, from path[i] to path[i+1] (0 <= i <= K-2).
-  Vector2 direction(int segment) const;
+  Point direction(int segment) const;
   /// Index i of the segment [path[i], path[i+1]] that holds arc x (a node belongs to the segment
   /// that leaves it, the last node to the last segment; clamped to [0, K-2]).
   int segment_at(Scalar x) const;
   /// The polyline point at arc x; x < 0 extends segment 0 backwards, x > end_arc() the last one.
-  Vector2 point_at(Scalar x) const;
+  Point point_at(Scalar x) const;
   /// Arc of the first polyline point behind x (searching backwards) at exactly one link_length
   /// from point_at(x). A point up to (links+1) 1e-6 link_length before path[0] (node spacings are
   /// only link_length within 1e-6 relative) is taken as path[0].
@@ -172,7 +206,7 @@ public:
   /// bitwise point_at(arc), found without a second search over the nodes. Returns false (and
   /// leaves both unchanged) exactly where chord_behind() throws: a non-finite or negative x, or
   /// a point before path[0].
-  bool chord_behind_point(Scalar x, Scalar& arc, Vector2& point) const noexcept;
+  bool chord_behind_point(Scalar x, Scalar& arc, Point& point) const noexcept;
   /// Arc of the first point ahead of x at exactly one link_length from point_at(x); +infinity
   /// when there is none up to the last node.
   Scalar chord_ahead(Scalar x) const;
@@ -186,18 +220,18 @@ private:
   int segment_at_hint(Scalar x, int hint) const noexcept;
   // The first point walking backwards from `from` (on segment from.segment, at most at from.u)
   // at exactly one link from `p`; false when it would lie before path[0] (by `*short_by`).
-  bool search_behind(const PathPosition<Scalar>& from, const Vector2& p, PathPosition<Scalar>& out,
+  bool search_behind(const PathPosition<Scalar>& from, const Point& p, PathPosition<Scalar>& out,
                      Scalar* short_by) const;
 
   Points path_;
-  int links_;
-  Scalar link_length_;
-  NodeSpacing spacing_;
-  Scalar max_deflection_;
+  int links_ = 0;
+  Scalar link_length_ = 0;
+  NodeSpacing spacing_ = NodeSpacing::plan;
+  Scalar max_deflection_ = Scalar(half_pi);
   VectorX cumulative_;  // cumulative_[i] = polyline length from path[0] to path[i]
   VectorX seg_len_;     // seg_len_[i] = |path[i+1] - path[i]| (> 0)
   Points dir_;          // unit direction of segment i
-  VectorX defl_;        // signed deflection at node i (0 at the ends)
+  VectorX defl_;        // deflection at node i (0 at the ends): signed in the plane
 };
 
 /// Relative joint angles (rad, in (-pi, pi]) of a planar backbone: the first from `heading` to
@@ -216,13 +250,16 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 2, Eigen::RowMajor> planar_backbone(
     const Eigen::Matrix<Scalar, 2, 1>& base, Scalar heading,
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& joints, Scalar link_length);
 
-using FollowTheLeaderd = FollowTheLeader<double>;  ///< double motion
-using FollowTheLeaderf = FollowTheLeader<float>;   ///< float motion
+using FollowTheLeaderd = FollowTheLeader<double>;      ///< double planar motion
+using FollowTheLeaderf = FollowTheLeader<float>;       ///< float planar motion
+using FollowTheLeader3d = FollowTheLeader<double, 3>;  ///< double motion in space
+using FollowTheLeader3f = FollowTheLeader<float, 3>;   ///< float motion in space
 
 }  // namespace hrmplan
 
 #include "hrmplan/planning/detail/follow_the_leader_impl.hpp"
 
 namespace hrmplan {
-extern template class FollowTheLeader<double>;
+extern template class FollowTheLeader<double, 2>;
+extern template class FollowTheLeader<double, 3>;
 }  // namespace hrmplan

@@ -41,26 +41,30 @@ inline double min_link_distance(const V2& p, const std::vector<Link>& links) {
   return best;
 }
 
-/// A polyline with an independent "point one chord behind" search: scan backwards in small
-/// arc steps until the distance reaches L, then bisect.
-struct BrutePolyline {
-  std::vector<V2> pts;
+/// A polyline (in Dim = 2 or 3) with an independent "point one chord behind/ahead" search: scan
+/// in small arc steps until the distance reaches L, then bisect.
+template <int Dim>
+struct BrutePolylineT {
+  using V = Eigen::Matrix<double, Dim, 1>;
+  std::vector<V> pts;
   std::vector<double> arc;
-  explicit BrutePolyline(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>& p) {
+  explicit BrutePolylineT(const Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor>& p) {
     for (Eigen::Index i = 0; i < p.rows(); ++i) pts.push_back(p.row(i).transpose());
     arc.push_back(0);
     for (size_t i = 1; i < pts.size(); ++i) arc.push_back(arc.back() + (pts[i] - pts[i - 1]).norm());
   }
-  V2 at(double s) const {
+  V at(double s) const {
     if (s <= 0) return pts[0] + s * (pts[1] - pts[0]).normalized();
     for (size_t i = 1; i < pts.size(); ++i)
       if (s <= arc[i]) return pts[i - 1] + (s - arc[i - 1]) / (arc[i] - arc[i - 1]) * (pts[i] - pts[i - 1]);
     const size_t n = pts.size();
     return pts[n - 1] + (s - arc[n - 1]) * (pts[n - 1] - pts[n - 2]).normalized();
   }
-  double behind(double s, double L) const {
-    const V2 X = at(s);
-    const double step = L / 512;
+  /// The first arc behind s (walking backwards, `step` apart, then bisected) at distance L from
+  /// at(s); it may lie before 0 (on segment 0's extension).
+  double behind(double s, double L, double step = 0) const {
+    const V X = at(s);
+    if (step <= 0) step = L / 512;
     double hi = s, lo = s - step;
     while ((at(lo) - X).norm() < L) {
       hi = lo;
@@ -72,8 +76,26 @@ struct BrutePolyline {
     }
     return 0.5 * (lo + hi);
   }
-  std::vector<V2> backbone(double tip, int links, double L) const {
-    std::vector<V2> out(size_t(links) + 1);
+  /// The first arc ahead of s at distance L from at(s), up to the last node; +inf when none.
+  double ahead(double s, double L, double step = 0) const {
+    const V X = at(s);
+    if (step <= 0) step = L / 512;
+    double lo = s, hi = s + step;
+    const double end = arc.back();
+    while ((at(std::min(hi, end)) - X).norm() < L) {
+      if (hi >= end) return INFINITY;
+      lo = hi;
+      hi += step;
+    }
+    hi = std::min(hi, end);
+    for (int it = 0; it < 80; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      ((at(mid) - X).norm() < L ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+  std::vector<V> backbone(double tip, int links, double L) const {
+    std::vector<V> out(size_t(links) + 1);
     double s = tip;
     out[size_t(links)] = at(s);
     for (int k = links - 1; k >= 0; --k) {
@@ -83,6 +105,7 @@ struct BrutePolyline {
     return out;
   }
 };
+using BrutePolyline = BrutePolylineT<2>;  ///< the planar one
 
 /// Node chain: `links` straight links along +x, then the given deflections (rad), one link apart
 /// unless `lengths` gives the length of each further segment.

@@ -24,10 +24,34 @@ Scalar relative_angle(const Eigen::Matrix<Scalar, 2, 1>& a, const Eigen::Matrix<
   return t;
 }
 
+// "[x, y]" or "[x, y, z]": a row of a point list, for messages.
+template <class Derived>
+std::string point_text(const Eigen::DenseBase<Derived>& p) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "[";
+  for (Eigen::Index c = 0; c < p.size(); ++c) os << (c ? ", " : "") << p(c);
+  os << "]";
+  return os.str();
+}
+
 }  // namespace detail
 
-template <class Scalar>
-std::string FollowTheLeader<Scalar>::check_path(const Points& path, int links, Scalar link_length,
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::deflection_between(const Point& a, const Point& b) {
+  if constexpr (Dim == 2) {
+    return detail::relative_angle<Scalar>(a, b);
+  } else {
+    // Unsigned angle, atan2(|a x b|, a.b): accurate near 0 and pi, unlike acos of the cosine.
+    using std::atan2;
+    using std::sqrt;
+    const Scalar cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+    return atan2(sqrt(cx * cx + cy * cy + cz * cz), a.dot(b));
+  }
+}
+
+template <class Scalar, int Dim>
+std::string FollowTheLeader<Scalar, Dim>::check_path(const Points& path, int links, Scalar link_length,
                                                 NodeSpacing spacing, Scalar max_deflection) {
   using std::abs;
   using std::isfinite;
@@ -54,15 +78,16 @@ std::string FollowTheLeader<Scalar>::check_path(const Points& path, int links, S
     return os.str();
   }
   for (Eigen::Index i = 0; i < k; ++i) {
-    if (!(isfinite(path(i, 0)) && isfinite(path(i, 1)))) {
-      os << "path[" << i << "] is not finite: [" << path(i, 0) << ", " << path(i, 1) << "]";
+    if (!path.row(i).allFinite()) {
+      os << "path[" << i << "] is not finite: " << detail::point_text(path.row(i));
       return os.str();
     }
-    if (!(in_planar_range(path(i, 0)) && in_planar_range(path(i, 1)))) {
-      os << "path[" << i << "] = [" << path(i, 0) << ", " << path(i, 1) << "] is outside the valid range |x| <= "
-         << max_planar_magnitude_text<Scalar>() << " (core/numeric_range.hpp)";
-      return os.str();
-    }
+    for (int c = 0; c < Dim; ++c)
+      if (!in_planar_range(path(i, c))) {
+        os << "path[" << i << "] = " << detail::point_text(path.row(i)) << " is outside the valid range |x| <= "
+           << max_planar_magnitude_text<Scalar>() << " (core/numeric_range.hpp)";
+        return os.str();
+      }
   }
   const Scalar tol = Scalar(spacing_tolerance) * link_length;
   for (Eigen::Index i = 0; i + 1 < k; ++i) {
@@ -93,9 +118,9 @@ std::string FollowTheLeader<Scalar>::check_path(const Points& path, int links, S
     }
   }
   for (Eigen::Index i = 1; i + 1 < k; ++i) {
-    const Vector2 a = (path.row(i) - path.row(i - 1)).transpose();
-    const Vector2 b = (path.row(i + 1) - path.row(i)).transpose();
-    const Scalar defl = detail::relative_angle<Scalar>(a, b);
+    const Point a = (path.row(i) - path.row(i - 1)).transpose();
+    const Point b = (path.row(i + 1) - path.row(i)).transpose();
+    const Scalar defl = deflection_between(a, b);
     if (abs(defl) > max_deflection + Scalar(1e-9)) {
       os << "path[" << i << "]: node deflection " << defl << " rad (" << defl * Scalar(180) / Scalar(2 * half_pi)
          << " deg) exceeds the limit " << max_deflection << " rad (min(joint limit, 90 deg)); above 90 deg the "
@@ -106,52 +131,54 @@ std::string FollowTheLeader<Scalar>::check_path(const Points& path, int links, S
   return {};
 }
 
-template <class Scalar>
-void FollowTheLeader<Scalar>::validate_path(const Points& path, int links, Scalar link_length, NodeSpacing spacing,
+template <class Scalar, int Dim>
+void FollowTheLeader<Scalar, Dim>::validate_path(const Points& path, int links, Scalar link_length, NodeSpacing spacing,
                                             Scalar max_deflection) {
   const std::string why = check_path(path, links, link_length, spacing, max_deflection);
   if (!why.empty()) detail::raise<InvalidArgument>("follow_the_leader: ", why);
 }
 
-template <class Scalar>
-FollowTheLeader<Scalar>::FollowTheLeader(const Points& path, int links, Scalar link_length, NodeSpacing spacing,
+template <class Scalar, int Dim>
+FollowTheLeader<Scalar, Dim>::FollowTheLeader(const Points& path, int links, Scalar link_length, NodeSpacing spacing,
                                          Scalar max_deflection)
     : path_(path), links_(links), link_length_(link_length), spacing_(spacing), max_deflection_(max_deflection) {
   validate_path(path_, links_, link_length_, spacing_, max_deflection_);
   const Eigen::Index k = path_.rows();
   cumulative_.resize(k);
   seg_len_.resize(k - 1);
-  dir_.resize(k - 1, 2);
+  dir_.resize(k - 1, Dim);
   defl_ = VectorX::Zero(k);
   cumulative_[0] = Scalar(0);
   for (Eigen::Index i = 1; i < k; ++i) {
-    const Vector2 d = (path_.row(i) - path_.row(i - 1)).transpose();
+    const Point d = (path_.row(i) - path_.row(i - 1)).transpose();
     seg_len_[i - 1] = d.norm();
     dir_.row(i - 1) = (d / seg_len_[i - 1]).transpose();
     cumulative_[i] = cumulative_[i - 1] + seg_len_[i - 1];
   }
   for (Eigen::Index i = 1; i + 1 < k; ++i)
-    defl_[i] = detail::relative_angle<Scalar>((path_.row(i) - path_.row(i - 1)).transpose(),
-                                              (path_.row(i + 1) - path_.row(i)).transpose());
+    defl_[i] = deflection_between((path_.row(i) - path_.row(i - 1)).transpose(),
+                                  (path_.row(i + 1) - path_.row(i)).transpose());
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Vector2 FollowTheLeader<Scalar>::node(int i) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::node(int i) const {
   if (i < 0 || i >= path_.rows())
     detail::raise<InvalidArgument>("node: node index must be in [0, ", path_.rows() - 1, "], got ", i);
   return path_.row(i).transpose();
 }
 
-template <class Scalar>
-void FollowTheLeader<Scalar>::push_node(const Vector2& p) {
+template <class Scalar, int Dim>
+void FollowTheLeader<Scalar, Dim>::push_node(const Point& p) {
   using std::abs;
   using std::isfinite;
   const Eigen::Index k = path_.rows();  // the new node is path[k]
-  if (!(isfinite(p.x()) && isfinite(p.y())) || !(in_planar_range(p.x()) && in_planar_range(p.y())))
-    detail::raise<InvalidArgument>("push_node: path[", k, "] = [", p.x(), ", ", p.y(),
-                                   "]: expected a finite point with |x| <= ", max_planar_magnitude_text<Scalar>());
-  const Vector2 last = path_.row(k - 1).transpose();
-  const Vector2 d = p - last;
+  bool ok = true;
+  for (int c = 0; c < Dim; ++c) ok = ok && isfinite(p[c]) && in_planar_range(p[c]);
+  if (!ok)
+    detail::raise<InvalidArgument>("push_node: path[", k, "] = ", detail::point_text(p),
+                                   ": expected a finite point with |x| <= ", max_planar_magnitude_text<Scalar>());
+  const Point last = path_.row(k - 1).transpose();
+  const Point d = p - last;
   const Scalar len = d.norm();
   // The same spacing and deflection rules as check_path() on the longer path.
   const Scalar tol = Scalar(spacing_tolerance) * link_length_;
@@ -167,7 +194,7 @@ void FollowTheLeader<Scalar>::push_node(const Vector2& p) {
       detail::raise<InvalidArgument>("push_node: path[", k - 2, "] -> path[", k - 1, "]: consecutive nodes must be link_length = ",
                                      link_length_, " apart (within 1e-6 relative) before another node, got ", seg_len_[k - 2]);
   }
-  const Scalar defl = detail::relative_angle<Scalar>((path_.row(k - 1) - path_.row(k - 2)).transpose(), d);
+  const Scalar defl = deflection_between((path_.row(k - 1) - path_.row(k - 2)).transpose(), d);
   if (abs(defl) > max_deflection_ + Scalar(1e-9))
     detail::raise<InvalidArgument>("push_node: path[", k - 1, "]: node deflection ", defl, " rad exceeds the limit ", max_deflection_,
                                    " rad (min(joint limit, 90 deg)); above 90 deg the follow-the-leader motion jumps");
@@ -185,8 +212,8 @@ void FollowTheLeader<Scalar>::push_node(const Vector2& p) {
   defl_[k] = Scalar(0);
 }
 
-template <class Scalar>
-void FollowTheLeader<Scalar>::pop_node() {
+template <class Scalar, int Dim>
+void FollowTheLeader<Scalar, Dim>::pop_node() {
   const Eigen::Index k = path_.rows();
   if (k <= links_ + 1)
     detail::raise<InvalidArgument>("pop_node: only the start backbone (links + 1 = ", links_ + 1, " nodes) is left");
@@ -198,28 +225,28 @@ void FollowTheLeader<Scalar>::pop_node() {
   defl_[k - 2] = Scalar(0);
 }
 
-template <class Scalar>
-Scalar FollowTheLeader<Scalar>::node_s(int k) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::node_s(int k) const {
   if (k < links_ || k >= path_.rows())
     detail::raise<InvalidArgument>("node_s: node index must be in [", links_, ", ", path_.rows() - 1, "], got ", k);
   return cumulative_[k] - cumulative_[links_];
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::node_deflections() const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::VectorX FollowTheLeader<Scalar, Dim>::node_deflections() const {
   using std::abs;
   const Eigen::Index k = path_.rows();
   VectorX out(std::max<Eigen::Index>(k - 2, 0));
   for (Eigen::Index i = 1; i + 1 < k; ++i) {
-    const Vector2 a = (path_.row(i) - path_.row(i - 1)).transpose();
-    const Vector2 b = (path_.row(i + 1) - path_.row(i)).transpose();
-    out[i - 1] = abs(detail::relative_angle<Scalar>(a, b));
+    const Point a = (path_.row(i) - path_.row(i - 1)).transpose();
+    const Point b = (path_.row(i + 1) - path_.row(i)).transpose();
+    out[i - 1] = abs(deflection_between(a, b));
   }
   return out;
 }
 
-template <class Scalar>
-PathPosition<Scalar> FollowTheLeader<Scalar>::tip_position(Scalar s) const {
+template <class Scalar, int Dim>
+PathPosition<Scalar> FollowTheLeader<Scalar, Dim>::tip_position(Scalar s) const {
   using std::isfinite;
   const Scalar total = length();
   const Scalar slack = Scalar(1e-9) * link_length_;
@@ -238,13 +265,13 @@ PathPosition<Scalar> FollowTheLeader<Scalar>::tip_position(Scalar s) const {
   return {seg, u};
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Vector2 FollowTheLeader<Scalar>::point(const PathPosition<Scalar>& p) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::point(const PathPosition<Scalar>& p) const {
   return (path_.row(p.segment) + p.u * (path_.row(p.segment + 1) - path_.row(p.segment))).transpose();
 }
 
-template <class Scalar>
-bool FollowTheLeader<Scalar>::search_behind(const PathPosition<Scalar>& from, const Vector2& p,
+template <class Scalar, int Dim>
+bool FollowTheLeader<Scalar, Dim>::search_behind(const PathPosition<Scalar>& from, const Point& p,
                                             PathPosition<Scalar>& out, Scalar* short_by) const {
   using std::abs;
   using std::sqrt;
@@ -254,9 +281,9 @@ bool FollowTheLeader<Scalar>::search_behind(const PathPosition<Scalar>& from, co
   // crossing met walking backwards is its smaller root, when q(0) = c > 0.
   for (int i = from.segment; i >= 0; --i) {
     const Scalar u_hi = (i == from.segment) ? from.u : Scalar(1);
-    const Vector2 a0 = path_.row(i).transpose();
-    const Vector2 d = (path_.row(i + 1) - path_.row(i)).transpose();
-    const Vector2 f = a0 - p;
+    const Point a0 = path_.row(i).transpose();
+    const Point d = (path_.row(i + 1) - path_.row(i)).transpose();
+    const Point f = a0 - p;
     const Scalar a = d.squaredNorm();
     const Scalar b = f.dot(d);
     const Scalar c = f.squaredNorm() - l2;
@@ -297,8 +324,8 @@ bool FollowTheLeader<Scalar>::search_behind(const PathPosition<Scalar>& from, co
   return false;
 }
 
-template <class Scalar>
-std::vector<PathPosition<Scalar>> FollowTheLeader<Scalar>::positions(Scalar s) const {
+template <class Scalar, int Dim>
+std::vector<PathPosition<Scalar>> FollowTheLeader<Scalar, Dim>::positions(Scalar s) const {
   std::vector<PathPosition<Scalar>> out(links_ + 1);
   out[links_] = tip_position(s);
   for (int j = links_ - 1; j >= 0; --j) {
@@ -314,38 +341,47 @@ std::vector<PathPosition<Scalar>> FollowTheLeader<Scalar>::positions(Scalar s) c
   return out;
 }
 
-template <class Scalar>
-void FollowTheLeader<Scalar>::state(Scalar s, Points& bb, Vector3& base_pose, VectorX& q) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::heading_at(const PathPosition<Scalar>& base_position) const {
   using std::atan2;
-  const auto pos = positions(s);
-  bb.resize(links_ + 1, 2);
-  for (int j = 0; j <= links_; ++j) bb.row(j) = point(pos[j]).transpose();
-  const int seg = pos[0].segment;
-  const Vector2 h = (path_.row(seg + 1) - path_.row(seg)).transpose();
-  const Scalar heading = atan2(h.y(), h.x());
-  base_pose << bb(0, 0), bb(0, 1), heading;
-  q = planar_joints<Scalar>(bb, heading);
+  const int seg = base_position.segment;
+  return atan2(path_(seg + 1, 1) - path_(seg, 1), path_(seg + 1, 0) - path_(seg, 0));
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Points FollowTheLeader<Scalar>::backbone(Scalar s) const {
+template <class Scalar, int Dim>
+void FollowTheLeader<Scalar, Dim>::pose(Scalar s, Points& bb, Vector3& base_pose) const {
   const auto pos = positions(s);
-  Points bb(links_ + 1, 2);
+  bb.resize(links_ + 1, Dim);
+  for (int j = 0; j <= links_; ++j) bb.row(j) = point(pos[j]).transpose();
+  base_pose << bb(0, 0), bb(0, 1), heading_at(pos[0]);
+}
+
+template <class Scalar, int Dim>
+template <int D, std::enable_if_t<D == 2, int>>
+void FollowTheLeader<Scalar, Dim>::state(Scalar s, Points& bb, Vector3& base_pose, VectorX& q) const {
+  pose(s, bb, base_pose);
+  q = planar_joints<Scalar>(bb, base_pose[2]);
+}
+
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Points FollowTheLeader<Scalar, Dim>::backbone(Scalar s) const {
+  const auto pos = positions(s);
+  Points bb(links_ + 1, Dim);
   for (int j = 0; j <= links_; ++j) bb.row(j) = point(pos[j]).transpose();
   return bb;
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Vector3 FollowTheLeader<Scalar>::base(Scalar s) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Vector3 FollowTheLeader<Scalar, Dim>::base(Scalar s) const {
   Points bb;
   Vector3 b;
-  VectorX q;
-  state(s, bb, b, q);
+  pose(s, bb, b);
   return b;
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::joints(Scalar s) const {
+template <class Scalar, int Dim>
+template <int D, std::enable_if_t<D == 2, int>>
+typename FollowTheLeader<Scalar, Dim>::VectorX FollowTheLeader<Scalar, Dim>::joints(Scalar s) const {
   Points bb;
   Vector3 b;
   VectorX q;
@@ -353,22 +389,21 @@ typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::joints(Scalar
   return q;
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::BackboneRows FollowTheLeader<Scalar>::backbones(const VectorX& s) const {
-  BackboneRows out(s.size(), 2 * (links_ + 1));
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::BackboneRows FollowTheLeader<Scalar, Dim>::backbones(const VectorX& s) const {
+  BackboneRows out(s.size(), Dim * (links_ + 1));
   for (Eigen::Index n = 0; n < s.size(); ++n) {
     const auto pos = positions(s[n]);
     for (int j = 0; j <= links_; ++j) {
-      const Vector2 p = point(pos[j]);
-      out(n, 2 * j) = p.x();
-      out(n, 2 * j + 1) = p.y();
+      const Point p = point(pos[j]);
+      for (int c = 0; c < Dim; ++c) out(n, Dim * j + c) = p[c];
     }
   }
   return out;
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::frame_s(Scalar step) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::VectorX FollowTheLeader<Scalar, Dim>::frame_s(Scalar step) const {
   using std::isfinite;
   if (!isfinite(step)) detail::raise<InvalidArgument>("frame_s: step must be finite, got ", step);
   if (step <= Scalar(0)) step = link_length_ / Scalar(2);
@@ -387,43 +422,43 @@ typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::frame_s(Scala
   return out;
 }
 
-template <class Scalar>
-Scalar FollowTheLeader<Scalar>::node_arc(int i) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::node_arc(int i) const {
   if (i < 0 || i >= path_.rows())
     detail::raise<InvalidArgument>("node_arc: node index must be in [0, ", path_.rows() - 1, "], got ", i);
   return cumulative_[i];
 }
 
-template <class Scalar>
-Scalar FollowTheLeader<Scalar>::deflection(int node) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::deflection(int node) const {
   if (node < 0 || node >= path_.rows())
     detail::raise<InvalidArgument>("deflection: node index must be in [0, ", path_.rows() - 1, "], got ", node);
   return defl_[node];
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Vector2 FollowTheLeader<Scalar>::direction(int segment) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::direction(int segment) const {
   if (segment < 0 || segment + 1 >= path_.rows())
     detail::raise<InvalidArgument>("direction: segment index must be in [0, ", path_.rows() - 2, "], got ", segment);
   return dir_.row(segment).transpose();
 }
 
-template <class Scalar>
-int FollowTheLeader<Scalar>::segment_at(Scalar x) const {
+template <class Scalar, int Dim>
+int FollowTheLeader<Scalar, Dim>::segment_at(Scalar x) const {
   const int last = int(path_.rows()) - 2;
   const Scalar* begin = cumulative_.data();
   const Scalar* it = std::upper_bound(begin, begin + cumulative_.size(), x);
   return std::clamp(int(it - begin) - 1, 0, last);
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::Vector2 FollowTheLeader<Scalar>::point_at(Scalar x) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::point_at(Scalar x) const {
   const int i = segment_at(x);
   return path_.row(i).transpose() + (x - cumulative_[i]) * dir_.row(i).transpose();
 }
 
-template <class Scalar>
-Scalar FollowTheLeader<Scalar>::chord_behind(Scalar x) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::chord_behind(Scalar x) const {
   using std::isfinite;
   if (!isfinite(x)) detail::raise<InvalidArgument>("chord_behind: arc x = ", x, ": expected a finite arc length");
   Scalar by = link_length_ - x;
@@ -438,8 +473,8 @@ Scalar FollowTheLeader<Scalar>::chord_behind(Scalar x) const {
   return Scalar(0);
 }
 
-template <class Scalar>
-int FollowTheLeader<Scalar>::segment_at_hint(Scalar x, int hint) const noexcept {
+template <class Scalar, int Dim>
+int FollowTheLeader<Scalar, Dim>::segment_at_hint(Scalar x, int hint) const noexcept {
   // segment_at() is upper_bound - 1 clamped to [0, last]: on a non-decreasing array that is
   // `hint` exactly when cumulative_[hint] <= x < cumulative_[hint + 1] (or hint is the last
   // segment and cumulative_[hint] <= x).
@@ -448,13 +483,13 @@ int FollowTheLeader<Scalar>::segment_at_hint(Scalar x, int hint) const noexcept 
   return segment_at(x);
 }
 
-template <class Scalar>
-bool FollowTheLeader<Scalar>::chord_behind_point(Scalar x, Scalar& arc, Vector2& point) const noexcept {
+template <class Scalar, int Dim>
+bool FollowTheLeader<Scalar, Dim>::chord_behind_point(Scalar x, Scalar& arc, Point& point) const noexcept {
   using std::isfinite;
   // The same steps as chord_behind() + point_at(), with point_at(x) on the segment found once.
   if (!isfinite(x) || !(x >= Scalar(0))) return false;
   const int i = segment_at(x);
-  const Vector2 px = path_.row(i).transpose() + (x - cumulative_[i]) * dir_.row(i).transpose();
+  const Point px = path_.row(i).transpose() + (x - cumulative_[i]) * dir_.row(i).transpose();
   PathPosition<Scalar> out;
   if (!search_behind({i, (x - cumulative_[i]) / seg_len_[i]}, px, out, nullptr)) return false;
   const Scalar a = cumulative_[out.segment] + out.u * seg_len_[out.segment];
@@ -464,14 +499,14 @@ bool FollowTheLeader<Scalar>::chord_behind_point(Scalar x, Scalar& arc, Vector2&
   return true;
 }
 
-template <class Scalar>
-Scalar FollowTheLeader<Scalar>::chord_ahead(Scalar x) const {
+template <class Scalar, int Dim>
+Scalar FollowTheLeader<Scalar, Dim>::chord_ahead(Scalar x) const {
   using std::sqrt;
-  const Vector2 X = point_at(x);
+  const Point X = point_at(x);
   const Scalar l2 = link_length_ * link_length_;
   const int last = int(path_.rows()) - 2;
   for (int i = segment_at(x); i <= last; ++i) {
-    const Vector2 f = path_.row(i).transpose() - X;
+    const Point f = path_.row(i).transpose() - X;
     const Scalar b = dir_.row(i).dot(f.transpose()), c = f.squaredNorm() - l2;
     const Scalar sq = sqrt(std::max(Scalar(0), b * b - c));
     // Larger root of tau^2 + 2 b tau + c (tau: arc offset from path[i]), cancellation-free.
@@ -481,8 +516,8 @@ Scalar FollowTheLeader<Scalar>::chord_ahead(Scalar x) const {
   return std::numeric_limits<Scalar>::infinity();
 }
 
-template <class Scalar>
-typename FollowTheLeader<Scalar>::VectorX FollowTheLeader<Scalar>::backbone_arcs(Scalar tip) const {
+template <class Scalar, int Dim>
+typename FollowTheLeader<Scalar, Dim>::VectorX FollowTheLeader<Scalar, Dim>::backbone_arcs(Scalar tip) const {
   using std::isfinite;
   if (!isfinite(tip)) detail::raise<InvalidArgument>("backbone_arcs: tip arc = ", tip, ": expected a finite arc length");
   VectorX out(links_ + 1);
