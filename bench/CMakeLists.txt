@@ -8,8 +8,10 @@ foreach(src ${HRMPLAN_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE hrmplan::hrmplan benchmark::benchmark hrmplan_warnings)
 endforeach()
-# The bundled scenes (python/hrmplan/data/scenes) for bench_planner.
+# The bundled scenes (python/hrmplan/data/scenes) for bench_planner; the test data (the 3-D
+# example plan) for bench_motion.
 foreach(src ${HRMPLAN_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  target_compile_definitions(${name} PRIVATE HRMPLAN_SCENES_DIR="${PROJECT_SOURCE_DIR}/python/hrmplan/data/scenes")
+  target_compile_definitions(${name} PRIVATE HRMPLAN_SCENES_DIR="${PROJECT_SOURCE_DIR}/python/hrmplan/data/scenes"
+                                             HRMPLAN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 endforeach()

@@ -1,6 +1,11 @@
-// Frame sampling of a plan's motion.
-#include "hrmplan/planning/follow_the_leader.hpp"
+// Frame sampling of a plan's motion (planar and 3-D) and the arm model of a plan's robot block.
 #include "hrmplan/planning/plan.hpp"
+
+#include "hrmplan/kinematics/cable_kinematics.hpp"
+#include "hrmplan/planning/follow_the_leader.hpp"
+#include "hrmplan/planning/motion_joints.hpp"
+
+#include <algorithm>
 
 namespace hrmplan {
 
@@ -18,6 +23,49 @@ std::vector<PlanFrame> plan_frames(const Points2& path, int links, double link_l
     f.backbone = bb;
     f.base = base;
     f.joints = q;
+  }
+  return frames;
+}
+
+HrmParameters plan_arm_parameters(const PlanarRobot& robot, const std::string& units) {
+  HrmParameters hp = HrmParameters::paper();
+  hp.universal_joints = robot.links;
+  hp.link_length = robot.link_length;
+  hp.half_width = robot.half_width;
+  hp.joint_limit = robot.joint_limit;
+  hp.units = units.empty() ? "mm" : units;
+  hp.pair_orders.clear();  // Table II's alternating axis orders, for any pair count
+  hp.tip_offset.reset();   // one link beyond the last pair
+  // The cable routing plays no part in the joint angles; cables of the paper's arm that would
+  // end beyond the last pair of a shorter arm end at its last pair instead.
+  for (int& e : hp.cables.end_joint) e = std::min(e, robot.links - 1);
+  hp.validate();
+  return hp;
+}
+
+std::vector<PlanFrame3> plan_frames(const Points3& path, int links, double link_length, double step,
+                                    bool cable_lengths) {
+  const FollowTheLeader3d motion(path, links, link_length);
+  PlanarRobot robot;
+  robot.links = links;
+  robot.link_length = link_length;
+  const Hrmd arm(plan_arm_parameters(robot));
+  const Eigen::VectorXd s = motion.frame_s(step);
+  std::vector<PlanFrame3> frames(std::size_t(s.size()));
+  const double z0 = path(0, 2);
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    PlanFrame3& f = frames[std::size_t(i)];
+    f.s = s[i];
+    FollowTheLeader3d::Points bb;
+    FollowTheLeader3d::Vector3 base;
+    motion.pose(s[i], bb, base);
+    f.backbone = bb;
+    f.base = base;
+    f.arm_joints = arm_joints_of_backbone(arm, bb, base[2], z0);
+  }
+  if (cable_lengths) {
+    const CableKinematics<double> cables(arm.cables(), arm.universal_joints());
+    for (PlanFrame3& f : frames) f.cable_lengths = cables.lengths(f.arm_joints);
   }
   return frames;
 }

@@ -5,6 +5,8 @@
 #include "detail/validate.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
+#include "hrmplan/planning/motion_joints.hpp"
+#include "hrmplan/planning/plan.hpp"
 
 #include <Eigen/LU>
 
@@ -26,6 +28,7 @@ using detail::json_io::to_json;
 namespace fs = std::filesystem;
 
 constexpr const char* kSceneFormat = "hrmplan-scene/1";
+constexpr double kBasePlaneTolerance = 1e-6;  // formats.md: a 3-D start's first segment within 1e-6 L of z0
 
 // ---------------------------------------------------------------------------------------------
 // Value validation (shared by the reader and validate_scene()).
@@ -193,9 +196,42 @@ Eigen::MatrixXd parse_start(const Node& root, int dim, const PlanarRobot& robot)
                std::to_string(robot.links) + "), got " + std::to_string(pts.rows()));
     return pts;
   }
+  if (dim == 3 && (start.has("base") || start.has("height") || start.has("arm_joints"))) {
+    // formats.md: {base: [x, y, heading], height: z0, arm_joints}: the model's forward
+    // kinematics from the base frame [Rz(heading), (x, y, z0)].
+    if (start.has("joints") || start.has("heading"))
+      start.fail("\"joints\" and \"heading\" belong to the planar start form; a dimension 3 scene takes "
+                 "start.backbone or {\"base\": [x, y, heading], \"height\": z0, \"arm_joints\": [2 x links angles]}");
+    const Eigen::Vector3d base = start.at("base").vec3();
+    const double z0 = start.at("height").number();
+    const Node an = start.at("arm_joints");
+    an.expect_array();
+    if (an.size() != 2 * std::size_t(robot.links))
+      an.fail("expected 2 x links = " + std::to_string(2 * robot.links) + " angles (the arm's own joints), got " +
+              std::to_string(an.size()));
+    Eigen::VectorXd q(2 * robot.links);
+    for (int k = 0; k < 2 * robot.links; ++k) q[k] = an[std::size_t(k)].number();
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(base[k])) start.at("base")[std::size_t(k)].fail("must be a finite number, got " + fmt(base[k]));
+    if (!std::isfinite(z0)) start.at("height").fail("must be a finite number, got " + fmt(z0));
+    detail::validate_robot(robot, start.file(), "robot");
+    Points3 bb;
+    try {
+      bb = backbone_of_arm_joints(Hrmd(plan_arm_parameters(robot)), base, z0, q);
+    } catch (const InvalidArgument& e) {
+      an.fail(std::string("the robot model cannot place them: ") + e.what());
+    }
+    const double dz = bb(1, 2) - bb(0, 2);
+    if (!(std::abs(dz) <= kBasePlaneTolerance * robot.link_length))
+      an.fail("the backbone they give leaves the base plane on its first segment (dz = " + fmt(dz) +
+              ", more than 1e-6 link_length): pair 0 must not bend the first link out of the base plane, since the base "
+              "drives along it");
+    return bb;
+  }
   if (start.has("base") || start.has("joints") || start.has("heading")) {
     if (dim != 2)
-      start.fail("the {base, heading, joints} form is planar; a dimension 3 scene needs start.backbone");
+      start.fail("the {base, heading, joints} form is planar; a dimension 3 scene takes start.backbone or "
+                 "{\"base\": [x, y, heading], \"height\": z0, \"arm_joints\": [2 x links angles]}");
     const Eigen::Vector2d base = start.at("base").vec2();
     const double heading = start.at("heading").number();
     const Node jn = start.at("joints");
@@ -206,6 +242,8 @@ Eigen::MatrixXd parse_start(const Node& root, int dim, const PlanarRobot& robot)
     for (int k = 0; k < robot.links; ++k) q[k] = jn[std::size_t(k)].number();
     return planar_backbone<double>(base, heading, q, robot.link_length);
   }
+  if (dim == 3)
+    start.fail("expected \"backbone\" (links+1 points) or \"base\" [x, y, heading], \"height\" and \"arm_joints\"");
   start.fail("expected \"backbone\" (links+1 points) or \"base\", \"heading\" and \"joints\"");
 }
 
@@ -387,6 +425,12 @@ void validate_scene(const Scene& sc, const std::string& file) {
 
 void validate_scene(const Scene3& sc, const std::string& file) {
   validate_common(sc, file);
+  // formats.md: the start backbone's first segment lies in the base plane (the base drives along it).
+  const double dz = sc.start_backbone(1, 2) - sc.start_backbone(0, 2);
+  if (!(std::abs(dz) <= kBasePlaneTolerance * sc.robot.link_length))
+    fail(file, "start.backbone[1]",
+         "the first segment (start.backbone[0] -> [1]) must lie in the base plane z = " + fmt(sc.start_backbone(0, 2)) +
+             " (|dz| <= 1e-6 link_length; the base drives along it), got dz = " + fmt(dz));
   for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
     const std::string path = "obstacles[" + std::to_string(i) + "]";
     const auto& o = sc.obstacles[i];

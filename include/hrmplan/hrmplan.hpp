@@ -14,6 +14,7 @@
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
+#include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/scene/scene.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"

@@ -8,6 +8,8 @@
 #include "support/ladder.hpp"
 #include "support/random.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <vector>
 

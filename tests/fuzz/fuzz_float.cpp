@@ -140,7 +140,11 @@ void fuzz_distance(FuzzedDataProvider& in) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// FollowTheLeader<float>: backbone within 1e-3 L + 64 eps_f scale of the double motion.
+// FollowTheLeader<float, Dim>: backbone within 1e-3 L + 64 eps_f scale of the double motion
+// (planar, and in space: FollowTheLeader3f vs FollowTheLeader3d).
+
+template <int Dim>
+void compare_motions(const Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor>& chain, int links, double L);
 
 void fuzz_follow_the_leader(FuzzedDataProvider& in) {
   const int links = in.ConsumeIntegralInRange<int>(2, 8);
@@ -163,10 +167,47 @@ void fuzz_follow_the_leader(FuzzedDataProvider& in) {
     if (i == k - 1 && k - 1 > links && in.ConsumeBool()) len = L * in.ConsumeFloatingPointInRange<double>(1e-3, 1.0);
     pd.row(i) = pd.row(i - 1) + len * Eigen::RowVector2d(std::cos(heading), std::sin(heading));
   }
-  const hrmplan::FollowTheLeaderf::Points pf = pd.cast<float>();
-  pd = pf.cast<double>();  // the double motion on exactly the float chain
+  compare_motions<2>(pd, links, L);
+}
+
+// The same in space: bends about random axes (exactly 90 degrees now and then).
+void fuzz_follow_the_leader3(FuzzedDataProvider& in) {
+  const int links = in.ConsumeIntegralInRange<int>(2, 8);
+  double L = double(float(in.ConsumeFloatingPointInRange<double>(1e-2, 1e3)));
+  const int k = links + 1 + in.ConsumeIntegralInRange<int>(0, 8);
+  const double origin = in.ConsumeBool() ? 0.0 : fnum(in, pick_scale(in));
+  if (in.ConsumeIntegralInRange<int>(0, 9) == 0) L = double(float(pick_scale(in) * 4));  // out of range
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> pd(k, 3);
+  pd.row(0) << origin, double(float(origin * 0.5)), double(float(-origin * 0.25));
+  const double h = in.ConsumeFloatingPointInRange<double>(-kPi, kPi);
+  Eigen::Vector3d d(std::cos(h), std::sin(h), 0.0);
+  for (int i = 1; i < k; ++i) {
+    if (i > 1) {
+      const int kind = in.ConsumeIntegralInRange<int>(0, 3);
+      if (kind > 0) {
+        const Eigen::Vector3d a = std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+        const Eigen::Vector3d e1 = (a - a.dot(d) * d).normalized(), e2 = d.cross(e1);
+        const double phi = in.ConsumeFloatingPointInRange<double>(-kPi, kPi);
+        const double t = kind == 1 ? kPi / 2 : in.ConsumeFloatingPointInRange<double>(0, kPi / 2);
+        d = (std::cos(t) * d + std::sin(t) * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+      }
+    }
+    double len = L;
+    if (i == k - 1 && k - 1 > links && in.ConsumeBool()) len = L * in.ConsumeFloatingPointInRange<double>(1e-3, 1.0);
+    pd.row(i) = pd.row(i - 1) + len * d.transpose();
+  }
+  compare_motions<3>(pd, links, L);
+}
+
+template <int Dim>
+void compare_motions(const Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor>& chain, int links, double L) {
+  using Mf = hrmplan::FollowTheLeader<float, Dim>;
+  using Md = hrmplan::FollowTheLeader<double, Dim>;
+  const int k = int(chain.rows());
+  const typename Mf::Points pf = chain.template cast<float>();
+  const typename Md::Points pd = pf.template cast<double>();  // the double motion on exactly the float chain
   const bool range_ok = in_range(L) && (pd.cwiseAbs().maxCoeff() <= kRangeF) && pd.allFinite();
-  std::optional<hrmplan::FollowTheLeaderf> mf;
+  std::optional<Mf> mf;
   const bool accepted = FUZZ_TRY(mf.emplace(pf, links, float(L)));
   if (!range_ok) {
     FUZZ_CHECK(!accepted, "FollowTheLeaderf accepted a chain beyond the float range (|x| <= 1e9): L " + str(L) + ", max |x| " +
@@ -175,7 +216,7 @@ void fuzz_follow_the_leader(FuzzedDataProvider& in) {
   }
   if (!accepted) return;  // e.g. float rounding broke the 1e-6 node spacing: a clear rejection
   // The double motion admits the same chain with the float spacing slack (any spacing).
-  std::optional<hrmplan::FollowTheLeaderd> md;
+  std::optional<Md> md;
   if (!FUZZ_TRY(md.emplace(pd, links, L, hrmplan::NodeSpacing::any))) return;
   const double scale = std::max(L, pd.cwiseAbs().maxCoeff());
   const bool near_right_angle =
@@ -185,9 +226,9 @@ void fuzz_follow_the_leader(FuzzedDataProvider& in) {
              "length: float " + str(total) + " vs double " + str(md->length()));
   for (int i = 0; i <= 4; ++i) {
     const float s = float(total * i / 4.0);
-    hrmplan::FollowTheLeaderf::Points bf;
+    typename Mf::Points bf;
     if (!FUZZ_TRY(bf = mf->backbone(s))) continue;
-    hrmplan::FollowTheLeaderd::Points bd;
+    typename Md::Points bd;
     if (!FUZZ_TRY(bd = md->backbone(std::min(double(s), md->length())))) continue;
     FUZZ_CHECK(bf.allFinite(), "FollowTheLeaderf: non-finite backbone");
     // Within a hair of 90 degrees the trailing end's root is tangential: float and double
@@ -195,7 +236,7 @@ void fuzz_follow_the_leader(FuzzedDataProvider& in) {
     // differ by a good part of a link. Only finiteness is checked there.
     if (near_right_angle) continue;
     const double err = (bf.cast<double>() - bd).cwiseAbs().maxCoeff();
-    if (verbose()) std::fprintf(stderr, "ftl s %g err %g (L %g scale %g)\n", double(s), err, L, scale);
+    if (verbose()) std::fprintf(stderr, "ftl%d s %g err %g (L %g scale %g)\n", Dim, double(s), err, L, scale);
     // At a corner of exactly 90 degrees the trailing end is a near-tangent root: its position is
     // sqrt-conditioned, so float rounding of the chain moves it by ~sqrt(eps scale L).
     FUZZ_CHECK(err <= 1e-3 * L + 64 * kEpsF * scale * links + 8 * links * std::sqrt(kEpsF * scale * L),
@@ -390,7 +431,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FuzzedDataProvider in(data, size);
   switch (in.ConsumeIntegralInRange<int>(0, 4)) {
     case 0: fuzz_distance(in); break;
-    case 1: fuzz_follow_the_leader(in); break;
+    case 1:
+      fuzz_follow_the_leader(in);
+      // The 3-D motion from the bytes the planar case left (planar inputs decode as before).
+      if (in.remaining_bytes() > 0 && in.ConsumeBool()) fuzz_follow_the_leader3(in);
+      break;
     case 2: fuzz_envelope(in); break;
     case 3: fuzz_hrm(in); break;
     default: fuzz_cables(in); break;
