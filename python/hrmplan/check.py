@@ -176,7 +176,8 @@ def _load_scene(scene) -> _Scene:
     elif isinstance(scene, dict):
         scene = _core.parse_scene(json.dumps(scene), "<scene dict>")
     if getattr(scene, "dimension", 2) != 2:
-        raise _core.InvalidArgument("[hrmplan] check_plan: only planar (dimension 2) scenes can be checked")
+        raise _core.InvalidArgument("[hrmplan] check_plan: a 3-D Scene3 object cannot be checked; pass the scene "
+                                    "file path (the 3-D check reads the file and its meshes itself)")
     obstacles, walls = [], []
     for o in scene.obstacles:
         if hasattr(o, "radius"):
@@ -217,7 +218,7 @@ def _load_plan(plan) -> _Plan:
 
 
 def _cumulative(path: np.ndarray) -> np.ndarray:
-    seg = np.hypot(*np.diff(path, axis=0).T)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     return np.concatenate([[0.0], np.cumsum(seg)])
 
 
@@ -236,14 +237,15 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
     largest arc length below its successor's at exactly ``link_length`` (chord) from it.
 
     Args:
-        path: (K, 2) node chain (start backbone first).
+        path: (K, D) node chain (start backbone first), D = 2 (planar) or 3 (the polyline
+            is searched with circles or spheres of radius ``link_length`` alike).
         links: number of links.
         link_length: link length L.
         s: (N,) tip arc lengths from ``path[links]``.
         return_arc: also return the (N, links+1) arc lengths of the points along the polyline.
 
     Returns:
-        (N, links+1, 2) backbones; points that would lie before ``path[0]`` (motion undefined)
+        (N, links+1, D) backbones; points that would lie before ``path[0]`` (motion undefined)
         are NaN.
     """
     path = np.asarray(path, float)
@@ -255,7 +257,7 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
     sigma[:, links] = cum[links] + np.clip(s, 0.0, cum[-1] - cum[links])
     a0 = path[:-1]                    # (S, 2) segment starts
     d = path[1:] - path[:-1]          # (S, 2) segment vectors
-    seg_len = np.hypot(d[:, 0], d[:, 1])
+    seg_len = np.linalg.norm(d, axis=1)
     aa = np.einsum("ij,ij->i", d, d)  # (S,)
     for j in range(links - 1, -1, -1):
         p = _point_at(path, cum, sigma[:, j + 1])                   # (N, 2)
@@ -273,11 +275,11 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
             u_ok &= sig < sigma[:, j + 1][:, None] - 1e-9 * L
             best = np.maximum(best, np.max(np.where(u_ok, sig, -np.inf), axis=1))
         # path[0] itself when it is L away within the spacing tolerance (no exact root).
-        d0 = np.hypot(*(path[0] - p).T)
+        d0 = np.linalg.norm(path[0] - p, axis=1)
         at_start = ~np.isfinite(best) & (d0 >= L * (1 - 2 * _SPACING_TOL))
         best[at_start] = 0.0
         sigma[:, j] = np.where(np.isfinite(best), best, np.nan)
-    pts = np.full((n, links + 1, 2), np.nan)
+    pts = np.full((n, links + 1, path.shape[1]), np.nan)
     good = np.isfinite(sigma)
     pts[good] = _point_at(path, cum, sigma[good])
     return (pts, sigma) if return_arc else pts
@@ -317,7 +319,7 @@ def _point_segment(p, a, b):
     t = np.sum((p - a) * d, axis=-1) / np.where(dd > 0, dd, 1.0)
     t = np.clip(np.where(dd > 0, t, 0.0), 0.0, 1.0)
     q = a + t[..., None] * d
-    return np.hypot(*np.moveaxis(p - q, -1, 0))
+    return np.sqrt(np.sum((p - q) ** 2, axis=-1))
 
 
 def _cross(u, v):
@@ -434,7 +436,7 @@ def _validate_path(path: np.ndarray, links: int, L: float) -> list[str]:
         return [f"path has {k} points, fewer than links+1 = {links + 1}"]
     if not np.all(np.isfinite(path)):
         return ["path has non-finite coordinates"]
-    seg = np.hypot(*np.diff(path, axis=0).T)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     for i, length in enumerate(seg):
         last_tip = i == k - 2 and i >= links
         if last_tip:
@@ -494,7 +496,8 @@ def _self_clearance(bb: np.ndarray, hw: float):
     return _segment_segment(a0, a1, b0, b1) - 2 * hw, pairs
 
 
-def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
+def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, self_clear=None, initial=None,
+             refine_to=0.0):
     """Certifies the clearance of the continuous motion between the samples ``s_all``.
 
     Every backbone point slides forward along the path polyline (its arc length is
@@ -511,13 +514,20 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
     sample as (s, link0, item, clearance) or None, likewise for self-contact
     (s, link0, other0, clearance) in the same slot with item = -1 - other0, the s of an
     interval left uncertified (or None) and the number of extra motion samples evaluated.
+    ``self_clear(bb, hw)`` gives the (N, P) non-neighbour link clearances and the pairs
+    (default: the planar ``_self_clearance``; the 3-D check passes its own). ``initial`` is
+    (sig, c, cs) of ``s_all`` when the caller has evaluated them already. Intervals whose
+    clearance bound is not above ``refine_to`` (>= 0) are bisected too, so that the returned
+    lower bound comes within about ``refine_to`` of the sampled minimum; only a bound <= 0 that
+    stays is reported as uncertified.
     """
+    self_clear = _self_clearance if self_clear is None else self_clear
     pairs = np.array([(i, j) for i in range(links) for j in range(i + 2, links)], dtype=int).reshape(-1, 2)
 
     def evaluate(s):
         bb, sig = ftl_backbones(path, links, L, s, return_arc=True)
         c = clear(bb[:, :-1], bb[:, 1:])                       # (N, links, items)
-        cs, _ = _self_clearance(bb, hw)                        # (N, P)
+        cs, _ = self_clear(bb, hw)                             # (N, P)
         return sig, c, cs
 
     def bound(sig_a, sig_b, c_a, c_b, cs_a, cs_b):
@@ -542,10 +552,10 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
     chunk = 2000
     for k0 in range(0, len(s_all) - 1, chunk):
         s = s_all[k0: k0 + chunk + 1]
-        sig, c, cs = evaluate(s)
+        sig, c, cs = evaluate(s) if initial is None else (x[k0: k0 + chunk + 1] for x in initial)
         args = (sig[:-1], sig[1:], c[:-1], c[1:], cs[:-1], cs[1:])
         lo_o, lo_s = bound(*args)
-        ok = (lo_o > 0) & (lo_s > 0)
+        ok = (lo_o > refine_to) & (lo_s > 0)
         if ok.any():
             lower = min(lower, float(lo_o[ok].min()))
         bad = ~ok
@@ -555,10 +565,9 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
         if not work:
             break
         s_a, s_b, sig_a, sig_b, c_a, c_b, cs_a, cs_b = (np.concatenate(x) for x in zip(*work))
-        work = []
         if len(s_a) > max_work:
-            uncertified = float(s_a[0])
             break
+        work = []
         s_m = 0.5 * (s_a + s_b)
         sig_m, c_m, cs_m = evaluate(s_m)
         evaluations += len(s_m)
@@ -580,27 +589,47 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
         for half in ((s_a, s_m, sig_a, sig_m, c_a, c_m, cs_a, cs_m), (s_m, s_b, sig_m, sig_b, c_m, c_b, cs_m, cs_b)):
             h = tuple(a[keep] for a in half)
             lo_o, lo_s = bound(*h[2:])
-            ok = (lo_o > 0) & (lo_s > 0)
+            ok = (lo_o > refine_to) & (lo_s > 0)
             if ok.any():
                 lower = min(lower, float(lo_o[ok].min()))
             if (~ok).any():
                 work.append(tuple(a[~ok] for a in h))
-    if work:
-        s_left = np.concatenate([w[0] for w in work])
-        if uncertified is None and len(s_left):
-            uncertified = float(s_left.min())
-        for w in work:
-            lo_o, _ = bound(*w[2:])
-            if len(lo_o):
-                lower = min(lower, float(lo_o.min()))
+    for w in work:
+        lo_o, lo_s = bound(*w[2:])
+        if len(lo_o):
+            lower = min(lower, float(lo_o.min()))
+            bad = (lo_o <= 0) | (lo_s <= 0)
+            if bad.any():
+                s_bad = float(w[0][bad].min())
+                uncertified = s_bad if uncertified is None else min(uncertified, s_bad)
     return lower, contact, uncertified, evaluations
+
+
+def _is_3d(scene) -> bool:
+    """A 3-D scene for ``check_plan3``: a ``check3.Scene3``, or a dict or file with dimension 3."""
+    from .check3 import Scene3
+
+    if isinstance(scene, Scene3):
+        return True
+    if isinstance(scene, dict):
+        return scene.get("dimension") == 3
+    if isinstance(scene, (str, os.PathLike)):
+        try:
+            with open(scene, encoding="utf-8") as f:
+                value = json.load(f)
+        except (OSError, ValueError):
+            return False  # the reader reports it
+        return isinstance(value, dict) and value.get("dimension") == 3
+    return False
 
 
 def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *, chunk: int = 2000) -> CheckResult:
     """Checks a plan against its scene, independently of the planner and the envelopes.
 
     Args:
-        scene: a ``Scene``, a scene file path, or a scene dict (parsed JSON).
+        scene: a ``Scene``, a scene file path, or a scene dict (parsed JSON). A 3-D scene (a
+            file or dict with ``dimension: 3``, or a ``check3.Scene3``) is checked by
+            ``check3.check_plan3`` (its plan then a file path, dict or ``check3.Plan3``).
         plan: a ``Plan``, a plan file path, or a plan dict.
         samples_per_link: tip positions per link length of travel (>= 1; every node and every
             frame's s are sampled too).
@@ -620,6 +649,10 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     """
     from . import _core
 
+    if _is_3d(scene):
+        from .check3 import check_plan3
+
+        return check_plan3(scene, plan, samples_per_link, chunk=chunk)
     if not isinstance(samples_per_link, (int, np.integer)) or samples_per_link < 1:
         raise _core.InvalidArgument(f"[hrmplan] check_plan: samples_per_link must be an integer >= 1, "
                                     f"got {samples_per_link!r}")

@@ -36,10 +36,33 @@ def subcommand(builder: Callable) -> Callable:
     return builder
 
 
-def _load(scene_path: str, plan_path: str | None = None):
-    """Reads and validates the scene (and plan against it); FormatError on bad input."""
+def _scene_dimension(scene_path: str) -> int:
+    """The scene file's ``dimension`` (2 when absent or unreadable: the reader then reports)."""
+    try:
+        with open(scene_path, encoding="utf-8") as f:
+            value = json.load(f)
+    except (OSError, ValueError):
+        return 2
+    d = value.get("dimension", 2) if isinstance(value, dict) else 2
+    return 3 if d == 3 and not isinstance(d, bool) else 2
+
+
+def _load(scene_path: str, plan_path: str | None = None, *, allow_3d: bool = False):
+    """Reads and validates the scene (and plan against it); FormatError on bad input.
+
+    A 3-D scene (``dimension: 3``), where ``allow_3d``, is read with its plan by the 3-D
+    checker's own readers (``check3.read_scene3`` / ``read_plan3``): a ``check3.Scene3`` and
+    ``check3.Plan3``. Otherwise a 3-D scene is refused (the planner is planar)."""
     from . import _core
 
+    if _scene_dimension(scene_path) == 3:
+        if not allow_3d:
+            raise _core.FormatError(f"[hrmplan] {scene_path}: dimension: only planar (dimension 2) scenes can be "
+                                    "planned (3-D scenes can be checked, plotted and animated)")
+        from .check3 import read_plan3, read_scene3
+
+        scene = read_scene3(scene_path)
+        return scene, (read_plan3(plan_path, scene) if plan_path is not None else None)
     scene = _core.read_scene(scene_path)
     if getattr(scene, "dimension", 2) != 2:
         raise _core.FormatError(f"[hrmplan] {scene_path}: dimension: only planar (dimension 2) scenes are "
@@ -73,7 +96,8 @@ def _check(sub) -> None:
         "check", help="check a plan against its scene (independent re-derivation of the motion)",
         description="Re-derives the follow-the-leader motion from the plan's path, samples it finely and "
                     "checks clearances to every obstacle and wall, self-overlap, node deflections, joint "
-                    "limits, the tip error and the frames. Exit 0 when valid and contact-free, 1 when not, "
+                    "limits, the tip error and the frames (3-D plans too: also every arm joint along the "
+                    "motion and the base plane). Exit 0 when valid and contact-free, 1 when not, "
                     "2 for bad input.")
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("plan", metavar="PLAN.json")
@@ -83,10 +107,12 @@ def _check(sub) -> None:
 
     def run(args) -> int:
         from .check import DEFAULT_SAMPLES_PER_LINK, check_plan
+        from .check3 import Scene3, check_plan3
 
-        scene, plan = _load(args.scene, args.plan)
+        scene, plan = _load(args.scene, args.plan, allow_3d=True)
         n = DEFAULT_SAMPLES_PER_LINK if args.samples_per_link is None else args.samples_per_link
-        result = check_plan(scene, plan, samples_per_link=n)
+        check = check_plan3 if isinstance(scene, Scene3) else check_plan
+        result = check(scene, plan, samples_per_link=n)
         if args.json:
             print(json.dumps(result.to_dict(), indent=2))
         else:
@@ -158,7 +184,8 @@ def _plan(sub) -> None:
 def _plot(sub) -> None:
     p = sub.add_parser("plot", help="plot a scene, optionally with a plan, to a PNG",
                        description="Draws the obstacles, walls, start backbone, target, reference and, with a "
-                                   "plan, its path and the arm at several steps.")
+                                   "plan, its path and the arm at several steps. A 3-D scene gets a perspective "
+                                   "view beside a top view and a side view.")
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("plan", metavar="PLAN.json", nargs="?")
     p.add_argument("-o", "--output", required=True, metavar="FIG.png", help="output PNG (written atomically)")
@@ -166,11 +193,17 @@ def _plot(sub) -> None:
     p.add_argument("--dpi", type=int, default=120)
 
     def run(args) -> int:
+        from .check3 import Scene3
         from .plot import save_plot
 
         _check_output(args.output, args.scene, args.plan)
-        scene, plan = _load(args.scene, args.plan)
-        save_plot(args.output, scene, plan, steps=args.steps, dpi=args.dpi)
+        scene, plan = _load(args.scene, args.plan, allow_3d=True)
+        if isinstance(scene, Scene3):
+            from .plot3 import save_plot3
+
+            save_plot3(args.output, scene, plan, steps=args.steps, dpi=args.dpi)
+        else:
+            save_plot(args.output, scene, plan, steps=args.steps, dpi=args.dpi)
         print(f"wrote {args.output}")
         return EXIT_OK
 
@@ -192,12 +225,14 @@ def _animate(sub) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     def run(args) -> int:
+        from .check3 import Scene3
         from .plot import save_animation
+        from .plot3 import save_animation3
 
         _check_output(args.output, args.scene, args.plan)
-        scene, plan = _load(args.scene, args.plan)
-        n = save_animation(args.output, scene, plan, fps=args.fps, step=args.step, dpi=args.dpi,
-                           progress=not args.no_progress)
+        scene, plan = _load(args.scene, args.plan, allow_3d=True)
+        animate = save_animation3 if isinstance(scene, Scene3) else save_animation
+        n = animate(args.output, scene, plan, fps=args.fps, step=args.step, dpi=args.dpi, progress=not args.no_progress)
         print(f"wrote {args.output} ({n} frames)")
         return EXIT_OK
 
