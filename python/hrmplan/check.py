@@ -118,6 +118,9 @@ class CheckResult:
         if math.isfinite(self.min_self_clearance):
             lines.append(f"  min clearance between non-neighbour links: {self.min_self_clearance:.6g} {u}"
                          f"{where(self.min_self_clearance_at)}")
+        lower = self.extra.get("clearance_lower_bound") if isinstance(self.extra, dict) else None
+        if lower is not None:
+            lines.append(f"  certified lower bound of the clearance between samples: {lower:.6g} {u}")
         if self.planner_min_clearance is not None:
             lines.append(f"  planner's own min clearance estimate: {self.planner_min_clearance:.6g} {u}")
         lines.append(f"  max joint angle along the motion: {self.max_joint_angle:.6g} rad "

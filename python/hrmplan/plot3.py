@@ -141,27 +141,69 @@ def _capsule_2d(a, b, r, n=12):
 
 
 class _Views:
-    """The geometry of the three views for one scene and motion."""
+    """The geometry of the views. The side view is developed along the path's horizontal
+    track: the vertical surface through the path's x-y polyline, unrolled, horizontal arc
+    length along the track against z. The arm always lies on that surface (its points lie on
+    the path), so obstacles are shown as their exact sections by it."""
 
-    def __init__(self, sc: Scene3, pts: np.ndarray):
+    def __init__(self, sc: Scene3, pts: np.ndarray, path: np.ndarray):
         L = sc.link_length
         self.lo = pts.min(axis=0) - 2.5 * L
         self.hi = pts.max(axis=0) + 2.5 * L
-        start = sc.start
-        d = (pts[-1] - start[0])[:2]
-        if np.linalg.norm(d) < 1e-9 * L:
-            d = (start[-1] - start[0])[:2]
-        self.u = np.array([d[0], d[1], 0.0]) / np.linalg.norm(d)      # side view's horizontal axis
-        self.origin = start[0].copy()
-        self.side_normal = np.array([-self.u[1], self.u[0], 0.0])
         self.z0 = sc.z0
+        xy = path[:, :2]
+        keep = np.r_[True, np.linalg.norm(np.diff(xy, axis=0), axis=1) > 1e-9 * L]
+        xy = xy[keep]
+        if len(xy) < 2:   # a path without horizontal extent: the start's direction
+            xy = np.vstack([xy[:1], xy[:1] + [L, 0.0]])
+        e_first = (xy[1] - xy[0]) / np.linalg.norm(xy[1] - xy[0])
+        e_last = (xy[-1] - xy[-2]) / np.linalg.norm(xy[-1] - xy[-2])
+        # Extended by 2.5 L at both ends, so that the view has room around the path.
+        self.track = np.vstack([xy[0] - 2.5 * L * e_first, xy[1:-1], xy[-1] + 2.5 * L * e_last])
+        seg = np.diff(self.track, axis=0)
+        self.seg_len = np.linalg.norm(seg, axis=1)
+        self.dirs = seg / self.seg_len[:, None]
+        self.u0 = np.concatenate([[0.0], np.cumsum(self.seg_len)]) - 2.5 * L   # u = 0 at path[0]
 
     def top(self, p):
         return p[..., :2]
 
     def side(self, p):
-        q = p - self.origin
-        return np.stack([q @ self.u, p[..., 2]], axis=-1)
+        """(..., 2): (arc length along the track of the nearest track point, z)."""
+        q = np.asarray(p, float)
+        flat = q.reshape(-1, 3)
+        rel = flat[:, None, :2] - self.track[None, :-1]                       # (n, S, 2)
+        t = np.clip(np.sum(rel * self.dirs[None], axis=2), 0.0, self.seg_len[None])
+        off = np.linalg.norm(rel - t[..., None] * self.dirs[None], axis=2)
+        k = np.argmin(off, axis=1)
+        u = self.u0[k] + t[np.arange(len(flat)), k]
+        return np.stack([u, flat[:, 2]], axis=-1).reshape(q.shape[:-1] + (2,))
+
+    def side_sections(self, tris: np.ndarray) -> np.ndarray:
+        """(k, 2, 2) side-view segments: the triangles cut by the vertical track surface."""
+        out = []
+        for k in range(len(self.dirs)):
+            e = self.dirs[k]
+            n = np.array([-e[1], e[0], 0.0])
+            p0 = np.array([self.track[k, 0], self.track[k, 1], 0.0])
+            segs = _section(tris, n, float(n @ p0))
+            if not len(segs):
+                continue
+            along = (segs[:, :, :2] - self.track[k]) @ e                      # (m, 2)
+            a0, a1 = along[:, 0], along[:, 1]
+            # clip each section segment to the track segment's extent [0, len]
+            lo = np.minimum(a0, a1)
+            hi = np.maximum(a0, a1)
+            ok = (hi >= 0) & (lo <= self.seg_len[k])
+            da = np.where(a1 != a0, a1 - a0, 1.0)
+            t0 = np.clip((np.clip(a0, 0, self.seg_len[k]) - a0) / da, 0, 1)
+            t1 = np.clip((np.clip(a1, 0, self.seg_len[k]) - a0) / da, 0, 1)
+            pa = segs[:, 0] + t0[:, None] * (segs[:, 1] - segs[:, 0])
+            pb = segs[:, 0] + t1[:, None] * (segs[:, 1] - segs[:, 0])
+            ua = self.u0[k] + (pa[:, :2] - self.track[k]) @ e
+            ub = self.u0[k] + (pb[:, :2] - self.track[k]) @ e
+            out.append(np.stack([np.c_[ua, pa[:, 2]], np.c_[ub, pb[:, 2]]], axis=1)[ok])
+        return np.concatenate(out) if out else np.empty((0, 2, 2))
 
 
 def _draw_obstacles(ax3, ax_top, ax_side, sc: Scene3, views: _Views, near: np.ndarray):
@@ -180,23 +222,22 @@ def _draw_obstacles(ax3, ax_top, ax_side, sc: Scene3, views: _Views, near: np.nd
         if len(crop):
             ax3.add_collection3d(Poly3DCollection(crop, facecolor=_SURFACE if mesh else _SOLID,
                                                   alpha=0.12 if mesh else 0.55, edgecolor="none"))
+        side = views.side_sections(tris)
+        if len(side):
+            ax_side.add_collection(LineCollection(side, colors="#4a5562" if mesh else "#2f3a46",
+                                                  linewidths=1.4 if mesh else 1.0, zorder=3))
         if mesh:
-            for ax, normal, offset, proj in ((ax_top, np.array([0, 0, 1.0]), views.z0, views.top),
-                                             (ax_side, views.side_normal, float(views.side_normal @ views.origin),
-                                              views.side)):
-                segs = _section(tris, normal, offset)
-                if len(segs):
-                    ax.add_collection(LineCollection(proj(segs), colors="#4a5562", linewidths=1.4, zorder=3,
+            segs = _section(tris, np.array([0, 0, 1.0]), views.z0)
+            if len(segs):
+                ax_top.add_collection(LineCollection(views.top(segs), colors="#4a5562", linewidths=1.4, zorder=3,
                                                      label=label))
         else:
-            # Near the motion only: a far strut would clutter the projections.
+            # Near the motion only: a far strut would clutter the projection.
             gap = np.linalg.norm(tris.reshape(-1, 3)[:, None] - near[None], axis=2).min()
             if gap > 3 * L:
                 continue
-            for ax, proj in ((ax_top, views.top), (ax_side, views.side)):
-                ax.add_collection(PolyCollection([_hull(proj(tris.reshape(-1, 3)))], facecolor=_SOLID, alpha=0.45,
-                                                  edgecolor="#4a5562", linewidth=0.6, zorder=2, label=label))
-                label = None
+            ax_top.add_collection(PolyCollection([_hull(views.top(tris.reshape(-1, 3)))], facecolor=_SOLID,
+                                                 alpha=0.45, edgecolor="#4a5562", linewidth=0.6, zorder=2, label=label))
 
 
 def _draw_arm(ax3, ax_top, ax_side, bb, hw, views, color, alpha, lw, label=None, zorder=5):
@@ -230,8 +271,10 @@ def _setup_axes(fig, sc: Scene3, views: _Views, title: str | None):
     ax3.set_ylim(views.lo[1], views.hi[1])
     ax3.set_zlim(views.lo[2], views.hi[2])
     ax3.set_box_aspect(span / span.max())
-    # Look across the drive direction, from a little above: the rise out of the base plane shows.
-    azim = math.degrees(math.atan2(views.side_normal[1], views.side_normal[0])) + 30.0
+    # Look across the overall direction of the track, from a little above: the rise out of the
+    # base plane shows.
+    d = views.track[-1] - views.track[0]
+    azim = math.degrees(math.atan2(d[0], -d[1])) + 30.0
     ax3.view_init(elev=22, azim=azim)
     u = sc.units
     ax3.set_xlabel(f"x [{u}]", fontsize=7)
@@ -242,9 +285,9 @@ def _setup_axes(fig, sc: Scene3, views: _Views, title: str | None):
     ax_top.set_title(f"top view (meshes cut at the base plane z = {views.z0:.0f})", fontsize=9)
     ax_top.set_xlabel(f"x [{u}]", fontsize=8)
     ax_top.set_ylabel(f"y [{u}]", fontsize=8)
-    ax_side.set_title("side view (along the base's drive direction;\nmeshes cut by the vertical plane through it)",
+    ax_side.set_title("side view, developed along the path's track:\nobstacles cut by the vertical surface through the path",
                       fontsize=9)
-    ax_side.set_xlabel(f"distance along ({views.u[0]:.2f}, {views.u[1]:.2f}, 0) from the start base [{u}]", fontsize=8)
+    ax_side.set_xlabel(f"horizontal distance along the path from its base point [{u}]", fontsize=8)
     ax_side.set_ylabel(f"z [{u}]", fontsize=8)
     for ax in (ax_top, ax_side):
         ax.set_aspect("equal")
@@ -290,7 +333,7 @@ def scene3_figure(sc: Scene3, pl: Plan3 | None = None, steps: int = 6, title: st
     s, bbs = _motion(pl, sc, count=steps)
     path = pl.path if pl is not None else sc.start
     pts = np.concatenate([path, bbs.reshape(-1, 3), sc.start, sc.target[None]])
-    views = _Views(sc, pts)
+    views = _Views(sc, pts, path)
     fig = Figure(figsize=size)
     FigureCanvasAgg(fig)
     if title is None:
@@ -300,13 +343,19 @@ def scene3_figure(sc: Scene3, pl: Plan3 | None = None, steps: int = 6, title: st
     ax3, ax_top, ax_side = _setup_axes(fig, sc, views, title)
     _draw_obstacles(ax3, ax_top, ax_side, sc, views, pts)
     hw = sc.half_width
-    _draw_arm(ax3, ax_top, ax_side, sc.start, hw, views, _START, 0.5, 5, label="start")
+    _draw_arm(ax3, ax_top, ax_side, sc.start, hw, views, _START, 0.5, 5, label="start (s = 0)")
     _draw_path(ax3, ax_top, ax_side, sc, pl, views)
     if pl is not None:
+        from matplotlib.colors import to_rgb
+
+        c0, c1 = np.array(to_rgb(_START)), np.array(to_rgb(_END))
         for n, bb in enumerate(bbs[1:], 1):
             last = n == len(bbs) - 1
-            _draw_arm(ax3, ax_top, ax_side, bb, hw, views, _END if last else _MID, 0.85 if last else 0.25 + 0.4 * n / len(bbs),
-                      5, label="arm (end)" if last else ("arm (instants)" if n == 1 else None), zorder=6 if last else 5)
+            f = n / max(len(bbs) - 1, 1)
+            color = tuple((1 - f) * c0 + f * c1)
+            label = f"arm at s = {s[n]:.0f} {sc.units}" + (" (end)" if last else "")
+            _draw_arm(ax3, ax_top, ax_side, bb, hw, views, color, 0.8 if last else 0.45, 5, label=label,
+                      zorder=5 + n)
     _limits_2d(ax_top, ax_side, views, pts, 1.5 * sc.link_length)
     handles, labels = [], []
     for ax in (ax3, ax_top, ax_side):
@@ -314,7 +363,7 @@ def scene3_figure(sc: Scene3, pl: Plan3 | None = None, steps: int = 6, title: st
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 6), fontsize=8, frameon=False)
     fig.subplots_adjust(left=0.02, right=0.98, bottom=0.14, top=0.86, wspace=0.25)
     return fig
 
@@ -361,7 +410,7 @@ def save_animation3(path, sc: Scene3, pl: Plan3, fps: int = 20, step: float | No
     s, bbs = _motion(pl, sc, step=step)
     fig = scene3_figure(sc, pl, steps=1, title="")
     ax3, ax_top, ax_side = fig.axes[:3]
-    views = _Views(sc, np.concatenate([pl.path, bbs.reshape(-1, 3), sc.start, sc.target[None]]))
+    views = _Views(sc, np.concatenate([pl.path, bbs.reshape(-1, 3), sc.start, sc.target[None]]), pl.path)
     title = fig.suptitle("", fontsize=10)
     writer = PillowWriter(fps=fps)
     arm: list = []

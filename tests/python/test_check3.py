@@ -50,7 +50,7 @@ def test_strut_gate_passes_with_about_20_6mm():
 def test_cli_check_3d_exit_codes(tmp_path, capsys):
     assert cli.main(["check", str(SCENE3), str(PLAN3)]) == 0
     out = capsys.readouterr().out
-    assert "PASS" in out and "min clearance: 20.6" in out
+    assert "PASS" in out and "min clearance: 20.59" in out and "certified lower bound" in out
     assert cli.main(["check", str(SCENE3), str(PLAN3), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["ok"] is True
     # plan still refuses 3-D scenes, with its message, writing nothing
@@ -544,15 +544,15 @@ def test_frames_must_follow_the_motion_and_reproduce_their_backbone():
     plan = json.loads(PLAN3.read_text())
     bad = copy.deepcopy(plan)
     bad["frames"][5]["arm_joints"][6] += 0.01
-    r = c3.check_plan3(scene_path, bad)
+    r = c3.check_plan3(scene_path, bad, samples_per_link=2)
     assert not r.ok and any(p.startswith("frames[5].arm_joints give a backbone") for p in r.problems)
     bad = copy.deepcopy(plan)
     bad["frames"][4]["base"][2] += 0.01
-    r = c3.check_plan3(scene_path, bad)
+    r = c3.check_plan3(scene_path, bad, samples_per_link=2)
     assert any(p.startswith("frames[4].base heading") for p in r.problems)
     bad = copy.deepcopy(plan)
     bad["frames"][7]["s"] += 2.0
-    r = c3.check_plan3(scene_path, bad)
+    r = c3.check_plan3(scene_path, bad, samples_per_link=2)
     assert any(p.startswith("frames[7] (s = ") for p in r.problems)
     assert scene["dimension"] == 3
 
