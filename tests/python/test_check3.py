@@ -111,7 +111,7 @@ def box_mesh_obj(center, half):
     c = np.asarray(center, float)
     v = [c + half * np.array([sx, sy, sz]) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
     faces = [(1, 2, 4, 3), (5, 7, 8, 6), (1, 5, 6, 2), (3, 4, 8, 7), (1, 3, 7, 5), (2, 6, 8, 4)]
-    return "".join(f"v {p[0]!r} {p[1]!r} {p[2]!r}\n" for p in v) + "".join(f"f {a} {b} {cc} {d}\n" for a, b, cc, d in faces)
+    return "".join(f"v {float(p[0])!r} {float(p[1])!r} {float(p[2])!r}\n" for p in v) + "".join(f"f {a} {b} {cc} {d}\n" for a, b, cc, d in faces)
 
 
 @pytest.mark.parametrize("kind", ["sphere", "cylinder", "box", "closed mesh"])
@@ -186,12 +186,10 @@ def test_base_leaving_its_plane_is_rejected_naming_the_segment(tmp_path):
     assert not any("base plane" in p for p in r8.problems), r8.problems
     # a lift of 1e-6 L is tolerated, 2e-6 L is not
     for lift, ok in ((0.9e-6, True), (2e-6, False)):
-        p2 = path.copy()
-        p2[5:, 2] += lift * L
-        s2 = start.copy()
-        s2[5:, 2] += lift * L
-        rr = c3.check_plan3(scene3_dict(start, p2[-1]), plan3_dict(p2, frames=False))
-        assert (not any("base plane" in p for p in rr.problems)) == ok
+        p2 = path8.copy()
+        p2[5:, 2] += lift * L      # the base travels path[4] -> path[8]
+        rr = c3.check_plan3(scene3_dict(start, p2[-1]), plan3_dict(p2, frames=False), samples_per_link=2)
+        assert (not any("base plane" in p for p in rr.problems)) == ok, rr.problems
 
 
 # ------------------------------------------------------------------------------ malformed files
