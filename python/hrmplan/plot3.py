@@ -125,7 +125,8 @@ def _hull(p: np.ndarray) -> np.ndarray:
     def half(points):
         h = []
         for q in points:
-            while len(h) >= 2 and np.cross(h[-1] - h[-2], q - h[-2]) <= 0:
+            while len(h) >= 2 and ((h[-1][0] - h[-2][0]) * (q[1] - h[-2][1])
+                                   - (h[-1][1] - h[-2][1]) * (q[0] - h[-2][0])) <= 0:
                 h.pop()
             h.append(q)
         return h

@@ -527,7 +527,9 @@ def test_planar_plan_embedded_at_constant_z_gives_the_planar_clearance(tmp_path)
     assert r.ok, r.problems
     assert r.min_clearance == pytest.approx(planar.min_clearance, abs=1e-6)
     assert r.min_clearance_at["index"] == planar.min_clearance_at["index"]
-    assert r.extra["clearance_lower_bound"] == pytest.approx(planar.extra["clearance_lower_bound"], abs=1e-3)
+    # both certified; the 3-D check bisects on until within 0.005 L of the sampled minimum
+    assert planar.extra["clearance_lower_bound"] - 1e-6 <= r.extra["clearance_lower_bound"] <= r.min_clearance
+    assert r.extra["clearance_lower_bound"] >= r.min_clearance - c3.CERTIFY_RESOLUTION * L - 1e-9
     assert r.max_joint_angle == pytest.approx(planar.max_joint_angle, abs=1e-9)
     assert r.min_self_clearance == pytest.approx(planar.min_self_clearance, abs=1e-9)
     assert r.max_frame_error < 1e-4
