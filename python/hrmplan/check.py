@@ -500,7 +500,7 @@ def _self_clearance(bb: np.ndarray, hw: float):
 
 
 def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, self_clear=None, initial=None,
-             refine_to=0.0):
+             refine_to=0.0, split_bound=False):
     """Certifies the clearance of the continuous motion between the samples ``s_all``.
 
     Every backbone point slides forward along the path polyline (its arc length is
@@ -523,6 +523,11 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, s
     clearance bound is not above ``refine_to`` (>= 0) are bisected too, so that the returned
     lower bound comes within about ``refine_to`` of the sampled minimum; only a bound <= 0 that
     stays is reported as uncertified.
+
+    ``split_bound`` also uses (c(s_a) + c(s_b) - d) / 2: at any s between, the closest link point
+    has moved D1 from its place at s_a and D2 to its place at s_b with D1 + D2 <= d (it is a
+    fixed convex combination of the link's ends, each of which slides d_j in all), so the
+    clearance is at least max(c(s_a) - D1, c(s_b) - D2) >= (c(s_a) + c(s_b) - d) / 2.
     """
     self_clear = _self_clearance if self_clear is None else self_clear
     pairs = np.array([(i, j) for i in range(links) for j in range(i + 2, links)], dtype=int).reshape(-1, 2)
@@ -537,9 +542,14 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, s
         d_pt = np.abs(sig_b - sig_a)                           # (N, links+1)
         d_link = np.maximum(d_pt[:, :-1], d_pt[:, 1:])         # (N, links)
         lo = np.maximum(c_a, c_b) - d_link[:, :, None]         # (N, links, items)
+        if split_bound:
+            lo = np.maximum(lo, 0.5 * (c_a + c_b - d_link[:, :, None]))
         lo_obj = lo.min(axis=(1, 2)) if lo.size else np.full(len(sig_a), np.inf)
         if len(pairs):
-            los = np.maximum(cs_a, cs_b) - (d_link[:, pairs[:, 0]] + d_link[:, pairs[:, 1]])
+            d_pair = d_link[:, pairs[:, 0]] + d_link[:, pairs[:, 1]]
+            los = np.maximum(cs_a, cs_b) - d_pair
+            if split_bound:
+                los = np.maximum(los, 0.5 * (cs_a + cs_b - d_pair))
             lo_self = los.min(axis=1)
         else:
             lo_self = np.full(len(sig_a), np.inf)

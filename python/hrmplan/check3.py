@@ -1110,7 +1110,7 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
     # Certify between the samples, to within CERTIFY_RESOLUTION L of the sampled minimum.
     refine_to = max(0.0, best[0] - CERTIFY_RESOLUTION * L) if math.isfinite(best[0]) else 0.0
     lower, contact2, uncertified, refined = _certify(path, links, L, hw, clear, s_all, self_clear=_self_clearance3,
-                                                     initial=(sig, c, cs), refine_to=refine_to)
+                                                     initial=(sig, c, cs), refine_to=refine_to, split_bound=True)
     if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
         s2, l2, item2, c2 = contact2
         kind, idx, what = clear.names[item2] if item2 >= 0 else ("link", -item2, f"link {-item2}")
