@@ -572,3 +572,26 @@ def test_cli_plot_and_animate_3d(tmp_path, capsys):
 
     with Image.open(gif) as im:
         assert im.n_frames == math.ceil(1413.5 / 200) + 1
+
+
+def test_start_from_base_height_and_arm_joints():
+    g = rng(6)
+    q = g.uniform(-0.5, 0.5, 16)
+    q[1] = 0.0                   # pair 0's pitch (about -y) 0: the first segment stays in the base plane
+    base = [100.0, -50.0, 0.7]
+    sc = scene3_dict(straight_start3(), [0, 0, 0])
+    sc["start"] = {"base": base, "height": 12.5, "arm_joints": q.tolist()}
+    scene = c3.read_scene3(sc)
+    expected = c3.arm_backbone(q[None], L, [[base[0], base[1], 12.5, base[2]]])[0]
+    np.testing.assert_allclose(scene.start, expected, atol=0)
+    assert scene.z0 == 12.5 and abs(scene.start[1, 2] - 12.5) < 1e-9
+    # the model's own forward kinematics agrees (an independent oracle)
+    P = hrmplan.Hrm.paper().backbone(q)
+    c, s = math.cos(base[2]), math.sin(base[2])
+    world = P @ np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]]) + [base[0], base[1], 12.5]
+    np.testing.assert_allclose(scene.start, world, atol=1e-9 * L)
+    q[1] = 0.2
+    sc["start"]["arm_joints"] = q.tolist()
+    with pytest.raises(hrmplan.FormatError, match=r"start\.arm_joints: the backbone these joints give has its first "
+                                                  r"segment off the base plane"):
+        c3.read_scene3(sc)
