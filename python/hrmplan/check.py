@@ -618,6 +618,62 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, s
     return lower, contact, uncertified, evaluations
 
 
+def _first_contact_in(s, c, cs, pairs, names) -> dict | None:
+    """The contact of smallest s among samples ``s`` with clearances c (N, links, items) and
+    self-clearances cs (N, P) of link ``pairs``, as a result dict, or None."""
+    hit_o = (c <= 0).any(axis=(1, 2)) if c.size else np.zeros(len(s), bool)
+    hit_s = (cs <= 0).any(axis=1) if cs.size else np.zeros(len(s), bool)
+    hit = hit_o | hit_s
+    if not hit.any():
+        return None
+    n_i = int(np.argmax(hit))
+    if hit_o[n_i]:
+        l_i, o_i = np.unravel_index(int(np.argmin(c[n_i])), c[n_i].shape)
+        kind, idx, what = names[o_i]
+        return {"s": float(s[n_i]), "link": int(l_i) + 1, "kind": kind, "index": idx, "what": what,
+                "clearance": float(c[n_i, l_i, o_i])}
+    p_i = int(np.argmin(cs[n_i]))
+    i0, j0 = pairs[p_i]
+    return {"s": float(s[n_i]), "link": int(i0) + 1, "kind": "link", "index": int(j0) + 1,
+            "what": f"link {int(j0) + 1}", "clearance": float(cs[n_i, p_i])}
+
+
+def _fold_certificate(contact2, first_contact, best, names):
+    """Folds the certification's earliest contact (``_certify``) into the sampled first contact
+    and minimum clearance: returns (first_contact, best)."""
+    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
+        s2, l2, item2, c2 = contact2
+        kind, idx, what = names[item2] if item2 >= 0 else ("link", -item2, f"link {-item2}")
+        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
+        if item2 >= 0 and c2 < best[0]:
+            best = (c2, (s2, l2, item2))
+    return first_contact, best
+
+
+def _at_item(entry, names) -> dict | None:
+    """(s, link0, item) -> the result's ``..._at`` dict."""
+    if entry is None:
+        return None
+    s0, l0, o0 = entry
+    kind, idx, what = names[o0]
+    return {"s": s0, "link": l0 + 1, "kind": kind, "index": idx, "what": what}
+
+
+def _at_link(entry) -> dict | None:
+    """(s, link0, other0) -> the result's ``min_self_clearance_at`` dict."""
+    if entry is None:
+        return None
+    s0, i0, j0 = entry
+    return {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
+
+
+def _uncertified_problem(uncertified) -> list[str]:
+    if uncertified is None:
+        return []
+    return [f"the clearance between samples near s = {uncertified:.6g} could not be certified positive "
+            "(lower bound <= 0)"]
+
+
 def _is_3d(scene) -> bool:
     """A 3-D scene for ``check_plan3``: a ``check3.Scene3``, or a dict or file with dimension 3."""
     from .check3 import Scene3
@@ -740,21 +796,7 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
         if q[n_i, l_i] > best_joint[0]:
             best_joint = (float(q[n_i, l_i]), (float(s[n_i]), int(l_i)))
         if first_contact is None:
-            hit_o = (c <= 0).any(axis=(1, 2)) if c.size else np.zeros(len(s), bool)
-            hit_s = (sc_self <= 0).any(axis=1) if sc_self.size else np.zeros(len(s), bool)
-            hit = hit_o | hit_s
-            if hit.any():
-                n_i = int(np.argmax(hit))
-                if hit_o[n_i]:
-                    l_i, o_i = np.unravel_index(int(np.argmin(c[n_i])), c[n_i].shape)
-                    kind, idx, what = clear.names[o_i]
-                    first_contact = {"s": float(s[n_i]), "link": int(l_i) + 1, "kind": kind, "index": idx,
-                                     "what": what, "clearance": float(c[n_i, l_i, o_i])}
-                else:
-                    p_i = int(np.argmin(sc_self[n_i]))
-                    i0, j0 = pairs[p_i]
-                    first_contact = {"s": float(s[n_i]), "link": int(i0) + 1, "kind": "link", "index": int(j0) + 1,
-                                     "what": f"link {int(j0) + 1}", "clearance": float(sc_self[n_i, p_i])}
+            first_contact = _first_contact_in(s, c, sc_self, pairs, clear.names)
 
     # Refine the minimum clearance between its neighbouring samples (the sampled minimum is an
     # upper bound of the true one).
@@ -774,31 +816,10 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     # Between the samples: certify the continuous motion (the samples alone can miss a contact
     # while a trailing link swings fast through a sharp corner).
     lower, contact2, uncertified, refined = _certify(path, links, L, hw, clear, s_all)
-    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
-        s2, l2, item2, c2 = contact2
-        if item2 >= 0:
-            kind, idx, what = clear.names[item2]
-        else:
-            kind, idx, what = "link", -item2, f"link {-item2}"
-        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
-        if item2 >= 0 and c2 < best[0]:
-            best = (c2, (s2, l2, item2))
-    if uncertified is not None:
-        problems.append(f"the clearance between samples near s = {uncertified:.6g} could not be certified "
-                        "positive (lower bound <= 0)")
-
-    def at_item(entry):
-        if entry is None:
-            return None
-        s0, l0, o0 = entry
-        kind, idx, what = clear.names[o0]
-        return {"s": s0, "link": l0 + 1, "kind": kind, "index": idx, "what": what}
-
-    min_at = at_item(best[1])
-    self_at = None
-    if best_self[1] is not None:
-        s0, i0, j0 = best_self[1]
-        self_at = {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
+    first_contact, best = _fold_certificate(contact2, first_contact, best, clear.names)
+    problems += _uncertified_problem(uncertified)
+    min_at = _at_item(best[1], clear.names)
+    self_at = _at_link(best_self[1])
     joint_at = None
     if best_joint[1] is not None:
         joint_at = {"s": best_joint[1][0], "link": best_joint[1][1] + 1, "kind": "joint",

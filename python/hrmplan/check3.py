@@ -48,8 +48,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .check import (_ANGLE_EPS, _FRAME_TOL, _HALF_PI, _SPACING_TOL, DEFAULT_SAMPLES_PER_LINK, CheckResult,
-                    _certify, _cumulative, _point_segment, _sample_s, _validate_path, _wrap, ftl_backbones)
+from .check import (_ANGLE_EPS, _FRAME_TOL, _HALF_PI, _SPACING_TOL, DEFAULT_SAMPLES_PER_LINK, CheckResult, _at_item,
+                    _at_link, _certify, _cumulative, _first_contact_in, _fold_certificate, _point_segment, _sample_s,
+                    _uncertified_problem, _validate_path, _wrap, ftl_backbones)
 
 __all__ = ["check_plan3", "read_scene3", "read_plan3", "read_mesh", "Scene3", "Plan3", "Mesh",
            "arm_backbone", "arm_joints_from_backbone", "segment_segment_distance", "segment_triangle_distance",
@@ -1071,20 +1072,7 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
     if cs.size:
         n_i, p_i = np.unravel_index(int(np.argmin(cs)), cs.shape)
         best_self = (float(cs[n_i, p_i]), (float(s[n_i]), int(pairs[p_i, 0]), int(pairs[p_i, 1])))
-    hit_o = (c <= 0).any(axis=(1, 2)) if c.size else np.zeros(len(s), bool)
-    hit_s = (cs <= 0).any(axis=1) if cs.size else np.zeros(len(s), bool)
-    if (hit_o | hit_s).any():
-        n_i = int(np.argmax(hit_o | hit_s))
-        if hit_o[n_i]:
-            l_i, o_i = np.unravel_index(int(np.argmin(c[n_i])), c[n_i].shape)
-            kind, idx, what = clear.names[o_i]
-            first_contact = {"s": float(s[n_i]), "link": int(l_i) + 1, "kind": kind, "index": idx,
-                             "what": what, "clearance": float(c[n_i, l_i, o_i])}
-        else:
-            p_i = int(np.argmin(cs[n_i]))
-            i0, j0 = pairs[p_i]
-            first_contact = {"s": float(s[n_i]), "link": int(i0) + 1, "kind": "link", "index": int(j0) + 1,
-                             "what": f"link {int(j0) + 1}", "clearance": float(cs[n_i, p_i])}
+    first_contact = _first_contact_in(s, c, cs, pairs, clear.names)
 
     def neighbourhood(s0, n=201):
         k = int(np.searchsorted(s_all, s0))
@@ -1111,27 +1099,9 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
     refine_to = max(0.0, best[0] - CERTIFY_RESOLUTION * L) if math.isfinite(best[0]) else 0.0
     lower, contact2, uncertified, refined = _certify(path, links, L, hw, clear, s_all, self_clear=_self_clearance3,
                                                      initial=(sig, c, cs), refine_to=refine_to, split_bound=True)
-    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
-        s2, l2, item2, c2 = contact2
-        kind, idx, what = clear.names[item2] if item2 >= 0 else ("link", -item2, f"link {-item2}")
-        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
-        if item2 >= 0 and c2 < best[0]:
-            best = (c2, (s2, l2, item2))
-    if uncertified is not None:
-        problems.append(f"the clearance between samples near s = {uncertified:.6g} could not be certified "
-                        "positive (lower bound <= 0)")
-
-    def at_item(entry):
-        if entry is None:
-            return None
-        s0, l0, o0 = entry
-        kind, idx, what = clear.names[o0]
-        return {"s": s0, "link": l0 + 1, "kind": kind, "index": idx, "what": what}
-
-    self_at = None
-    if best_self[1] is not None:
-        s0, i0, j0 = best_self[1]
-        self_at = {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
+    first_contact, best = _fold_certificate(contact2, first_contact, best, clear.names)
+    problems += _uncertified_problem(uncertified)
+    self_at = _at_link(best_self[1])
     joint_at = None
     if best_joint[1] is not None:
         s0, k0 = best_joint[1]
@@ -1159,7 +1129,7 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
 
     return CheckResult(
         ok=not problems, problems=problems, samples=int(len(s_all)), samples_per_link=int(samples_per_link),
-        min_clearance=best[0], min_clearance_at=at_item(best[1]), min_self_clearance=best_self[0],
+        min_clearance=best[0], min_clearance_at=_at_item(best[1], clear.names), min_self_clearance=best_self[0],
         min_self_clearance_at=self_at, first_contact=first_contact, tip_error=tip_error, tolerance=sc.tolerance,
         status=pl.status, max_joint_angle=best_joint[0], max_joint_angle_at=joint_at, max_node_deflection=max_defl,
         joint_limit=limit, max_frame_error=max_frame_err, planner_min_clearance=pl.min_clearance, units=sc.units,
