@@ -667,6 +667,20 @@ def _at_link(entry) -> dict | None:
     return {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
 
 
+def _outcome_problems(first_contact, tip_error, tolerance, status, message) -> list[str]:
+    """The contact, tip and status problems of a check."""
+    out = []
+    if first_contact is not None:
+        out.append(f"contact at s = {first_contact['s']:.6g}: link {first_contact['link']} "
+                   f"touches {first_contact['what']} (clearance {first_contact['clearance']:.6g})")
+    if status == "reached":
+        if tip_error > tolerance:
+            out.append(f"status is 'reached' but the tip ends {tip_error:.6g} from the target (tolerance {tolerance:g})")
+    else:
+        out.append(f"plan status is '{status}'" + (f": {message}" if message else ""))
+    return out
+
+
 def _uncertified_problem(uncertified) -> list[str]:
     if uncertified is None:
         return []
@@ -828,20 +842,11 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     if undefined_at is not None:
         problems.append(f"the motion is undefined at s = {undefined_at:.6g}: a backbone point would lie "
                         "before path[0]")
-    if first_contact is not None:
-        problems.append(f"contact at s = {first_contact['s']:.6g}: link {first_contact['link']} "
-                        f"touches {first_contact['what']} (clearance {first_contact['clearance']:.6g})")
     if best_joint[0] > limit + _ANGLE_EPS:
         problems.append(f"joint {joint_at['index']} reaches {best_joint[0]:.6g} rad at s = {joint_at['s']:.6g}, "
                         f"beyond joint_limit {limit:.6g}")
-
     tip_error = float(np.hypot(*(path[-1] - sc.target)))
-    if pl.status == "reached":
-        if tip_error > sc.tolerance:
-            problems.append(f"status is 'reached' but the tip ends {tip_error:.6g} from the target "
-                            f"(tolerance {sc.tolerance:g})")
-    else:
-        problems.append(f"plan status is '{pl.status}'" + (f": {pl.message}" if pl.message else ""))
+    problems += _outcome_problems(first_contact, tip_error, sc.tolerance, pl.status, pl.message)
 
     # Frames must be samples of this motion.
     max_frame_err = math.nan

@@ -49,8 +49,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .check import (_ANGLE_EPS, _FRAME_TOL, _HALF_PI, _SPACING_TOL, DEFAULT_SAMPLES_PER_LINK, CheckResult, _at_item,
-                    _at_link, _certify, _cumulative, _first_contact_in, _fold_certificate, _point_segment, _sample_s,
-                    _uncertified_problem, _validate_path, _wrap, ftl_backbones)
+                    _at_link, _certify, _cumulative, _first_contact_in, _fold_certificate, _outcome_problems,
+                    _point_segment, _sample_s, _uncertified_problem, _validate_path, _wrap, ftl_backbones)
 
 __all__ = ["check_plan3", "read_scene3", "read_plan3", "read_mesh", "Scene3", "Plan3", "Mesh",
            "arm_backbone", "arm_joints_from_backbone", "segment_segment_distance", "segment_triangle_distance",
@@ -1108,20 +1108,11 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
         axis = ("z" if k0 % 4 in (0, 3) else "-y")
         joint_at = {"s": s0, "link": k0 // 2 + 1, "kind": "joint", "index": k0,
                     "what": f"arm_joints[{k0}] (pair {k0 // 2}, about {axis})"}
-    if first_contact is not None:
-        problems.append(f"contact at s = {first_contact['s']:.6g}: link {first_contact['link']} "
-                        f"touches {first_contact['what']} (clearance {first_contact['clearance']:.6g})")
     if best_joint[0] > limit + _ANGLE_EPS:
         problems.append(f"{joint_at['what']} reaches {best_joint[0]:.6g} rad at s = {joint_at['s']:.6g}, "
                         f"beyond joint_limit {limit:.6g}")
-
     tip_error = float(np.linalg.norm(path[-1] - sc.target))
-    if pl.status == "reached":
-        if tip_error > sc.tolerance:
-            problems.append(f"status is 'reached' but the tip ends {tip_error:.6g} from the target "
-                            f"(tolerance {sc.tolerance:g})")
-    else:
-        problems.append(f"plan status is '{pl.status}'" + (f": {pl.message}" if pl.message else ""))
+    problems += _outcome_problems(first_contact, tip_error, sc.tolerance, pl.status, pl.message)
 
     max_frame_err = math.nan
     if pl.frames:

@@ -239,8 +239,6 @@ def save_plot(path, scene, plan=None, steps: int = 6, dpi: int = 120) -> None:
 
 
 def _save_animation_impl(out, scene, plan, fps, step, dpi, progress, stream):
-    from matplotlib.animation import PillowWriter
-
     from . import _core
 
     r = plan.robot
@@ -259,18 +257,27 @@ def _save_animation_impl(out, scene, plan, fps, step, dpi, progress, stream):
     ax.set_xlim(min(x0, all_pts[:, 0].min() - pad), max(x1, all_pts[:, 0].max() + pad))
     ax.set_ylim(min(y0, all_pts[:, 1].min() - pad), max(y1, all_pts[:, 1].max() + pad))
     title = ax.set_title("", fontsize=9)
+    write_gif(out, fig, s, title, scene.units, lambda i: _draw_arm(ax, backbones[i], r.half_width, "#e76f51", 0.6,
+                                                                   zorder=6), fps, dpi, progress, stream)
+    return len(s)
+
+
+def write_gif(out, fig, s, title, units, draw, fps, dpi, progress, stream) -> None:
+    """Writes the animated GIF of ``fig`` at tip arc lengths ``s`` atomically: frame i removes the
+    previous frame's artists, adds ``draw(i)``'s and sets ``title`` to the instant."""
+    from matplotlib.animation import PillowWriter
+
     writer = PillowWriter(fps=fps)
-    arm: list = []
+    artists: list = []
     with atomic_output(out) as tmp, ProgressBar(len(s), "animate", stream=stream, enabled=progress) as bar:
         with writer.saving(fig, tmp, dpi):
             for i in range(len(s)):
-                for a in arm:
+                for a in artists:
                     a.remove()
-                arm = _draw_arm(ax, backbones[i], r.half_width, "#e76f51", 0.6, zorder=6)
-                title.set_text(f"s = {s[i]:.1f} {scene.units} of {s[-1]:.1f}")
+                artists = draw(i)
+                title.set_text(f"s = {s[i]:.1f} {units} of {s[-1]:.1f}")
                 writer.grab_frame()
                 bar.update()
-    return len(s)
 
 
 def save_animation(path, scene, plan, fps: int = 20, step: float | None = None, dpi: int = 80,

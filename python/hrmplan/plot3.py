@@ -399,9 +399,7 @@ def save_animation3(path, sc: Scene3, pl: Plan3, fps: int = 20, step: float | No
                     progress: bool = True, stream=None) -> int:
     """Writes an animated GIF of a 3-D plan's motion (the three views) atomically; returns the
     number of frames. ``step`` is the tip travel between frames (default an eighth of a link)."""
-    from matplotlib.animation import PillowWriter
-
-    from .plot import ProgressBar, atomic_output
+    from .plot import write_gif
 
     step = sc.link_length / 8 if step is None else float(step)
     if not (math.isfinite(step) and step > 0):
@@ -413,15 +411,7 @@ def save_animation3(path, sc: Scene3, pl: Plan3, fps: int = 20, step: float | No
     ax3, ax_top, ax_side = fig.axes[:3]
     views = _Views(sc, np.concatenate([pl.path, bbs.reshape(-1, 3), sc.start, sc.target[None]]), pl.path)
     title = fig.suptitle("", fontsize=10)
-    writer = PillowWriter(fps=fps)
-    arm: list = []
-    with atomic_output(path) as tmp, ProgressBar(len(s), "animate", stream=stream, enabled=progress) as bar:
-        with writer.saving(fig, tmp, dpi):
-            for i in range(len(s)):
-                for a in arm:
-                    a.remove()
-                arm = _draw_arm(ax3, ax_top, ax_side, bbs[i], sc.half_width, views, _END, 0.85, 5, zorder=6)
-                title.set_text(f"s = {s[i]:.1f} {sc.units} of {s[-1]:.1f}")
-                writer.grab_frame()
-                bar.update()
+    write_gif(path, fig, s, title, sc.units,
+              lambda i: _draw_arm(ax3, ax_top, ax_side, bbs[i], sc.half_width, views, _END, 0.85, 5, zorder=6),
+              fps, dpi, progress, stream)
     return len(s)
