@@ -218,7 +218,6 @@ def _draw_obstacles(ax3, ax_top, ax_side, sc: Scene3, views: _Views, near: np.nd
         mesh = o[0] == "mesh"
         kind = "mesh surface" if mesh else "solid obstacle"
         label = None if kind in labelled else (f"{'meshes' if mesh else 'solids'}")
-        labelled.add(kind)
         crop = _crop(tris, views.lo, views.hi, max_edge=L)
         if len(crop):
             ax3.add_collection3d(Poly3DCollection(crop, facecolor=_SURFACE if mesh else _SOLID,
@@ -232,6 +231,7 @@ def _draw_obstacles(ax3, ax_top, ax_side, sc: Scene3, views: _Views, near: np.nd
             if len(segs):
                 ax_top.add_collection(LineCollection(views.top(segs), colors="#4a5562", linewidths=1.4, zorder=3,
                                                      label=label))
+                labelled.add(kind)
         else:
             # Near the motion only: a far strut would clutter the projection.
             gap = np.linalg.norm(tris.reshape(-1, 3)[:, None] - near[None], axis=2).min()
@@ -239,6 +239,7 @@ def _draw_obstacles(ax3, ax_top, ax_side, sc: Scene3, views: _Views, near: np.nd
                 continue
             ax_top.add_collection(PolyCollection([_hull(views.top(tris.reshape(-1, 3)))], facecolor=_SOLID,
                                                  alpha=0.45, edgecolor="#4a5562", linewidth=0.6, zorder=2, label=label))
+            labelled.add(kind)
 
 
 def _draw_arm(ax3, ax_top, ax_side, bb, hw, views, color, alpha, lw, label=None, zorder=5):
