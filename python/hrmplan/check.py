@@ -118,6 +118,9 @@ class CheckResult:
         if math.isfinite(self.min_self_clearance):
             lines.append(f"  min clearance between non-neighbour links: {self.min_self_clearance:.6g} {u}"
                          f"{where(self.min_self_clearance_at)}")
+        lower = self.extra.get("clearance_lower_bound") if isinstance(self.extra, dict) else None
+        if lower is not None:
+            lines.append(f"  certified lower bound of the clearance between samples: {lower:.6g} {u}")
         if self.planner_min_clearance is not None:
             lines.append(f"  planner's own min clearance estimate: {self.planner_min_clearance:.6g} {u}")
         lines.append(f"  max joint angle along the motion: {self.max_joint_angle:.6g} rad "
@@ -176,7 +179,8 @@ def _load_scene(scene) -> _Scene:
     elif isinstance(scene, dict):
         scene = _core.parse_scene(json.dumps(scene), "<scene dict>")
     if getattr(scene, "dimension", 2) != 2:
-        raise _core.InvalidArgument("[hrmplan] check_plan: only planar (dimension 2) scenes can be checked")
+        raise _core.InvalidArgument("[hrmplan] check_plan: a 3-D Scene3 object cannot be checked; pass the scene "
+                                    "file path (the 3-D check reads the file and its meshes itself)")
     obstacles, walls = [], []
     for o in scene.obstacles:
         if hasattr(o, "radius"):
@@ -217,7 +221,7 @@ def _load_plan(plan) -> _Plan:
 
 
 def _cumulative(path: np.ndarray) -> np.ndarray:
-    seg = np.hypot(*np.diff(path, axis=0).T)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     return np.concatenate([[0.0], np.cumsum(seg)])
 
 
@@ -236,14 +240,15 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
     largest arc length below its successor's at exactly ``link_length`` (chord) from it.
 
     Args:
-        path: (K, 2) node chain (start backbone first).
+        path: (K, D) node chain (start backbone first), D = 2 (planar) or 3 (the polyline
+            is searched with circles or spheres of radius ``link_length`` alike).
         links: number of links.
         link_length: link length L.
         s: (N,) tip arc lengths from ``path[links]``.
         return_arc: also return the (N, links+1) arc lengths of the points along the polyline.
 
     Returns:
-        (N, links+1, 2) backbones; points that would lie before ``path[0]`` (motion undefined)
+        (N, links+1, D) backbones; points that would lie before ``path[0]`` (motion undefined)
         are NaN.
     """
     path = np.asarray(path, float)
@@ -255,7 +260,7 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
     sigma[:, links] = cum[links] + np.clip(s, 0.0, cum[-1] - cum[links])
     a0 = path[:-1]                    # (S, 2) segment starts
     d = path[1:] - path[:-1]          # (S, 2) segment vectors
-    seg_len = np.hypot(d[:, 0], d[:, 1])
+    seg_len = np.linalg.norm(d, axis=1)
     aa = np.einsum("ij,ij->i", d, d)  # (S,)
     for j in range(links - 1, -1, -1):
         p = _point_at(path, cum, sigma[:, j + 1])                   # (N, 2)
@@ -273,11 +278,11 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
             u_ok &= sig < sigma[:, j + 1][:, None] - 1e-9 * L
             best = np.maximum(best, np.max(np.where(u_ok, sig, -np.inf), axis=1))
         # path[0] itself when it is L away within the spacing tolerance (no exact root).
-        d0 = np.hypot(*(path[0] - p).T)
+        d0 = np.linalg.norm(path[0] - p, axis=1)
         at_start = ~np.isfinite(best) & (d0 >= L * (1 - 2 * _SPACING_TOL))
         best[at_start] = 0.0
         sigma[:, j] = np.where(np.isfinite(best), best, np.nan)
-    pts = np.full((n, links + 1, 2), np.nan)
+    pts = np.full((n, links + 1, path.shape[1]), np.nan)
     good = np.isfinite(sigma)
     pts[good] = _point_at(path, cum, sigma[good])
     return (pts, sigma) if return_arc else pts
@@ -317,7 +322,7 @@ def _point_segment(p, a, b):
     t = np.sum((p - a) * d, axis=-1) / np.where(dd > 0, dd, 1.0)
     t = np.clip(np.where(dd > 0, t, 0.0), 0.0, 1.0)
     q = a + t[..., None] * d
-    return np.hypot(*np.moveaxis(p - q, -1, 0))
+    return np.sqrt(np.sum((p - q) ** 2, axis=-1))
 
 
 def _cross(u, v):
@@ -434,7 +439,7 @@ def _validate_path(path: np.ndarray, links: int, L: float) -> list[str]:
         return [f"path has {k} points, fewer than links+1 = {links + 1}"]
     if not np.all(np.isfinite(path)):
         return ["path has non-finite coordinates"]
-    seg = np.hypot(*np.diff(path, axis=0).T)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     for i, length in enumerate(seg):
         last_tip = i == k - 2 and i >= links
         if last_tip:
@@ -494,7 +499,8 @@ def _self_clearance(bb: np.ndarray, hw: float):
     return _segment_segment(a0, a1, b0, b1) - 2 * hw, pairs
 
 
-def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
+def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000, self_clear=None, initial=None,
+             refine_to=0.0, split_bound=False):
     """Certifies the clearance of the continuous motion between the samples ``s_all``.
 
     Every backbone point slides forward along the path polyline (its arc length is
@@ -511,22 +517,39 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
     sample as (s, link0, item, clearance) or None, likewise for self-contact
     (s, link0, other0, clearance) in the same slot with item = -1 - other0, the s of an
     interval left uncertified (or None) and the number of extra motion samples evaluated.
+    ``self_clear(bb, hw)`` gives the (N, P) non-neighbour link clearances and the pairs
+    (default: the planar ``_self_clearance``; the 3-D check passes its own). ``initial`` is
+    (sig, c, cs) of ``s_all`` when the caller has evaluated them already. Intervals whose
+    clearance bound is not above ``refine_to`` (>= 0) are bisected too, so that the returned
+    lower bound comes within about ``refine_to`` of the sampled minimum; only a bound <= 0 that
+    stays is reported as uncertified.
+
+    ``split_bound`` also uses (c(s_a) + c(s_b) - d) / 2: at any s between, the closest link point
+    has moved D1 from its place at s_a and D2 to its place at s_b with D1 + D2 <= d (it is a
+    fixed convex combination of the link's ends, each of which slides d_j in all), so the
+    clearance is at least max(c(s_a) - D1, c(s_b) - D2) >= (c(s_a) + c(s_b) - d) / 2.
     """
+    self_clear = _self_clearance if self_clear is None else self_clear
     pairs = np.array([(i, j) for i in range(links) for j in range(i + 2, links)], dtype=int).reshape(-1, 2)
 
     def evaluate(s):
         bb, sig = ftl_backbones(path, links, L, s, return_arc=True)
         c = clear(bb[:, :-1], bb[:, 1:])                       # (N, links, items)
-        cs, _ = _self_clearance(bb, hw)                        # (N, P)
+        cs, _ = self_clear(bb, hw)                             # (N, P)
         return sig, c, cs
 
     def bound(sig_a, sig_b, c_a, c_b, cs_a, cs_b):
         d_pt = np.abs(sig_b - sig_a)                           # (N, links+1)
         d_link = np.maximum(d_pt[:, :-1], d_pt[:, 1:])         # (N, links)
         lo = np.maximum(c_a, c_b) - d_link[:, :, None]         # (N, links, items)
+        if split_bound:
+            lo = np.maximum(lo, 0.5 * (c_a + c_b - d_link[:, :, None]))
         lo_obj = lo.min(axis=(1, 2)) if lo.size else np.full(len(sig_a), np.inf)
         if len(pairs):
-            los = np.maximum(cs_a, cs_b) - (d_link[:, pairs[:, 0]] + d_link[:, pairs[:, 1]])
+            d_pair = d_link[:, pairs[:, 0]] + d_link[:, pairs[:, 1]]
+            los = np.maximum(cs_a, cs_b) - d_pair
+            if split_bound:
+                los = np.maximum(los, 0.5 * (cs_a + cs_b - d_pair))
             lo_self = los.min(axis=1)
         else:
             lo_self = np.full(len(sig_a), np.inf)
@@ -542,10 +565,10 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
     chunk = 2000
     for k0 in range(0, len(s_all) - 1, chunk):
         s = s_all[k0: k0 + chunk + 1]
-        sig, c, cs = evaluate(s)
+        sig, c, cs = evaluate(s) if initial is None else (x[k0: k0 + chunk + 1] for x in initial)
         args = (sig[:-1], sig[1:], c[:-1], c[1:], cs[:-1], cs[1:])
         lo_o, lo_s = bound(*args)
-        ok = (lo_o > 0) & (lo_s > 0)
+        ok = (lo_o > refine_to) & (lo_s > 0)
         if ok.any():
             lower = min(lower, float(lo_o[ok].min()))
         bad = ~ok
@@ -555,10 +578,9 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
         if not work:
             break
         s_a, s_b, sig_a, sig_b, c_a, c_b, cs_a, cs_b = (np.concatenate(x) for x in zip(*work))
-        work = []
         if len(s_a) > max_work:
-            uncertified = float(s_a[0])
             break
+        work = []
         s_m = 0.5 * (s_a + s_b)
         sig_m, c_m, cs_m = evaluate(s_m)
         evaluations += len(s_m)
@@ -580,27 +602,117 @@ def _certify(path, links, L, hw, clear, s_all, max_depth=24, max_work=400_000):
         for half in ((s_a, s_m, sig_a, sig_m, c_a, c_m, cs_a, cs_m), (s_m, s_b, sig_m, sig_b, c_m, c_b, cs_m, cs_b)):
             h = tuple(a[keep] for a in half)
             lo_o, lo_s = bound(*h[2:])
-            ok = (lo_o > 0) & (lo_s > 0)
+            ok = (lo_o > refine_to) & (lo_s > 0)
             if ok.any():
                 lower = min(lower, float(lo_o[ok].min()))
             if (~ok).any():
                 work.append(tuple(a[~ok] for a in h))
-    if work:
-        s_left = np.concatenate([w[0] for w in work])
-        if uncertified is None and len(s_left):
-            uncertified = float(s_left.min())
-        for w in work:
-            lo_o, _ = bound(*w[2:])
-            if len(lo_o):
-                lower = min(lower, float(lo_o.min()))
+    for w in work:
+        lo_o, lo_s = bound(*w[2:])
+        if len(lo_o):
+            lower = min(lower, float(lo_o.min()))
+            bad = (lo_o <= 0) | (lo_s <= 0)
+            if bad.any():
+                s_bad = float(w[0][bad].min())
+                uncertified = s_bad if uncertified is None else min(uncertified, s_bad)
     return lower, contact, uncertified, evaluations
+
+
+def _first_contact_in(s, c, cs, pairs, names) -> dict | None:
+    """The contact of smallest s among samples ``s`` with clearances c (N, links, items) and
+    self-clearances cs (N, P) of link ``pairs``, as a result dict, or None."""
+    hit_o = (c <= 0).any(axis=(1, 2)) if c.size else np.zeros(len(s), bool)
+    hit_s = (cs <= 0).any(axis=1) if cs.size else np.zeros(len(s), bool)
+    hit = hit_o | hit_s
+    if not hit.any():
+        return None
+    n_i = int(np.argmax(hit))
+    if hit_o[n_i]:
+        l_i, o_i = np.unravel_index(int(np.argmin(c[n_i])), c[n_i].shape)
+        kind, idx, what = names[o_i]
+        return {"s": float(s[n_i]), "link": int(l_i) + 1, "kind": kind, "index": idx, "what": what,
+                "clearance": float(c[n_i, l_i, o_i])}
+    p_i = int(np.argmin(cs[n_i]))
+    i0, j0 = pairs[p_i]
+    return {"s": float(s[n_i]), "link": int(i0) + 1, "kind": "link", "index": int(j0) + 1,
+            "what": f"link {int(j0) + 1}", "clearance": float(cs[n_i, p_i])}
+
+
+def _fold_certificate(contact2, first_contact, best, names):
+    """Folds the certification's earliest contact (``_certify``) into the sampled first contact
+    and minimum clearance: returns (first_contact, best)."""
+    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
+        s2, l2, item2, c2 = contact2
+        kind, idx, what = names[item2] if item2 >= 0 else ("link", -item2, f"link {-item2}")
+        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
+        if item2 >= 0 and c2 < best[0]:
+            best = (c2, (s2, l2, item2))
+    return first_contact, best
+
+
+def _at_item(entry, names) -> dict | None:
+    """(s, link0, item) -> the result's ``..._at`` dict."""
+    if entry is None:
+        return None
+    s0, l0, o0 = entry
+    kind, idx, what = names[o0]
+    return {"s": s0, "link": l0 + 1, "kind": kind, "index": idx, "what": what}
+
+
+def _at_link(entry) -> dict | None:
+    """(s, link0, other0) -> the result's ``min_self_clearance_at`` dict."""
+    if entry is None:
+        return None
+    s0, i0, j0 = entry
+    return {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
+
+
+def _outcome_problems(first_contact, tip_error, tolerance, status, message) -> list[str]:
+    """The contact, tip and status problems of a check."""
+    out = []
+    if first_contact is not None:
+        out.append(f"contact at s = {first_contact['s']:.6g}: link {first_contact['link']} "
+                   f"touches {first_contact['what']} (clearance {first_contact['clearance']:.6g})")
+    if status == "reached":
+        if tip_error > tolerance:
+            out.append(f"status is 'reached' but the tip ends {tip_error:.6g} from the target (tolerance {tolerance:g})")
+    else:
+        out.append(f"plan status is '{status}'" + (f": {message}" if message else ""))
+    return out
+
+
+def _uncertified_problem(uncertified) -> list[str]:
+    if uncertified is None:
+        return []
+    return [f"the clearance between samples near s = {uncertified:.6g} could not be certified positive "
+            "(lower bound <= 0)"]
+
+
+def _is_3d(scene) -> bool:
+    """A 3-D scene for ``check_plan3``: a ``check3.Scene3``, or a dict or file with dimension 3."""
+    from .check3 import Scene3
+
+    if isinstance(scene, Scene3):
+        return True
+    if isinstance(scene, dict):
+        return scene.get("dimension") == 3
+    if isinstance(scene, (str, os.PathLike)):
+        try:
+            with open(scene, encoding="utf-8") as f:
+                value = json.load(f)
+        except (OSError, ValueError):
+            return False  # the reader reports it
+        return isinstance(value, dict) and value.get("dimension") == 3
+    return False
 
 
 def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *, chunk: int = 2000) -> CheckResult:
     """Checks a plan against its scene, independently of the planner and the envelopes.
 
     Args:
-        scene: a ``Scene``, a scene file path, or a scene dict (parsed JSON).
+        scene: a ``Scene``, a scene file path, or a scene dict (parsed JSON). A 3-D scene (a
+            file or dict with ``dimension: 3``, or a ``check3.Scene3``) is checked by
+            ``check3.check_plan3`` (its plan then a file path, dict or ``check3.Plan3``).
         plan: a ``Plan``, a plan file path, or a plan dict.
         samples_per_link: tip positions per link length of travel (>= 1; every node and every
             frame's s are sampled too).
@@ -620,6 +732,10 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     """
     from . import _core
 
+    if _is_3d(scene):
+        from .check3 import check_plan3
+
+        return check_plan3(scene, plan, samples_per_link, chunk=chunk)
     if not isinstance(samples_per_link, (int, np.integer)) or samples_per_link < 1:
         raise _core.InvalidArgument(f"[hrmplan] check_plan: samples_per_link must be an integer >= 1, "
                                     f"got {samples_per_link!r}")
@@ -694,21 +810,7 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
         if q[n_i, l_i] > best_joint[0]:
             best_joint = (float(q[n_i, l_i]), (float(s[n_i]), int(l_i)))
         if first_contact is None:
-            hit_o = (c <= 0).any(axis=(1, 2)) if c.size else np.zeros(len(s), bool)
-            hit_s = (sc_self <= 0).any(axis=1) if sc_self.size else np.zeros(len(s), bool)
-            hit = hit_o | hit_s
-            if hit.any():
-                n_i = int(np.argmax(hit))
-                if hit_o[n_i]:
-                    l_i, o_i = np.unravel_index(int(np.argmin(c[n_i])), c[n_i].shape)
-                    kind, idx, what = clear.names[o_i]
-                    first_contact = {"s": float(s[n_i]), "link": int(l_i) + 1, "kind": kind, "index": idx,
-                                     "what": what, "clearance": float(c[n_i, l_i, o_i])}
-                else:
-                    p_i = int(np.argmin(sc_self[n_i]))
-                    i0, j0 = pairs[p_i]
-                    first_contact = {"s": float(s[n_i]), "link": int(i0) + 1, "kind": "link", "index": int(j0) + 1,
-                                     "what": f"link {int(j0) + 1}", "clearance": float(sc_self[n_i, p_i])}
+            first_contact = _first_contact_in(s, c, sc_self, pairs, clear.names)
 
     # Refine the minimum clearance between its neighbouring samples (the sampled minimum is an
     # upper bound of the true one).
@@ -728,31 +830,10 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     # Between the samples: certify the continuous motion (the samples alone can miss a contact
     # while a trailing link swings fast through a sharp corner).
     lower, contact2, uncertified, refined = _certify(path, links, L, hw, clear, s_all)
-    if contact2 is not None and (first_contact is None or contact2[0] < first_contact["s"]):
-        s2, l2, item2, c2 = contact2
-        if item2 >= 0:
-            kind, idx, what = clear.names[item2]
-        else:
-            kind, idx, what = "link", -item2, f"link {-item2}"
-        first_contact = {"s": s2, "link": l2 + 1, "kind": kind, "index": idx, "what": what, "clearance": c2}
-        if item2 >= 0 and c2 < best[0]:
-            best = (c2, (s2, l2, item2))
-    if uncertified is not None:
-        problems.append(f"the clearance between samples near s = {uncertified:.6g} could not be certified "
-                        "positive (lower bound <= 0)")
-
-    def at_item(entry):
-        if entry is None:
-            return None
-        s0, l0, o0 = entry
-        kind, idx, what = clear.names[o0]
-        return {"s": s0, "link": l0 + 1, "kind": kind, "index": idx, "what": what}
-
-    min_at = at_item(best[1])
-    self_at = None
-    if best_self[1] is not None:
-        s0, i0, j0 = best_self[1]
-        self_at = {"s": s0, "link": i0 + 1, "kind": "link", "index": j0 + 1, "what": f"link {j0 + 1}"}
+    first_contact, best = _fold_certificate(contact2, first_contact, best, clear.names)
+    problems += _uncertified_problem(uncertified)
+    min_at = _at_item(best[1], clear.names)
+    self_at = _at_link(best_self[1])
     joint_at = None
     if best_joint[1] is not None:
         joint_at = {"s": best_joint[1][0], "link": best_joint[1][1] + 1, "kind": "joint",
@@ -761,20 +842,11 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
     if undefined_at is not None:
         problems.append(f"the motion is undefined at s = {undefined_at:.6g}: a backbone point would lie "
                         "before path[0]")
-    if first_contact is not None:
-        problems.append(f"contact at s = {first_contact['s']:.6g}: link {first_contact['link']} "
-                        f"touches {first_contact['what']} (clearance {first_contact['clearance']:.6g})")
     if best_joint[0] > limit + _ANGLE_EPS:
         problems.append(f"joint {joint_at['index']} reaches {best_joint[0]:.6g} rad at s = {joint_at['s']:.6g}, "
                         f"beyond joint_limit {limit:.6g}")
-
     tip_error = float(np.hypot(*(path[-1] - sc.target)))
-    if pl.status == "reached":
-        if tip_error > sc.tolerance:
-            problems.append(f"status is 'reached' but the tip ends {tip_error:.6g} from the target "
-                            f"(tolerance {sc.tolerance:g})")
-    else:
-        problems.append(f"plan status is '{pl.status}'" + (f": {pl.message}" if pl.message else ""))
+    problems += _outcome_problems(first_contact, tip_error, sc.tolerance, pl.status, pl.message)
 
     # Frames must be samples of this motion.
     max_frame_err = math.nan
