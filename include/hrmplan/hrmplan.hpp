@@ -13,6 +13,7 @@
 #include "hrmplan/planning/reference_path.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/io/urdf.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/scene/scene.hpp"

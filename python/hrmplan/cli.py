@@ -222,6 +222,73 @@ def _demo(sub) -> None:
     p.set_defaults(run=run)
 
 
+@subcommand
+def _robot(sub) -> None:
+    p = sub.add_parser("robot", help="the robot model: export it as URDF",
+                       description="Robot model files. `hrmplan robot urdf` writes the arm as URDF (ROS, MoveIt, "
+                                   "RViz, Pinocchio, Drake, PyBullet): revolute joints theta_1..theta_2n in Table II "
+                                   "order (arm_joints), a link capsule per link, the tip frame; base_link is the "
+                                   "arm base frame, driven from outside as ROS does for mobile bases; metres.")
+    actions = p.add_subparsers(dest="robot_command", metavar="ACTION")
+    u = actions.add_parser("urdf", help="write the robot as URDF",
+                           description="Writes the URDF of the bundled robot or of --robot ROBOT.json "
+                                       "(include/hrmplan/io/urdf.hpp). Exit 2 for bad input (nothing is written).")
+    u.add_argument("--robot", metavar="ROBOT.json", default=None,
+                   help="robot file (hrmplan-robot/1; default the bundled paper arm)")
+    u.add_argument("-o", "--output", required=True, metavar="ROBOT.urdf", help="output URDF (written atomically)")
+    u.add_argument("--name", default="hrm", help="the URDF robot name (default hrm)")
+    u.add_argument("--scale", type=float, default=0.0,
+                   help="metres per model length unit (default 0: from the model's units, mm -> 0.001)")
+
+    def run_urdf(args) -> int:
+        from . import _core
+
+        _check_output(args.output, args.robot)
+        arm = _core.Hrm.from_json(args.robot) if args.robot is not None else _core.Hrm.paper()
+        arm.to_urdf(args.output, robot_name=args.name, scale=args.scale)
+        print(f"wrote {args.output} ({arm.num_joints} revolute joints theta_1..theta_{arm.num_joints})")
+        return EXIT_OK
+
+    def run(args) -> int:
+        if args.robot_command is None:
+            p.print_help(sys.stderr)
+            return EXIT_BAD_INPUT
+        return run_urdf(args)
+
+    p.set_defaults(run=run)
+
+
+@subcommand
+def _view(sub) -> None:
+    p = sub.add_parser("view", help="write an interactive 3-D view (one offline HTML file)",
+                       description="Writes one self-contained HTML file (three.js inlined; opens offline, no "
+                                   "server) showing the scene (planar: extruded obstacles and walls; 3-D: "
+                                   "spheres, cylinders, boxes, meshes) and, with a plan or trajectory, the arm as "
+                                   "capsules moving along it (play / pause, an s or t slider, orbit camera), the "
+                                   "path and the planar safety envelopes. Exit 2 for bad input (nothing is "
+                                   "written).")
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("motion", metavar="PLAN.json|TRAJ.json", nargs="?",
+                   help="a plan (hrmplan-plan/1) or a trajectory (hrmplan-trajectory/1)")
+    p.add_argument("-o", "--output", required=True, metavar="VIEW.html", help="output HTML (written atomically)")
+    p.add_argument("--robot", metavar="ROBOT.json", default=None,
+                   help="robot model for a trajectory's arm_joints (default: the scene's robot on Table II axes)")
+
+    def run(args) -> int:
+        from . import _core
+        from .viewer import write_view
+
+        _check_output(args.output, args.scene, args.motion, args.robot)
+        robot = _core.Hrm.from_json(args.robot) if args.robot is not None else None
+        data = write_view(args.output, args.scene, args.motion, robot=robot)
+        motion = data["motion"]
+        what = f", {len(motion['values'])} {motion['kind']} samples" if motion else ""
+        print(f"wrote {args.output}{what}")
+        return EXIT_OK
+
+    p.set_defaults(run=run)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 

@@ -10,6 +10,7 @@ writes to the output folder:
   the corners, the arm at several steps);
 - ``fig12-joints.png``: like Fig. 12, the pitch joint angles along the motion;
 - ``cavity-dse.gif``: the animation of the DSE motion;
+- ``cavity-dse.view.html``: the interactive 3-D view of the DSE plan (``hrmplan view``);
 - ``kinematics.png``: the paper's arm in 3-D and its 24 cable lengths along a joint-space wave.
 """
 
@@ -115,6 +116,7 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
     fig12 = os.path.join(out_dir, "fig12-joints.png")
     _joints_figure(fig12, plans["dse"])
     written = [fig11, fig12]
+    written += write_demo_views(out_dir, scene_path, [summary["dse"]["plan"]])
     stream.flush()  # the animation's progress bar goes to stderr
     if animate and str(plans["dse"].status) == "reached":
         gif = os.path.join(out_dir, "cavity-dse.gif")
@@ -126,6 +128,21 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
     print(f"  wrote {', '.join(written)} and the two plans", file=stream)
     summary["figures"] = written
     return summary
+
+
+def write_demo_views(out_dir: str, scene_path: str, plan_paths: list[str]) -> list[str]:
+    """Writes the interactive view (``hrmplan view``) of each plan over its scene next to the
+    plan, as ``<plan name>.view.html``; returns the written paths."""
+    from .viewer import write_view
+
+    written = []
+    for plan_path in plan_paths:
+        name = os.path.basename(plan_path)
+        name = name[: -len(".plan.json")] if name.endswith(".plan.json") else os.path.splitext(name)[0]
+        out = os.path.join(out_dir, f"{name}.view.html")
+        write_view(out, scene_path, plan_path)
+        written.append(out)
+    return written
 
 
 class _Quiet:

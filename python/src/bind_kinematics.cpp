@@ -4,10 +4,12 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bindings.hpp"
+#include "hrmplan/io/urdf.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
 
 namespace hrmplan::python {
@@ -212,6 +214,31 @@ Raises InvalidArgument naming the bad parameter.)doc");
   c.def("to_json", &Hrmd::to_json, py::arg("path"), "Writes the parameters to a robot JSON file.");
   c.def(
       "json_text", [](const Hrmd& h) { return robot_json_text(h.parameters()); }, "The robot JSON text of this model.");
+  c.def(
+      "to_urdf",
+      [](const Hrmd& h, std::optional<std::string> path, const std::string& name, double scale, double effort,
+         double velocity, bool geometry) {
+        UrdfOptions o;
+        o.robot_name = name;
+        o.scale = scale;
+        o.effort_limit = effort;
+        o.velocity_limit = velocity;
+        o.geometry = geometry;
+        std::string text = urdf_text(h, o);  // validates before anything is written
+        if (path) write_urdf(*path, h, o);
+        return text;
+      },
+      py::arg("path") = py::none(), py::kw_only(), py::arg("robot_name") = "hrm", py::arg("scale") = 0.0,
+      py::arg("effort_limit") = 1.0, py::arg("velocity_limit") = 1.0, py::arg("geometry") = true,
+      R"doc(The URDF of this model (XML text; written atomically to `path` too when given).
+Joints theta_1..theta_2n (revolute, Table II order = arm_joints), links base_link, pair_<k>_cross,
+link_<k> (frame F_k, with the link's capsule as a cylinder and two spheres) and tip (T_B_E, fixed
+joint). base_link is the base frame B, driven from outside (ROS's odom -> base_link). Lengths in
+metres: scale = metres per model unit, 0 = from the model's units ("mm" -> 1e-3). Raises
+InvalidArgument for a bad option, FormatError if the file cannot be written.)doc");
+  c.def_property_readonly(
+      "urdf_joint_names", [](const Hrmd& h) { return urdf_joint_names(h); },
+      "names of the URDF's revolute joints in q order: theta_1 .. theta_2n");
 
   c.def_property_readonly("universal_joints", &Hrmd::universal_joints, "n, the number of universal joints");
   c.def_property_readonly("cables", &Hrmd::cables, "the arm's CableLayout (see cable_lengths())");
