@@ -88,8 +88,7 @@ def test_planar_plan_data_is_the_plan_motion_and_envelopes(tmp_path):
     assert s[0] == 0 and s[-1] == pytest.approx(total, rel=1e-12) and np.all(np.diff(s) > 0)
     assert np.diff(s).max() <= L / 16 + 1e-9
     np.testing.assert_allclose(np.asarray(m["backbones"]), ftl_backbones(path, links, L, s), atol=1e-9 * L)
-    corners = len(path) - links - 1  # every node the tip passes, but the last, is a corner
-    assert len(m["envelopes"]) == corners
+    assert len(m["envelopes"]) == len(path) - 2  # C_p of every interior node of the chain
     ref = hrmplan.chain_swept_regions(path, L, scene.robot.half_width)
     for got, want in zip(m["envelopes"], ref):
         np.testing.assert_array_equal(np.asarray(got), np.asarray(want))
@@ -335,6 +334,9 @@ def test_in_headless_chromium(tmp_path):
         browser.open(out3.as_uri() + f"#t=0.2&obstacles=0&eye={','.join(map(str, eye3))}"
                                      f"&target={','.join(map(str, target3))}")
         shot3 = _png(browser.screenshot())
+    if os.environ.get("HRMPLAN_SCREENSHOTS"):  # to look at them: HRMPLAN_SCREENSHOTS=DIR
+        for name, img in (("plan-a", shots[0]), ("plan-b", shots[1]), ("traj3", shot3)):
+            Image.fromarray(img).save(os.path.join(os.environ["HRMPLAN_SCREENSHOTS"], f"view-{name}.png"))
     for img, tip in zip(shots, tips):
         assert img.shape == (H, W, 3)
         background = (np.abs(img.astype(int) - [0xF4, 0xF6, 0xF8]).sum(axis=-1) < 6).mean()
@@ -346,6 +348,3 @@ def test_in_headless_chromium(tmp_path):
     assert (np.abs(shots[0].astype(int) - shots[1].astype(int)).sum(axis=-1) > 30).sum() > 500
     tip3 = reference_backbone(q[2], 3, 1.0, z0=0.5)[-1]
     assert _arm_near(shot3, _project(tip3, eye3, target3)) and _is_arm(shot3).sum() > 200
-    if os.environ.get("HRMPLAN_SCREENSHOTS"):  # to look at them: HRMPLAN_SCREENSHOTS=DIR
-        for name, img in (("plan-a", shots[0]), ("plan-b", shots[1]), ("traj3", shot3)):
-            Image.fromarray(img).save(os.path.join(os.environ["HRMPLAN_SCREENSHOTS"], f"view-{name}.png"))
