@@ -1127,6 +1127,15 @@ class Hrm:
         """
         Writes the parameters to a robot JSON file.
         """
+    def to_urdf(self, path: str | None = None, *, robot_name: str = 'hrm', scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, effort_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, velocity_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, geometry: bool = True) -> str:
+        """
+        The URDF of this model (XML text; written atomically to `path` too when given).
+        Joints theta_1..theta_2n (revolute, Table II order = arm_joints), links base_link, pair_<k>_cross,
+        link_<k> (frame F_k, with the link's capsule as a cylinder and two spheres) and tip (T_B_E, fixed
+        joint). base_link is the base frame B, driven from outside (ROS's odom -> base_link). Lengths in
+        metres: scale = metres per model unit, 0 = from the model's units ("mm" -> 1e-3). Raises
+        InvalidArgument for a bad option, FormatError if the file cannot be written.
+        """
     def world_backbone(self, base: typing.Any, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         World backbone T_W_B(x, y, heading) P_k: base (3,) + q (16,) -> (9, 3); base (N, 3) + q (N, 16) -> (N, 9, 3).
@@ -1220,6 +1229,11 @@ class Hrm:
     def universal_joints(self) -> int:
         """
         n, the number of universal joints
+        """
+    @property
+    def urdf_joint_names(self) -> list[str]:
+        """
+        names of the URDF's revolute joints in q order: theta_1 .. theta_2n
         """
 class Distance3:
     """
