@@ -12,23 +12,12 @@ configuration, wall and the calling thread's CPU time (the better measure on a s
 """
 
 import sys
-import time
 
 import numpy as np
 import pinocchio as pin
 
 import hrmplan
-
-
-def median_ns(f, n, reps):
-    f()  # warm-up
-    wall, cpu = [], []
-    for _ in range(reps):
-        t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
-        f()
-        wall.append(time.perf_counter_ns() - t0)
-        cpu.append(time.thread_time_ns() - c0)
-    return float(np.median(wall)) / n, float(np.median(cpu)) / n
+from bench_python_kinematics import median_ns_per_config as median_ns  # same directory
 
 
 def main():

@@ -251,6 +251,7 @@ def _robot(sub) -> None:
 
     def run(args) -> int:
         if args.robot_command is None:
+            print("hrmplan robot: error: expected an action (urdf)", file=sys.stderr)
             p.print_help(sys.stderr)
             return EXIT_BAD_INPUT
         return run_urdf(args)

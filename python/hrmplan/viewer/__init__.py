@@ -59,13 +59,6 @@ def _fail(message: str):
     raise _core.FormatError(f"[hrmplan] {message}")
 
 
-def _arc_points(center, radius, start, end, n=96):
-    d = end - start
-    span = 2 * math.pi if d >= 2 * math.pi else d % (2 * math.pi)
-    t = start + np.linspace(0.0, span, n)
-    return np.asarray(center) + radius * np.stack([np.cos(t), np.sin(t)], axis=1)
-
-
 def _mesh_closed(triangles: np.ndarray, vertices: np.ndarray) -> bool:
     """formats.md: after merging identical vertices, every edge shared by exactly two triangles."""
     _, inverse = np.unique(vertices, axis=0, return_inverse=True)
@@ -77,6 +70,7 @@ def _mesh_closed(triangles: np.ndarray, vertices: np.ndarray) -> bool:
 
 def _scene_block(scene) -> dict:
     from .. import _core
+    from ..plot import _arc_points  # the walls' arcs as the 2-D plots sample them
 
     r = scene.robot
     out: dict = {
