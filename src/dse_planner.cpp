@@ -692,6 +692,9 @@ void validate_planner_options(const PlannerOptions& o) {
   if (!(o.time_limit > 0) || !std::isfinite(o.time_limit))
     raise<InvalidArgument>("time_limit: expected a finite number of seconds > 0, got ", o.time_limit);
   if (o.max_iterations < 1) raise<InvalidArgument>("max_iterations: expected >= 1, got ", o.max_iterations);
+  if (o.reference.time_limit == 0 || !std::isfinite(o.reference.time_limit))
+    raise<InvalidArgument>("reference.time_limit: expected a finite number of seconds > 0 (< 0: automatic, the rest of "
+                           "time_limit), got ", o.reference.time_limit);
   if (o.max_backtracks < 0) raise<InvalidArgument>("max_backtracks: expected >= 0, got ", o.max_backtracks);
   if (!(o.delta_theta > 0) || !(o.delta_theta < kPi / 2))
     raise<InvalidArgument>("delta_theta: expected a value in (0, pi/2) rad, got ", o.delta_theta);
@@ -726,11 +729,22 @@ PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options) {
   PlannerResult res;
   fill_common(res, scene, options);
 
+  // One budget: the reference planner gets what is left of it (validating the scene may have
+  // used some), or its explicit budget when that is smaller.
+  const double left = options.time_limit - 1e-3 * ms_since(t0);
+  if (!(left > 0)) {
+    res.status = PlanStatus::failed;
+    res.message = detail::concat("time limit: ", fmt(options.time_limit * 1000, 1),
+                                 " ms used up before planning began (checking the scene took ",
+                                 fmt(ms_since(t0), 1), " ms)");
+    res.planning_time_ms = ms_since(t0);
+    return res;
+  }
   // The reference path: obstacles at true size for the envelope method; for the baseline a tip
   // disc of the expanded size, i.e. every obstacle and wall grown by e.
   ReferenceOptions ro = options.reference;
   ro.seed = options.seed;
-  ro.time_limit = std::min(ro.time_limit, options.time_limit);
+  ro.time_limit = ro.time_limit < 0 ? left : std::min(ro.time_limit, left);
   Scene ref_scene = scene;
   if (options.method == PlannerMethod::expanded) ref_scene.robot.half_width = max_expanded_size(scene.robot);
   const Clock::time_point tr = Clock::now();

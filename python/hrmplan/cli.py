@@ -112,7 +112,11 @@ def _plan(sub) -> None:
                    help="dse: envelopes, obstacles at true size (default); expanded: obstacles and walls grown by "
                         "the maximum expanded size (paper Fig. 11b)")
     p.add_argument("--seed", type=int, default=0, help="seed of the reference optimiser (default 0)")
-    p.add_argument("--time-limit", type=float, default=1.0, metavar="S", help="time limit in seconds (default 1)")
+    p.add_argument("--time-limit", type=float, default=10.0, metavar="S",
+                   help="time limit in seconds (default 10: a safety stop; the iteration limits end a run long "
+                        "before it)")
+    p.add_argument("--reference-time-limit", type=float, default=None, metavar="S",
+                   help="an explicit budget of the reference planner in seconds (default: the rest of --time-limit)")
     p.add_argument("--max-iterations", type=int, default=20000, metavar="N", help="candidate evaluations (default 20000)")
     p.add_argument("--frame-step", type=float, default=0.0, metavar="D",
                    help="tip travel between frames (scene unit; default half a link)")
@@ -128,9 +132,15 @@ def _plan(sub) -> None:
         if not (math.isfinite(args.time_limit) and args.time_limit > 0):
             raise _core.InvalidArgument(f"[hrmplan] --time-limit: expected a finite number of seconds > 0, got "
                                         f"{args.time_limit}")
+        if args.reference_time_limit is not None and not (math.isfinite(args.reference_time_limit)
+                                                          and args.reference_time_limit > 0):
+            raise _core.InvalidArgument(f"[hrmplan] --reference-time-limit: expected a finite number of seconds "
+                                        f"> 0, got {args.reference_time_limit}")
         scene, _ = _load(args.scene)  # bad input raises before anything is written
         plan = _core.plan_file(args.scene, args.output, method=args.method, seed=args.seed,
                                time_limit=args.time_limit, max_iterations=args.max_iterations,
+                               reference_time_limit=(-1.0 if args.reference_time_limit is None
+                                                     else args.reference_time_limit),
                                frame_step=args.frame_step)
         reached = bool(plan.status)
         st = plan.stats

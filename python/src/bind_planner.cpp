@@ -55,10 +55,10 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   o.look_ahead = look_ahead;
   o.look_ahead_tries = look_ahead_tries;
   o.verify = verify;
-  if (!(reference_time_limit > 0) || !std::isfinite(reference_time_limit))
-    detail::raise<InvalidArgument>("reference_time_limit: expected a finite number of seconds > 0, got ",
-                                   reference_time_limit);
-  o.reference.time_limit = reference_time_limit;  // capped by time_limit in plan_dse
+  if (reference_time_limit == 0 || !std::isfinite(reference_time_limit))
+    detail::raise<InvalidArgument>("reference_time_limit: expected a finite number of seconds > 0 (< 0: automatic), "
+                                   "got ", reference_time_limit);
+  o.reference.time_limit = reference_time_limit;  // < 0: the rest of time_limit; capped by it in plan_dse
   validate_planner_options(o);
   return o;
 }
@@ -76,8 +76,8 @@ const char* kOptionsDoc =
     "node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 "
     "link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
     "look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, "
-    "the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise "
-    "it for runs that must be reproducible on a loaded machine).";
+    "an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: "
+    "automatic, the rest of time_limit).";
 
 }  // namespace
 
@@ -139,10 +139,10 @@ void bind_planner(py::module_& m) {
                                               look_ahead, look_ahead_tries, verify, reference_time_limit);
         return run_planner(s, o);
       },
-      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
+      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
                    "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -162,10 +162,10 @@ void bind_planner(py::module_& m) {
         const PlannerResult r = plan_dse(s, o);
         return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
       },
-      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
+      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "frame_step"_a = 0.0,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
                    "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
@@ -191,10 +191,10 @@ void bind_planner(py::module_& m) {
         write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename
         return p;
       },
-      "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0,
+      "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0,
-      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
+      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

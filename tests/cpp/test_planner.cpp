@@ -10,6 +10,7 @@
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 
+#include "support/limits.hpp"
 #include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
@@ -267,7 +268,7 @@ TEST_CASE("planner: bundled scenes with both methods re-checked independently", 
       PlannerOptions o;
       o.method = method;
       o.seed = 1;
-      o.time_limit = 5.0;  // generous: the machine is shared; the iteration limits end the search
+      o.time_limit = test::kGenerousSeconds;  // the iteration limits end the search, not the clock
       const PlannerResult r = plan_dse(sc, o);
       CAPTURE(r.message, r.iterations);
       const bool want = method == PlannerMethod::dse ? e.dse : e.expanded;
@@ -304,10 +305,9 @@ TEST_CASE("planner: the same seed gives the same plan", "[planner]") {
   const Scene sc = read_scene(scene_file("cavity"));
   PlannerOptions o;
   o.seed = 7;
-  o.time_limit = 30.0;
   // Only iteration limits may stop the run (a time limit would make it machine-speed dependent,
-  // as under the sanitizers).
-  o.reference.time_limit = 30.0;
+  // as under the sanitizers); the reference planner gets the rest of the budget.
+  o.time_limit = test::kGenerousSeconds;
   const PlannerResult a = plan_dse(sc, o), b = plan_dse(sc, o);
   REQUIRE(a.status == b.status);
   REQUIRE(a.path.rows() == b.path.rows());
@@ -338,7 +338,7 @@ TEST_CASE("planner: a given reference (plan_local) and a non-paper robot", "[pla
   sc.robot = PlanarRobot{6, 90.0, 15.0, 70.0 * kPi / 180.0};
   sc.start_backbone = test::straight_backbone({0.0, 0.0}, 0.0, 6, 90.0);
   PlannerOptions o;
-  o.time_limit = 5.0;
+  o.time_limit = test::kGenerousSeconds;
   const PlannerResult r = plan_dse(sc, o);
   CAPTURE(r.message);
   REQUIRE(r);
@@ -371,7 +371,7 @@ TEST_CASE("planner: impossible scenes fail promptly with a reason and limits are
   Points2 ref(2, 2);
   ref << -20.0, 1250.0, blocked.target.x(), blocked.target.y();
   PlannerOptions q;
-  q.time_limit = 5.0;
+  q.time_limit = test::kGenerousSeconds;
   q.max_iterations = 3000;
   const PlannerResult s = plan_local(blocked, ref, q);
   CHECK_FALSE(s);
@@ -384,7 +384,9 @@ TEST_CASE("planner: impossible scenes fail promptly with a reason and limits are
   // A start touching an obstacle is a failed plan, not an exception.
   Scene touching = test::cavity_scene();
   touching.obstacles.push_back(Circle{V2(-500.0, 1260.0), 20.0});
-  const PlannerResult u = plan_dse(touching, o);
+  PlannerOptions g;
+  g.time_limit = test::kGenerousSeconds;  // an outcome: the reference must be found first
+  const PlannerResult u = plan_dse(touching, g);
   CHECK_FALSE(u);
   CHECK(u.message.find("start configuration") != std::string::npos);
 }

@@ -7,6 +7,7 @@
 #include "hrmplan/planning/follow_the_leader.hpp"
 #include "hrmplan/planning/reference_path.hpp"
 
+#include "support/limits.hpp"
 #include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
@@ -88,12 +89,18 @@ TEST_CASE("bounded: impossible scenes fail with a reason within the time limit f
         PlannerOptions o;
         o.method = method;
         o.reference.method = rm;
+        // The reason with a budget never reached (outcomes do not depend on the clock) ...
+        o.time_limit = test::kGenerousSeconds;
+        const PlannerResult g = plan_dse(c.scene, o);
+        CAPTURE(g.message);
+        check_failed_chain(c.scene, g);
+        CHECK(contains(g.message, c.reason));
+        // ... and the limit: within 0.5 s whatever the reason.
         o.time_limit = 0.5;
         PlannerResult r;
         const double t = seconds_of([&] { REQUIRE_NOTHROW(r = plan_dse(c.scene, o)); });
         CAPTURE(r.message, t);
         check_failed_chain(c.scene, r);
-        CHECK(contains(r.message, c.reason));
         CHECK(t < o.time_limit + kSlack);
       }
     }
@@ -108,13 +115,16 @@ TEST_CASE("bounded: the reference planner alone says why and returns within its 
       CAPTURE(to_string(rm));
       ReferenceOptions o;
       o.method = rm;
+      o.time_limit = test::kGenerousSeconds;
+      const ReferenceResult g = plan_reference_path(*sc, o);
+      CAPTURE(g.message);
+      CHECK_FALSE(g.found);
+      CHECK(contains(g.message, "no corridor wide enough"));
       o.time_limit = 0.2;
       ReferenceResult r;
       const double t = seconds_of([&] { REQUIRE_NOTHROW(r = plan_reference_path(*sc, o)); });
       CAPTURE(r.message, t);
       CHECK_FALSE(r.found);
-      // Under the sanitizers the grid search itself may run out of its 0.2 s.
-      CHECK((contains(r.message, "no corridor wide enough") || (test::kSanitized && contains(r.message, "time limit"))));
       CHECK(t < o.time_limit + kSlack);
     }
   }

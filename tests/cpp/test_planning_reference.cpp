@@ -4,6 +4,7 @@
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/planning/reference_path.hpp"
+#include "support/limits.hpp"
 #include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
@@ -108,7 +109,7 @@ ReferenceOptions options(ReferenceMethod m, std::uint64_t seed = 1) {
   ReferenceOptions o;
   o.method = m;
   o.seed = seed;
-  o.time_limit = 5.0;  // the iteration limit binds: reproducible
+  o.time_limit = hrmplan::test::kGenerousSeconds;  // the iteration limit binds: reproducible
   return o;
 }
 
@@ -168,19 +169,21 @@ TEST_CASE("PS-ABC improves the grid path on the cluttered scenes", "[reference]"
 TEST_CASE("a wall across the cavity: found = false, promptly, saying why", "[reference]") {
   const Scene s = hrmplan::test::blocked_cavity_scene();
   for (ReferenceMethod m : {ReferenceMethod::automatic, ReferenceMethod::grid, ReferenceMethod::psabc}) {
+    // The outcome, with a budget the run never reaches (no clock in the verdict) ...
+    const ReferenceResult g = hrmplan::plan_reference_path(s, options(m));
+    CAPTURE(hrmplan::to_string(m), g.message);
+    REQUIRE_FALSE(g.found);
+    REQUIRE(g.waypoints.rows() == 0);
+    REQUIRE_THAT(g.message, Catch::Contains("no corridor wide enough for the tip disc"));
+    // ... and the limit: with 0.25 s it returns within it (whichever reason), slack for a loaded machine.
     ReferenceOptions o = options(m);
     o.time_limit = 0.25;
     const auto t0 = std::chrono::steady_clock::now();
     const ReferenceResult r = hrmplan::plan_reference_path(s, o);
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    CAPTURE(hrmplan::to_string(m), r.message, dt);
+    CAPTURE(r.message, dt);
     REQUIRE_FALSE(r.found);
-    REQUIRE(r.waypoints.rows() == 0);
-    // Under ASan on a loaded machine the grid search itself can use up the 0.25 s; then the
-    // reason is the time limit (seen in CI: 2 runs of 3 with load 12 on 2 cores).
-    const bool timed_out = hrmplan::test::kSanitized && r.message.find("time limit") != std::string::npos;
-    REQUIRE((timed_out || r.message.find("no corridor wide enough for the tip disc") != std::string::npos));
-    REQUIRE(dt < o.time_limit + 0.2);  // scaled by the limit, with slack for a loaded machine
+    REQUIRE(dt < o.time_limit + 0.2);
     REQUIRE(r.time_ms == Approx(1e3 * dt).margin(50.0));
   }
 }

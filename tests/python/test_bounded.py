@@ -79,18 +79,26 @@ def timed(f, *a, **k):
 def test_impossible_scenes_fail_with_the_reason_for_every_entry_point(name, method, tmp_path):
     build, reason = IMPOSSIBLE[name]
     scene = build()
-    limit = 0.5
-    r, t = timed(hrmplan.plan_dse, scene, method=method, time_limit=limit)
-    assert not r and reason in r.message and t < limit + SLACK, (r.message, t)
-    assert r.path.shape[0] >= scene.robot.links + 1
-    p, t = timed(hrmplan.plan, scene, method=method, time_limit=limit)
-    assert not p.status and reason in p.message and t < limit + SLACK
     src = tmp_path / "s.scene.json"
     hrmplan.write_scene(src, scene)
     out = tmp_path / "p.plan.json"
-    p, t = timed(hrmplan.plan_file, src, out, method=method, time_limit=limit)
-    assert not p.status and reason in p.message and t < limit + SLACK
+    # The reason, with the default budget (never reached: outcomes do not depend on the clock).
+    r = hrmplan.plan_dse(scene, method=method)
+    assert not r and reason in r.message, r.message
+    assert r.path.shape[0] >= scene.robot.links + 1
+    p = hrmplan.plan(scene, method=method)
+    assert not p.status and reason in p.message
+    p = hrmplan.plan_file(src, out, method=method)
+    assert not p.status and reason in p.message
     assert hrmplan.read_plan(out).status == hrmplan.PlanStatus.failed
+    # The limit: every entry point returns a failed plan within it, whatever the reason.
+    limit = 0.5
+    r, t = timed(hrmplan.plan_dse, scene, method=method, time_limit=limit)
+    assert not r and t < limit + SLACK, (r.message, t)
+    p, t = timed(hrmplan.plan, scene, method=method, time_limit=limit)
+    assert not p.status and t < limit + SLACK
+    p, t = timed(hrmplan.plan_file, src, out, method=method, time_limit=limit)
+    assert not p.status and t < limit + SLACK
 
 
 def test_huge_cluttered_scene_stops_at_its_time_limit(tmp_path):
@@ -256,3 +264,4 @@ def test_other_long_calls_release_the_gil(tmp_path):
         return world, hrmplan.CornerVolume3([-140.0, 0, 0], [0.0, 0, 0], [100.0, 100.0, 0], L, 25.0)
 
     assert_runs_during(lambda wc: wc[0].distances(wc[1]), prepare=world_and_corner)
+

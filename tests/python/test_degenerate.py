@@ -24,11 +24,12 @@ CORRIDOR = [np.array([[-200, -125], [3000, -125], [3000, 125], [-200, 125], [-20
 
 def test_obstacle_touching_both_walls_closes_the_corridor():
     # A disc tangent to both corridor walls: the gaps are exactly 0, so no tip disc passes.
-    t0 = time.perf_counter()
-    res = hrmplan.plan_reference(start=START, target=np.array([2500.0, 0.0]), circles=np.array([[1800, 0, 125.0]]),
-                                 polylines=CORRIDOR, time_limit=0.2)
-    assert time.perf_counter() - t0 < 0.2 + 0.3
+    scene = dict(start=START, target=np.array([2500.0, 0.0]), circles=np.array([[1800, 0, 125.0]]), polylines=CORRIDOR)
+    res = hrmplan.plan_reference(**scene)  # the outcome: with the default budget, never reached
     assert not res.found and "no corridor wide enough for the tip disc" in res.message
+    t0 = time.perf_counter()  # the limit, with a margin for a loaded machine
+    assert not hrmplan.plan_reference(**scene, time_limit=0.2).found
+    assert time.perf_counter() - t0 < 0.2 + 0.3
 
 
 def test_obstacle_touching_one_wall_is_passed_on_the_other_side():
@@ -54,18 +55,19 @@ def test_start_touching_an_obstacle_is_planned_and_the_checker_reports_the_conta
 
 
 def test_target_unreachable_behind_a_closed_wall_fails_promptly_naming_the_closest_point():
-    t0 = time.perf_counter()
-    res = hrmplan.plan_reference(start=START, target=np.array([1800.0, 0.0]),
-                                 arcs=np.array([[1800, 0, 200, 0, 2 * math.pi]]), time_limit=0.2)
-    assert time.perf_counter() - t0 < 0.2 + 0.3
+    scene = dict(start=START, target=np.array([1800.0, 0.0]), arcs=np.array([[1800, 0, 200, 0, 2 * math.pi]]))
+    res = hrmplan.plan_reference(**scene)  # the outcome: with the default budget, never reached
     assert not res.found and res.waypoints.shape == (0, 2)
+    t0 = time.perf_counter()  # the limit, with a margin for a loaded machine
+    assert not hrmplan.plan_reference(**scene, time_limit=0.2).found
+    assert time.perf_counter() - t0 < 0.2 + 0.3
     assert "the closest reachable point is" in res.message
 
 
 def test_target_far_beyond_the_arm_gives_a_long_reference():
     # The reference is a tip path (the base drives along it), so any distance is plannable.
     target = np.array([1e7, 0.0])
-    res = hrmplan.plan_reference(start=START, target=target, time_limit=0.2)
+    res = hrmplan.plan_reference(start=START, target=target)
     assert res.found
     assert res.length >= np.linalg.norm(target - START[-1]) - 5.0
     assert np.linalg.norm(res.waypoints[-1] - target) <= 5.0

@@ -107,7 +107,11 @@ PlannerMethod planner_method_from_string(const std::string& name);
 struct PlannerOptions {
   PlannerMethod method = PlannerMethod::dse;  ///< envelope method or expanded-obstacle baseline
   std::uint64_t seed = 0;         ///< seed of the reference optimiser (overrides reference.seed)
-  double time_limit = 1.0;        ///< wall-clock budget of the whole call, reference included (> 0)
+  /// Wall-clock budget of the whole call, reference included (> 0; seconds). A safety stop, not
+  /// a tuning knob: the default is far above what the iteration limits allow on this machine
+  /// (bench/RESULTS.md), so that a machine ten times slower, or a loaded one, ends the same runs
+  /// by the same limits and returns the same plans.
+  double time_limit = 10.0;
   long long max_iterations = 20000;  ///< candidate node evaluations (>= 1)
   int max_backtracks = 400;       ///< nodes removed again in all (>= 0)
   int max_nodes = -1;             ///< nodes G_1..G_k placed at most (< 0: 3 reference lengths / L + 20)
@@ -119,12 +123,12 @@ struct PlannerOptions {
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
   bool verify = true;             ///< re-verify the whole motion before returning reached
-  /// Options of the reference planner (its seed is replaced by `seed`, its time_limit capped by
-  /// time_limit). Its time limit defaults to 0.2 s here, so that its iteration limit, not the
-  /// clock, ends it and a run stays reproducible.
+  /// Options of the reference planner (its seed is replaced by `seed`). Its time_limit < 0 (the
+  /// default here) means automatic: the reference planner gets what is left of `time_limit`
+  /// when it starts; a value > 0 is an explicit budget, still capped by what is left.
   ReferenceOptions reference = [] {
     ReferenceOptions r;
-    r.time_limit = 0.2;
+    r.time_limit = -1.0;
     return r;
   }();
 };

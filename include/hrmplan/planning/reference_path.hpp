@@ -79,7 +79,8 @@ ReferenceMethod reference_method_from_string(const std::string& name);
 struct ReferenceOptions {
   ReferenceMethod method = ReferenceMethod::automatic;  ///< planner(s) to use
   std::uint64_t seed = 0;          ///< seed of the optimiser's std::mt19937_64
-  double time_limit = 0.025;       ///< wall-clock budget of the whole call, seconds (> 0)
+  double time_limit = 10.0;        ///< wall-clock budget of the whole call, seconds (> 0): a safety stop
+                                   ///< far above what max_iterations takes (outcomes do not depend on the clock)
   int max_iterations = 60;         ///< PS-ABC iterations (>= 0; 0 = no optimisation)
   int population = 16;             ///< PS-ABC individuals (>= 2)
   int waypoints = 0;               ///< PS-ABC intermediate waypoints (0 = automatic: the grid path's
