@@ -723,19 +723,23 @@ PlannerResult plan_local(const Scene& scene, const Points2& reference, const Pla
 }
 
 PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options) {
-  const Clock::time_point t0 = Clock::now();
+  return plan_dse(scene, options, Clock::now());
+}
+
+PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options, Clock::time_point started) {
+  const Clock::time_point t0 = started;
   validate_reference_scene(scene);
   validate_planner_options(options);
   PlannerResult res;
   fill_common(res, scene, options);
 
-  // One budget: the reference planner gets what is left of it (validating the scene may have
-  // used some), or its explicit budget when that is smaller.
+  // One budget: the reference planner gets what is left of it (reading and validating the
+  // scene may have used some), or its explicit budget when that is smaller.
   const double left = options.time_limit - 1e-3 * ms_since(t0);
   if (!(left > 0)) {
     res.status = PlanStatus::failed;
     res.message = detail::concat("time limit: ", fmt(options.time_limit * 1000, 1),
-                                 " ms used up before planning began (checking the scene took ",
+                                 " ms used up before planning began (reading and checking the scene took ",
                                  fmt(ms_since(t0), 1), " ms)");
     res.planning_time_ms = ms_since(t0);
     return res;

@@ -3,6 +3,7 @@
 
 #include "detail/json_io.hpp"
 #include "detail/validate.hpp"
+#include "hrmplan/geometry/box_tree.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
 
@@ -63,29 +64,40 @@ void validate_polygon(const Points2& pts, const std::string& file, const std::st
   for (Eigen::Index i = 0; i < n; ++i) area2 += pt(i).x() * pt(i + 1).y() - pt(i + 1).x() * pt(i).y();
   if (std::abs(area2) <= 1e-12 * std::max(scale * scale, 1.0)) fail(file, path, "polygon has zero area (all points on a line)");
   // Simple polygon: no two non-adjacent edges share a point, and adjacent edges only share
-  // their common vertex (no fold-back along the same line).
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
-      const V a0 = pt(i), a1 = pt(i + 1), b0 = pt(j), b1 = pt(j + 1);
-      if (adjacent) {
-        // Shared vertex v; the other ends must not lie on the other edge.
-        const V v = (j == i + 1) ? a1 : a0;
-        const V pa = (j == i + 1) ? a0 : a1;
-        const V pb = (j == i + 1) ? b1 : b0;
-        const V da = pa - v, db = pb - v;
-        const double cross = da.x() * db.y() - da.y() * db.x();
-        if (std::abs(cross) <= 1e-12 * da.norm() * db.norm() && da.dot(db) > 0)
-          fail(file, path, "polygon is self-intersecting: edges " + std::to_string(i) + " and " + std::to_string(j) +
-                               " fold back over each other");
-        continue;
+  // their common vertex (no fold-back along the same line). Only edges whose boxes overlap can
+  // fail either test (segments_intersect is false for disjoint boxes; adjacent edges always
+  // overlap), so a BVH over the edge boxes lists the candidate pairs: O(n log n + pairs), about
+  // linear for an outline. The first failing pair in (i, j) order is reported, as an all-pairs
+  // scan would.
+  std::vector<Box2> boxes(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) boxes[std::size_t(i)] = segment_box(pt(i), pt(i + 1));
+  const BoxTree tree(std::move(boxes));
+  Eigen::Index fi = n, fj = n;  // first failing pair so far
+  bool fold = false;
+  tree.overlapping_pairs([&](int pi, int pj) {
+    const Eigen::Index i = pi, j = pj;
+    if (i > fi || (i == fi && j > fj)) return;
+    const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
+    const V a0 = pt(i), a1 = pt(i + 1), b0 = pt(j), b1 = pt(j + 1);
+    if (adjacent) {
+      // Shared vertex v; the other ends must not lie on the other edge.
+      const V v = (j == i + 1) ? a1 : a0;
+      const V pa = (j == i + 1) ? a0 : a1;
+      const V pb = (j == i + 1) ? b1 : b0;
+      const V da = pa - v, db = pb - v;
+      const double cross = da.x() * db.y() - da.y() * db.x();
+      if (std::abs(cross) <= 1e-12 * da.norm() * db.norm() && da.dot(db) > 0) {
+        fi = i, fj = j, fold = true;
       }
-      if (segments_intersect(a0, a1, b0, b1))
-        fail(file, path, "polygon is self-intersecting: edge " + std::to_string(i) + " (points[" + std::to_string(i) +
-                             "]-points[" + std::to_string((i + 1) % n) + "]) meets edge " + std::to_string(j) +
-                             " (points[" + std::to_string(j) + "]-points[" + std::to_string((j + 1) % n) + "])");
+      return;
     }
-  }
+    if (segments_intersect(a0, a1, b0, b1)) fi = i, fj = j, fold = false;
+  });
+  if (fi == n) return;
+  const std::string i = std::to_string(fi), j = std::to_string(fj);
+  if (fold) fail(file, path, "polygon is self-intersecting: edges " + i + " and " + j + " fold back over each other");
+  fail(file, path, "polygon is self-intersecting: edge " + i + " (points[" + i + "]-points[" + std::to_string((fi + 1) % n) +
+                       "]) meets edge " + j + " (points[" + j + "]-points[" + std::to_string((fj + 1) % n) + "])");
 }
 
 void validate_arc(const Arc& a, const std::string& file, const std::string& path) {

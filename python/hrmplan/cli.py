@@ -113,8 +113,8 @@ def _plan(sub) -> None:
                         "the maximum expanded size (paper Fig. 11b)")
     p.add_argument("--seed", type=int, default=0, help="seed of the reference optimiser (default 0)")
     p.add_argument("--time-limit", type=float, default=10.0, metavar="S",
-                   help="time limit in seconds (default 10: a safety stop; the iteration limits end a run long "
-                        "before it)")
+                   help="time limit of the whole job in seconds, reading the scene included (default 10: a safety "
+                        "stop; the iteration limits end a run long before it)")
     p.add_argument("--reference-time-limit", type=float, default=None, metavar="S",
                    help="an explicit budget of the reference planner in seconds (default: the rest of --time-limit)")
     p.add_argument("--max-iterations", type=int, default=20000, metavar="N", help="candidate evaluations (default 20000)")
@@ -136,7 +136,8 @@ def _plan(sub) -> None:
                                                           and args.reference_time_limit > 0):
             raise _core.InvalidArgument(f"[hrmplan] --reference-time-limit: expected a finite number of seconds "
                                         f"> 0, got {args.reference_time_limit}")
-        scene, _ = _load(args.scene)  # bad input raises before anything is written
+        # plan_file reads the scene itself (bad input raises before anything is written), so that
+        # --time-limit bounds the whole job, reading included, and the file is read once.
         plan = _core.plan_file(args.scene, args.output, method=args.method, seed=args.seed,
                                time_limit=args.time_limit, max_iterations=args.max_iterations,
                                reference_time_limit=(-1.0 if args.reference_time_limit is None
@@ -146,7 +147,7 @@ def _plan(sub) -> None:
         st = plan.stats
         summary = {
             "scene": args.scene, "plan": args.output, "method": args.method, "status": str(plan.status),
-            "message": plan.message, "nodes": int(plan.path.shape[0]) - (scene.robot.links + 1),
+            "message": plan.message, "nodes": int(plan.path.shape[0]) - (plan.robot.links + 1),
             "planning_time_ms": st.planning_time_ms, "min_clearance": st.min_clearance,
             "iterations": st.iterations,
         }
@@ -156,7 +157,7 @@ def _plan(sub) -> None:
             print(f"hrmplan plan {args.scene} -> {args.output} ({args.method})")
             print(f"{'REACHED' if reached else 'FAILED'}: {summary['nodes']} nodes, "
                   f"{st.planning_time_ms:.2f} ms, {st.iterations} candidate evaluations"
-                  + (f", min clearance {st.min_clearance:.3f} {scene.units}" if st.min_clearance is not None else ""))
+                  + (f", min clearance {st.min_clearance:.3f} {plan.units}" if st.min_clearance is not None else ""))
             if plan.message:
                 print(f"  {plan.message}")
         return EXIT_OK if reached else EXIT_INVALID

@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -63,9 +64,9 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   return o;
 }
 
-PlannerResult run_planner(const Scene& scene, const PlannerOptions& o) {
+PlannerResult run_planner(const Scene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started) {
   py::gil_scoped_release release;  // planning is pure C++: let other Python threads run
-  return plan_dse(scene, o);
+  return plan_dse(scene, o, started);
 }
 
 const char* kOptionsDoc =
@@ -133,11 +134,12 @@ void bind_planner(py::module_& m) {
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit) {
+        const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit);
-        return run_planner(s, o);
+        return run_planner(s, o, started);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
@@ -154,12 +156,13 @@ void bind_planner(py::module_& m) {
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit, double frame_step, bool frames, bool arm_joints) {
+        const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit);
         py::gil_scoped_release release;  // planning and the frames are pure C++
-        const PlannerResult r = plan_dse(s, o);
+        const PlannerResult r = plan_dse(s, o, started);
         return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
@@ -185,8 +188,9 @@ void bind_planner(py::module_& m) {
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit);
         py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
+        const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
         const Scene s = read_scene(scene_path.string());
-        const PlannerResult r = plan_dse(s, o);
+        const PlannerResult r = plan_dse(s, o, started);
         Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
         write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename
         return p;

@@ -14,9 +14,12 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <random>
 #include <string>
+
+#include <unistd.h>
 
 using namespace hrmplan;
 
@@ -220,4 +223,40 @@ TEST_CASE("bounded: max_iterations 1 gives iteration limit and max_backtracks 0 
   CHECK((b.message.rfind("backtrack limit: 0", 0) == 0 || b.message.rfind("stuck at", 0) == 0));
   CHECK(contains(b.message, "% along the reference"));
   CHECK(b.backtracks == 0);
+}
+
+TEST_CASE("bounded: a 50,000-vertex outline, read and planned with a 1 s limit, ends within 1.2 s", "[bounded]") {
+  // One budget for the whole job (issue 11): reading the file, checking the 50,000-vertex polygon
+  // for simplicity, the grid and the clearance queries all count. The outline is a smooth solid
+  // disc of radius ~990 just inside the cavity's inner wall: near the whole path, so every
+  // reference and envelope query meets it. Limit 1 s; an overrun beyond 10 % + 50 ms is a bug,
+  // the test allows 1.2 s (a loaded machine; bench/RESULTS.md has the measured overruns).
+  const int n = test::kSanitized ? 5000 : 50000;
+  Scene sc = read_scene(scene_file("cavity"));
+  Points2 outline(n, 2);
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * kPi * k / n, r = 985.0 + 5.0 * std::sin(40 * t);
+    outline.row(k) << r * std::cos(t), r * std::sin(t);
+  }
+  sc.obstacles.push_back(Polygon{outline});
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("hrmplan-outline-" + std::to_string(::getpid()) + ".scene.json")).string();
+  write_scene(path, sc);
+  for (PlannerMethod method : {PlannerMethod::dse, PlannerMethod::expanded}) {
+    CAPTURE(to_string(method));
+    PlannerOptions o;
+    o.method = method;
+    o.time_limit = 1.0;
+    o.max_iterations = 100000000;  // only the clock may end it
+    PlannerResult r;
+    const double t = seconds_of([&] {
+      const auto started = std::chrono::steady_clock::now();
+      const Scene s = read_scene(path);
+      r = plan_dse(s, o, started);
+    });
+    CAPTURE(r.message, t, r.reference_time_ms, r.local_time_ms, r.verify_time_ms);
+    CHECK(t < 1.2 + (test::kSanitized ? kSlack : 0.0));
+    if (!r) CHECK_FALSE(r.message.empty());
+  }
+  std::filesystem::remove(path);
 }

@@ -265,3 +265,31 @@ def test_other_long_calls_release_the_gil(tmp_path):
 
     assert_runs_during(lambda wc: wc[0].distances(wc[1]), prepare=world_and_corner)
 
+
+def outline_scene_file(tmp_path, n=50000):
+    """The cavity with a smooth solid n-vertex outline just inside its inner wall (near the whole
+    path), written as a file: what a CAD export looks like."""
+    d = cavity_dict()
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    r = 985.0 + 5.0 * np.sin(40 * t)
+    d["obstacles"] = list(d.get("obstacles", [])) + [
+        {"type": "polygon", "points": np.column_stack([r * np.cos(t), r * np.sin(t)]).tolist()}]
+    src = tmp_path / "outline.scene.json"
+    src.write_text(json.dumps({"format": "hrmplan-scene/1", **d}))
+    return src
+
+
+@pytest.mark.parametrize("method", ["dse", "expanded"])
+def test_one_time_limit_bounds_reading_and_planning_a_50000_vertex_outline(method, tmp_path):
+    # A limit test (issue 11): the whole job, reading included, within 1 s; an overrun beyond
+    # 10 % + 50 ms is a bug, 1.2 s leaves room for a loaded machine (bench/RESULTS.md).
+    src = outline_scene_file(tmp_path)
+    out = tmp_path / "p.plan.json"
+    p, t = timed(hrmplan.plan_file, src, out, method=method, time_limit=1.0, max_iterations=10**8)
+    assert t < 1.2, (t, p.message)
+    assert p.status or p.message
+    r, t = timed(hrmplan.plan_dse, str(src), method=method, time_limit=1.0, max_iterations=10**8)
+    assert t < 1.2, (t, r.message)
+    code, t = timed(cli.main, ["plan", str(src), "-o", str(out), "--method", method, "--time-limit", "1",
+                               "--max-iterations", str(10**8)])
+    assert code in (0, 1) and t < 1.2, (code, t)

@@ -86,6 +86,7 @@
 #include "hrmplan/planning/reference_path.hpp"
 #include "hrmplan/scene/scene.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -172,6 +173,12 @@ struct PlannerResult {
 /// `expanded`), then Algorithm 1. Never throws for a plan that cannot be found.
 /// \throws InvalidArgument for an invalid scene (names the value) or options.
 PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options = {});
+
+/// plan_dse() with the budget counted from `started` instead of the call's start: time spent
+/// before the call (reading the scene file, say) counts against `options.time_limit`, so that
+/// time_limit bounds the whole job. When nothing is left the result is failed with a message
+/// that starts with "time limit:".
+PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options, std::chrono::steady_clock::time_point started);
 
 /// Algorithm 1 alone (prediction + update + verification) on a given reference path (M x 2, first
 /// point within 1e-6 L of the start tip is not required: tracking starts at the closest point).
