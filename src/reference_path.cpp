@@ -4,6 +4,7 @@
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
+#include "hrmplan/geometry/indexed_polygon.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -72,13 +73,13 @@ struct Prim {
   V a = V::Zero(), b = V::Zero();
   double r = 0.0;
   ArcGeometry<double> arcg;
-  Points2 poly;
+  IndexedPolygon poly;  // edges in a BVH: values of point_polygon / segment_polygon, near-edge cost
   Aabb box;
 
   double point(const V& p) const {
     switch (kind) {
       case k_circle: return (p - a).norm() - r;
-      case k_polygon: return point_polygon(p, poly).distance;
+      case k_polygon: return poly.point_distance(p);
       case k_arc: return point_arc(p, arcg).distance;
       case k_segment: return point_segment(p, a, b).distance;
     }
@@ -87,7 +88,7 @@ struct Prim {
   double seg(const V& p, const V& q) const {
     switch (kind) {
       case k_circle: return segment_disc(p, q, a, r).distance;
-      case k_polygon: return segment_polygon(p, q, poly).distance;
+      case k_polygon: return poly.segment_distance(p, q);
       case k_arc: return segment_arc(p, q, arcg).distance;
       case k_segment: return segment_segment(p, q, a, b).distance;
     }
@@ -126,7 +127,7 @@ public:
       } else {
         const auto& g = std::get<Polygon>(scene.obstacles[i]);
         p.kind = Prim::k_polygon;
-        p.poly = g.points;
+        p.poly = IndexedPolygon(g.points);
         for (Eigen::Index k = 0; k < g.points.rows(); ++k) p.box.add(V(g.points.row(k).transpose()));
       }
       prims.push_back(std::move(p));
@@ -347,6 +348,17 @@ public:
       const int i1 = std::min(nx_ - 1, int(std::ceil((p.box.hi.x() + cap - origin_.x()) / h)));
       const int j0 = std::max(0, int(std::floor((p.box.lo.y() - cap - origin_.y()) / h)));
       const int j1 = std::min(ny_ - 1, int(std::ceil((p.box.hi.y() + cap - origin_.y()) / h)));
+      if (p.kind == Prim::k_polygon) {
+        // Edge by edge (cost ~ perimeter, not cells x vertices); the same values where they
+        // matter (cells deeper than cap inside get -cap: blocked either way).
+        if (!p.poly.fill_grid(
+                i0, i1, j0, j1, cap, [&](int i, int j) { return centre(i, j); },
+                [&](int i, int j) -> double& { return clear_[idx(i, j)]; }, [&] { return Clock::now() <= deadline; })) {
+          build_timed_out_ = true;
+          return;
+        }
+        continue;
+      }
       for (int j = j0; j <= j1; ++j) {
         for (int i = i0; i <= i1; ++i) {
           double& c = clear_[idx(i, j)];

@@ -2,6 +2,7 @@
 // polygon simplicity check, each against the brute force it replaces on seeded random input.
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/geometry/box_tree.hpp"
+#include "hrmplan/geometry/indexed_polygon.hpp"
 #include "hrmplan/io/scene_io.hpp"
 
 #include "support/random.hpp"
@@ -188,4 +189,68 @@ TEST_CASE("scale: BoxTree queries equal brute force on random boxes", "[scale]")
     std::sort(got.begin(), got.end());
     CHECK(got == want);
   }
+}
+
+TEST_CASE("scale: IndexedPolygon queries and grid fill equal the all-edges scans", "[scale]") {
+  auto rng = test::make_rng(1103);
+  int inside = 0, boundary = 0, outside = 0;
+  for (int round = 0; round < (test::kSanitized ? 30 : 120); ++round) {
+    const bool lattice = round % 3 == 0;
+    const int n = 3 + int(rng() % (round % 4 == 0 ? 400 : 30));
+    // Star-shaped polygons are simple (up to collinear lattice points, which the queries accept).
+    Points2 p = random_polygon(rng, n, true, lattice);
+    if (!lattice) p *= 100.0;
+    const IndexedPolygon ip(p);
+    const double ext = lattice ? 6.0 : 150.0;
+    auto random_point = [&]() -> V {
+      switch (rng() % 4) {
+        case 0: return p.row(int(rng() % n)).transpose();  // a vertex
+        case 1: {                                          // a point on an edge
+          const int k = int(rng() % n);
+          const V a = p.row(k).transpose(), b = p.row((k + 1) % n).transpose();
+          return a + (lattice ? 0.5 : test::uniform(rng, 0, 1)) * (b - a);
+        }
+        default: {
+          V q(test::uniform(rng, -ext, ext), test::uniform(rng, -ext, ext));
+          if (lattice) q = q.array().round();
+          return q;
+        }
+      }
+    };
+    for (int q = 0; q < 60; ++q) {
+      const V x = random_point(), y = random_point();
+      CAPTURE(round, n, x, y);
+      const bool in = point_in_polygon(x, p);
+      REQUIRE(ip.contains(x) == in);
+      const double want = point_polygon(x, p).distance;
+      const double got = ip.point_distance(x);
+      REQUIRE(got == want);
+      REQUIRE(std::signbit(got) == std::signbit(want));
+      REQUIRE(ip.segment_distance(x, y) == segment_polygon(x, y, p).distance);
+      (want == 0 ? boundary : in ? inside : outside) += 1;
+    }
+    // The grid fill: every cell of a grid over the polygon's box grown by cap, starting at cap.
+    const double h = lattice ? 0.25 : test::uniform(rng, 2.0, 12.0), cap = lattice ? 1.3 : test::uniform(rng, 5.0, 40.0);
+    const V origin = ip.box().lo - V(cap + 3 * h, cap + 3 * h);
+    const int nx = int(std::ceil((ip.box().hi.x() - origin.x() + cap + 3 * h) / h)) + 1;
+    const int ny = int(std::ceil((ip.box().hi.y() - origin.y() + cap + 3 * h) / h)) + 1;
+    std::vector<double> grid(std::size_t(nx) * std::size_t(ny), cap);
+    auto centre = [&](int i, int j) -> V { return origin + h * V(i, j); };
+    // A sub-window (as the grid planner's per-obstacle window), the rest must stay untouched.
+    const int i0 = int(rng() % 3), j0 = int(rng() % 3), i1 = nx - 1 - int(rng() % 3), j1 = ny - 1 - int(rng() % 3);
+    REQUIRE(ip.fill_grid(i0, i1, j0, j1, cap, centre,
+                         [&](int i, int j) -> double& { return grid[std::size_t(j) * std::size_t(nx) + std::size_t(i)]; },
+                         [] { return true; }));
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double d = point_polygon(centre(i, j), p).distance;
+        const bool in_window = i >= i0 && i <= i1 && j >= j0 && j <= j1;
+        const double want = in_window ? std::clamp(d, -cap, cap) : cap;
+        CAPTURE(round, i, j, d);
+        REQUIRE(grid[std::size_t(j) * std::size_t(nx) + std::size_t(i)] == want);
+      }
+  }
+  CHECK(inside > 100);
+  CHECK(outside > 100);
+  CHECK(boundary > 100);
 }
