@@ -56,9 +56,13 @@
 /// seeded by `seed`), unless the time limit stops it. "No plan" is a result, never an exception.
 ///
 /// **Limits: how a run ends.** Every call returns within about `time_limit` (plus one candidate
-/// evaluation or one grid row of overrun) with status failed and a message that starts with the
-/// limit that ended it and says where the search stood ("stuck at node G_k (x, y), p% along the
-/// reference, d from the target: ..."):
+/// evaluation or one grid row of overrun; more than 10 % + 50 ms is a bug) with status failed and
+/// a message that starts with the limit that ended it. The budget is one: the reference planner
+/// gets what is left of it (unless reference.time_limit > 0 caps it), and with the `started`
+/// overload the time before the call (reading the scene file) counts too. Defaults are safety
+/// stops far above what the iteration limits take, so outcomes do not depend on the clock. The
+/// message says where the search stood ("stuck at node G_k (x, y), p% along the reference, d
+/// from the target: ..."):
 ///   - `time limit: ...`: the clock, checked before every candidate node, inside the reference
 ///     planner (every 1024 A* expansions, every grid row of every obstacle while the grid is
 ///     filled, every PS-ABC individual, every shortcut/prune/fillet step) and during the final
