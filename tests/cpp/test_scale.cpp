@@ -169,7 +169,8 @@ TEST_CASE("scale: BoxTree queries equal brute force on random boxes", "[scale]")
       pb.add(p);
       const double cutoff = q % 2 ? 5.0 : std::numeric_limits<double>::infinity();
       int which = -2;
-      const double got = tree.nearest([&](const Box2& b) { return b.gap(pb); },
+      // floor(gap) of a node's box never exceeds that of a box inside it: a valid bound.
+      const double got = tree.nearest([&](const Box2& b) { return std::floor(b.gap(pb)); },
                                       [&](int i) { return std::floor(boxes[std::size_t(i)].gap(pb)); }, cutoff, &which);
       double want = cutoff;
       int want_i = -1;

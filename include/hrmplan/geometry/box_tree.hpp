@@ -82,10 +82,12 @@ public:
   /// void, or bool: false stops the query.
   template <class Visit>
   void overlapping(const Box2& q, Visit&& visit) const {
-    descend([&](const Box2& b) { return b.overlaps(q); }, visit);
+    descend([&](const Box2& b) { return b.overlaps(q); },
+            [&](int part) { return !boxes_[std::size_t(part)].overlaps(q) || call(visit, part); });
   }
 
-  /// Calls visit(part) for the parts of every node whose box passes `enter(box)`, depth first.
+  /// Calls visit(part) for all parts of every leaf whose box (and its ancestors' boxes) passes
+  /// `enter(box)`, depth first: parts are not tested one by one.
   /// The general pruned traversal: enter must return true for every box that holds a part the
   /// caller needs (e.g. "may lie within the best distance so far"; it may read state that visit
   /// lowers). visit may return void or bool (false stops).
