@@ -102,7 +102,6 @@ bool IndexedPolygon::fill_grid(int i0, int i1, int j0, int j1, double cap, const
       }
     return true;
   }
-  auto col = [&](double x) { return (x - c00.x()) / h; };
   auto row = [&](double y) { return (y - c00.y()) / h; };
   // An index from a real one, clamped in double first (no int overflow for far-away edges).
   auto clampi = [](double v, int lo, int hi) { return v < lo ? lo : v > hi ? hi : int(v); };
@@ -125,29 +124,20 @@ bool IndexedPolygon::fill_grid(int i0, int i1, int j0, int j1, double cap, const
       if ((ea.y() > py) != (eb.y() > py))
         crossings.emplace_back(j - j0, ea.x() + (py - ea.y()) * (eb.x() - ea.x()) / (eb.y() - ea.y()));
     }
-    // Unsigned distances of the cells within R of the edge, row by row over the part of the edge
-    // within R of the row.
-    const int sl = clampi(j0 + std::floor(row(std::min(ea.y(), eb.y()) - R)) - 1, j0, j1 + 1);
-    const int sh = clampi(j0 + std::ceil(row(std::max(ea.y(), eb.y()) + R)) + 1, j0 - 1, j1);
-    const double dy = eb.y() - ea.y();
-    for (int j = sl; j <= sh; ++j) {
-      const double py = row_y[std::size_t(j - j0)];
-      double xlo = std::min(ea.x(), eb.x()), xhi = std::max(ea.x(), eb.x());
-      if (dy != 0.0) {
-        double t0 = (py - R - ea.y()) / dy, t1 = (py + R - ea.y()) / dy;
-        if (t0 > t1) std::swap(t0, t1);
-        t0 = std::clamp(t0, 0.0, 1.0);
-        t1 = std::clamp(t1, 0.0, 1.0);
-        const double x0 = ea.x() + t0 * (eb.x() - ea.x()), x1 = ea.x() + t1 * (eb.x() - ea.x());
-        xlo = std::min(x0, x1);
-        xhi = std::max(x0, x1);
-      }
-      const int il = clampi(i0 + std::floor(col(xlo - R)) - 1, i0, i1 + 1);
-      const int ih = clampi(i0 + std::ceil(col(xhi + R)) + 1, i0 - 1, i1);
-      for (int i = il; i <= ih; ++i) {
-        double& d = at(i, j);
-        d = std::min(d, point_segment(centre(i, j), ea, eb).distance);
-      }
+  }
+  // Unsigned distances within R of the boundary, cell by cell through the BVH (exact below the
+  // cutoff R): ~log n box tests per cell, instead of stamping every edge's neighbourhood (which
+  // costs (R / h)^2 cells per edge however short the edge is).
+  for (int j = j0; j <= j1; ++j) {
+    if ((j & 15) == 0 && !keep_going()) return false;
+    for (int i = i0; i <= i1; ++i) {
+      const V p = centre(i, j);
+      Box2 pb;
+      pb.add(p);
+      const double s = slack(p);
+      const double v = tree_.nearest([&](const Box2& bx) { return std::max(0.0, bx.gap(pb) - s); },
+                                     [&](int k) { return point_segment(p, a(k), b(k)).distance; }, R);
+      if (v < R) at(i, j) = v;
     }
   }
   for (const auto& c : crossings) ++count[std::size_t(c.first) + 1];

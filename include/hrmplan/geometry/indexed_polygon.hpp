@@ -3,7 +3,7 @@
 /// A solid simple polygon with a BVH over its edges (BoxTree): the exact point and segment
 /// distances of distance2d.hpp (point_polygon, point_in_polygon, segment_polygon) at a cost that
 /// grows with the edges near the query instead of with all n edges, and a grid fill whose cost
-/// grows with the perimeter, not with cells x vertices.
+/// grows with cells x log n, not with cells x vertices.
 ///
 /// **Same values.** Every result is computed by the same per-edge functions, on the edges in
 /// the same orientation (points[k-1] -> points[k]) as the all-edges scans, and the pruning bounds
@@ -41,8 +41,8 @@ public:
   /// farther than cap outside are left alone). Cells deeper than cap inside get min(value, -cap):
   /// negative like d, not its exact depth. `keep_going()` is asked every few hundred edges and
   /// rows; when it says false the fill stops early (values then lie between the old and the
-  /// full result) and fill_grid returns false. Cost: O(n + cells within cap of the boundary +
-  /// rows x crossings).
+  /// full result) and fill_grid returns false. Cost: O(n + cells x log n + crossings): one BVH
+  /// query per cell (cut off beyond cap) and one crossing list per row.
   bool fill_grid(int i0, int i1, int j0, int j1, double cap, const std::function<Vec2<double>(int, int)>& centre,
                  const std::function<double&(int, int)>& value, const std::function<bool()>& keep_going) const;
 
