@@ -56,9 +56,13 @@
 /// seeded by `seed`), unless the time limit stops it. "No plan" is a result, never an exception.
 ///
 /// **Limits: how a run ends.** Every call returns within about `time_limit` (plus one candidate
-/// evaluation or one grid row of overrun) with status failed and a message that starts with the
-/// limit that ended it and says where the search stood ("stuck at node G_k (x, y), p% along the
-/// reference, d from the target: ..."):
+/// evaluation or one grid row of overrun; more than 10 % + 50 ms is a bug) with status failed and
+/// a message that starts with the limit that ended it. The budget is one: the reference planner
+/// gets what is left of it (unless reference.time_limit > 0 caps it), and with the `started`
+/// overload the time before the call (reading the scene file) counts too. Defaults are safety
+/// stops far above what the iteration limits take, so outcomes do not depend on the clock. The
+/// message says where the search stood ("stuck at node G_k (x, y), p% along the reference, d
+/// from the target: ..."):
 ///   - `time limit: ...`: the clock, checked before every candidate node, inside the reference
 ///     planner (every 1024 A* expansions, every grid row of every obstacle while the grid is
 ///     filled, every PS-ABC individual, every shortcut/prune/fillet step) and during the final
@@ -86,6 +90,7 @@
 #include "hrmplan/planning/reference_path.hpp"
 #include "hrmplan/scene/scene.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -107,7 +112,11 @@ PlannerMethod planner_method_from_string(const std::string& name);
 struct PlannerOptions {
   PlannerMethod method = PlannerMethod::dse;  ///< envelope method or expanded-obstacle baseline
   std::uint64_t seed = 0;         ///< seed of the reference optimiser (overrides reference.seed)
-  double time_limit = 1.0;        ///< wall-clock budget of the whole call, reference included (> 0)
+  /// Wall-clock budget of the whole call, reference included (> 0; seconds). A safety stop, not
+  /// a tuning knob: the default is far above what the iteration limits allow on this machine
+  /// (bench/RESULTS.md), so that a machine ten times slower, or a loaded one, ends the same runs
+  /// by the same limits and returns the same plans.
+  double time_limit = 10.0;
   long long max_iterations = 20000;  ///< candidate node evaluations (>= 1)
   int max_backtracks = 400;       ///< nodes removed again in all (>= 0)
   int max_nodes = -1;             ///< nodes G_1..G_k placed at most (< 0: 3 reference lengths / L + 20)
@@ -119,12 +128,12 @@ struct PlannerOptions {
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
   bool verify = true;             ///< re-verify the whole motion before returning reached
-  /// Options of the reference planner (its seed is replaced by `seed`, its time_limit capped by
-  /// time_limit). Its time limit defaults to 0.2 s here, so that its iteration limit, not the
-  /// clock, ends it and a run stays reproducible.
+  /// Options of the reference planner (its seed is replaced by `seed`). Its time_limit < 0 (the
+  /// default here) means automatic: the reference planner gets what is left of `time_limit`
+  /// when it starts; a value > 0 is an explicit budget, still capped by what is left.
   ReferenceOptions reference = [] {
     ReferenceOptions r;
-    r.time_limit = 0.2;
+    r.time_limit = -1.0;
     return r;
   }();
 };
@@ -168,6 +177,12 @@ struct PlannerResult {
 /// `expanded`), then Algorithm 1. Never throws for a plan that cannot be found.
 /// \throws InvalidArgument for an invalid scene (names the value) or options.
 PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options = {});
+
+/// plan_dse() with the budget counted from `started` instead of the call's start: time spent
+/// before the call (reading the scene file, say) counts against `options.time_limit`, so that
+/// time_limit bounds the whole job. When nothing is left the result is failed with a message
+/// that starts with "time limit:".
+PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options, std::chrono::steady_clock::time_point started);
 
 /// Algorithm 1 alone (prediction + update + verification) on a given reference path (M x 2, first
 /// point within 1e-6 L of the start tip is not required: tracking starts at the closest point).
