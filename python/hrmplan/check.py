@@ -237,7 +237,9 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
     """Backbones of the follow-the-leader motion of ``path`` at tip arc lengths ``s``.
 
     Independent of the C++ ``FollowTheLeader``: backbone point j is the polyline point with the
-    largest arc length below its successor's at exactly ``link_length`` (chord) from it.
+    largest arc length below its successor's at exactly ``link_length`` (chord) from it; a
+    successor on a node has the previous node behind it when that segment is ``link_length``
+    within the spacing tolerance (formats.md: it counts as exactly ``link_length``).
 
     Args:
         path: (K, D) node chain (start backbone first), D = 2 (planar) or 3 (the polyline
@@ -277,6 +279,12 @@ def ftl_backbones(path, links: int, link_length: float, s, *, return_arc: bool =
             # Strictly behind the successor (the forward crossing is excluded by this too).
             u_ok &= sig < sigma[:, j + 1][:, None] - 1e-9 * L
             best = np.maximum(best, np.max(np.where(u_ok, sig, -np.inf), axis=1))
+        # A successor on node m: a segment within the spacing tolerance of L counts as exactly L
+        # (formats.md), so the point is node m-1 itself, not the exact chord root near it.
+        m = np.clip(np.searchsorted(cum, sigma[:, j + 1] - 1e-9 * L), 1, len(path) - 1)
+        on_node = np.abs(cum[m] - sigma[:, j + 1]) <= 1e-9 * L
+        near = np.abs(np.linalg.norm(path[m - 1] - p, axis=1) - L) <= _SPACING_TOL * L
+        best = np.where(on_node & near, cum[m - 1], best)
         # path[0] itself when it is L away within the spacing tolerance (no exact root).
         d0 = np.linalg.norm(path[0] - p, axis=1)
         at_start = ~np.isfinite(best) & (d0 >= L * (1 - 2 * _SPACING_TOL))

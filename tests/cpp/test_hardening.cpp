@@ -279,3 +279,28 @@ TEST_CASE("degenerate: scenes with touching shapes read; coincident polygon poin
              }),
              Catch::Contains("p.json: obstacles[0].points: polygon points [1] and [2] coincide"));
 }
+
+TEST_CASE("follow-the-leader: a node within the spacing tolerance of one chord is that node (fuzz_float, issue 14)",
+          "[hardening]") {
+  // fuzz_float's input regressions/float/ftl-chain-of-81-degree-corners: eight corners of 80.8
+  // degrees in series, segments L within float rounding (~1.5e-7 relative). Each trailing point
+  // multiplies an error of its leader by 1/cos(80.8 deg) = 6.25, so over 8 links the double motion
+  // put the base 45 mm (0.045 L) off node 1 with the tip on the last node, where formats.md says
+  // a segment within 1e-6 relative of L counts as exactly L: every backbone point is then a node.
+  const double L = 997.5810546875;
+  Points path(10, 2);
+  path << 115.39804077148438, 57.699020385742188, -831.44097900390625, 371.80694580078125, -1292.52685546875,
+      -512.8216552734375, -492.75186157226562, -1109.083251953125, 223.42347717285156, -414.63327026367188,
+      -347.92623901367188, 403.12429809570312, -1246.33447265625, -30.500661849975586, -961.53350830078125,
+      -986.5635986328125, 27.712480545043945, -857.87640380859375, 58.433048248291016, 139.23149108886719;
+  for (auto spacing : {hrmplan::NodeSpacing::plan, hrmplan::NodeSpacing::any}) {
+    const FollowTheLeaderd md(path, 8, L, spacing);
+    const Points end = md.backbone(md.length());
+    CHECK((end - path.bottomRows(9)).cwiseAbs().maxCoeff() <= 1e-9 * L);
+    const Points start = md.backbone(0.0);
+    CHECK((start - path.topRows(9)).cwiseAbs().maxCoeff() <= 1e-9 * L);
+  }
+  const hrmplan::FollowTheLeaderf mf(path.cast<float>(), 8, float(L));
+  const auto endf = mf.backbone(mf.length());
+  CHECK((endf.cast<double>() - path.bottomRows(9)).cwiseAbs().maxCoeff() <= 1e-5 * L);
+}

@@ -235,12 +235,25 @@ void compare_motions(const Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::Row
     // rounding of the same chain may pick roots on either side of the node, so their backbones
     // differ by a good part of a link. Only finiteness is checked there.
     if (near_right_angle) continue;
-    const double err = (bf.cast<double>() - bd).cwiseAbs().maxCoeff();
-    if (verbose()) std::fprintf(stderr, "ftl%d s %g err %g (L %g scale %g)\n", Dim, double(s), err, L, scale);
-    // At a corner of exactly 90 degrees the trailing end is a near-tangent root: its position is
+    // The accuracy follow_the_leader.hpp states ("Conditioning"): rounding, the spacing slack and
+    // a node passage that float and double resolve on either side move a point by their size
+    // times the product of the gains 1/cos(link, trailing segment) from the tip back to it. At a
+    // corner of exactly 90 degrees the trailing end is a near-tangent root: its position is
     // sqrt-conditioned, so float rounding of the chain moves it by ~sqrt(eps scale L).
-    FUZZ_CHECK(err <= 1e-3 * L + 64 * kEpsF * scale * links + 8 * links * std::sqrt(kEpsF * scale * L),
-               "FollowTheLeaderf backbone off the double one by " + str(err) + ", L = " + str(L) + " at s = " + str(s));
+    const auto pos = md->positions(std::min(double(s), md->length()));
+    const double rounding = 64 * kEpsF * scale * links + 1e-5 * L;
+    double gain = 1;
+    for (int j = links; j >= 0; --j) {
+      if (j < links) {
+        const double c = std::abs((bd.row(j + 1) - bd.row(j)).normalized().dot(md->direction(pos[std::size_t(j)].segment).transpose()));
+        gain = std::min(gain / std::max(c, 1e-300), 1e300);
+      }
+      const double err = (bf.row(j).template cast<double>() - bd.row(j)).cwiseAbs().maxCoeff();
+      if (verbose()) std::fprintf(stderr, "ftl%d s %g point %d err %g gain %g (L %g scale %g)\n", Dim, double(s), j, err, gain, L, scale);
+      FUZZ_CHECK(err <= 1e-3 * L + rounding * gain + 8 * links * std::sqrt(kEpsF * scale * L),
+                 "FollowTheLeaderf backbone point " + std::to_string(j) + " off the double one by " + str(err) + " (gain " + str(gain) +
+                     "), L = " + str(L) + " at s = " + str(s));
+    }
   }
 }
 

@@ -33,10 +33,20 @@
 /// chord_ahead, backbone_arcs) take and return arc lengths `x` measured from path[0], so the tip
 /// at `s` is at x = start_arc() + s. The chord searches are closed form (one quadratic per
 /// segment visited, in a cancellation-free form), so backbones are exact to rounding.
-/// Conditioning: at a node deflection of exactly 90 degrees the trailing root is tangential, so
-/// a rounding-size change of the chain (float vs double, or a 1-ulp change of a node) can move a
-/// trailing point by a good part of a link there (tests/fuzz/README.md); deflections a little
-/// below 90 degrees are well conditioned.
+/// Nodes within the spacing tolerance: a segment within 1e-6 relative of link_length counts as
+/// exactly link_length (formats.md), so whenever a point sits on a node (to the rounding of arc
+/// arithmetic) the point behind it is the previous node, exactly; elsewhere every link is exactly
+/// one chord long.
+///
+/// Conditioning: a change e of a point's position along its segment moves the point behind it by
+/// e / cos(phi) along that one's segment, phi the angle between the link and the trailing end's
+/// segment (at a node passage: the node deflection). These gains multiply along the chain (the
+/// speed gain of a backbone point over the tip), so rounding (float vs double, a 1-ulp change of
+/// a node) or a node spacing off L by up to the tolerance moves a trailing point by that much
+/// times the product of the gains behind the tip: eight corners of 81 degrees in series give
+/// 6.25^8 = 2e6. At a deflection of exactly 90 degrees the trailing root is tangential (the gain
+/// is unbounded): there a rounding-size change can move a point by a good part of a link
+/// (tests/fuzz/README.md).
 ///
 /// This is the library's one implementation of the motion: plan frames, plan I/O, the planner,
 /// LinkSweep and chain_clearance all use it (python/hrmplan/check.py keeps an independent one on

@@ -279,6 +279,14 @@ bool FollowTheLeader<Scalar, Dim>::search_behind(const PathPosition<Scalar>& fro
   // Walk back from `from`: on each segment, the squared distance to p minus L^2 is a convex
   // quadratic q(u) = a u^2 + 2 b u + c that is <= 0 at the segment's upper end; the first
   // crossing met walking backwards is its smaller root, when q(0) = c > 0.
+  // A leader on a node m (to the rounding of arc arithmetic): formats.md counts a segment within
+  // the spacing tolerance of L as exactly L, so the trailing point is then node m-1 itself, not
+  // the exact chord root near it. Without this a chain whose segments are L only within the
+  // tolerance drifts off its nodes by the tolerance times the product of the gains
+  // 1/cos(link, segment) of the links behind (45 mm on a chain of eight 81-degree corners with the
+  // tip on the last node; fuzz_float, tests/fuzz/README.md).
+  const Scalar on_node = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+  const int leader_node = from.u <= on_node ? from.segment : (from.u >= Scalar(1) - on_node ? from.segment + 1 : -1);
   for (int i = from.segment; i >= 0; --i) {
     const Scalar u_hi = (i == from.segment) ? from.u : Scalar(1);
     const Point a0 = path_.row(i).transpose();
@@ -288,6 +296,10 @@ bool FollowTheLeader<Scalar, Dim>::search_behind(const PathPosition<Scalar>& fro
     const Scalar b = f.dot(d);
     const Scalar c = f.squaredNorm() - l2;
     const Scalar disc = std::max(b * b - a * c, Scalar(0));
+    if (i == leader_node - 1 && abs(sqrt(f.squaredNorm()) - link_length_) <= Scalar(spacing_tolerance) * link_length_) {
+      out = {i, Scalar(0)};
+      return true;
+    }
     if (abs(c) <= Scalar(16) * std::numeric_limits<Scalar>::epsilon() * (f.squaredNorm() + l2)) {
       // path[i] itself is one link from p, up to rounding: take the node exactly. Searching on
       // when rounding made c slightly negative would meet segment i-1 at its end, which at a
