@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 namespace hrmplan {
 
@@ -70,6 +71,10 @@ struct Verdict {
   Hit hit;             ///< collision witness (when reason is collision or a look-ahead collision)
   bool has_witness = false;
   double value = 0;    ///< the offending deflection / joint angle / clearance
+  // The step's figures for the objective (set when check_step() ran with metrics).
+  double clearance = kInf;  ///< clearance of the corner (exact up to desired_clearance)
+  double joint = 0;         ///< largest joint angle of the step
+  double gain = 1;          ///< largest speed gain of the step
 };
 
 /// One level of the depth-first search: the tip node G_i and its candidate generator.
@@ -88,6 +93,10 @@ struct Level {
   int dir = 0;             ///< +1 / -1 (counter-clockwise / clockwise), 0 until decided
   std::vector<double> second;  ///< angles that passed their own checks but not the look-ahead
   size_t second_pos = 0;
+  // Ranking (the objective): admissible candidates not taken yet, as (step penalty, angle,
+  // is_final), best first when taken; `scan` counts the extra evaluations left for the ranking.
+  std::vector<std::tuple<double, double, bool>> ranked;
+  int scan = -1;  ///< -1: no admissible candidate yet at this level
   // Failure bookkeeping for messages.
   int n_deflection = 0, n_joint = 0, n_collision = 0, n_self = 0, n_lookahead = 0, n_evaluated = 0;
   std::map<int, int> hit_shapes;  ///< shape index -> times it blocked a candidate
@@ -99,6 +108,7 @@ struct Setup {
   const PlannerOptions& opt;
   PreparedScene prepared;  ///< the scene for the envelope clearance queries (obstacles, then walls)
   double L = 0, hw = 0, limit = 0, alpha_max = 0, margin = 0, tol = 0, expanded = 0;
+  double desired = 0;  ///< desired_clearance resolved (<= margin: no clearance preference)
   int links = 0;
   Clock::time_point t0;
   double deadline_ms = 0;  ///< time budget from t0
@@ -106,6 +116,7 @@ struct Setup {
 
 double planner_margin(const PlannerOptions& o, double L) { return o.clearance_margin < 0 ? 0.01 * L : o.clearance_margin; }
 double planner_tolerance(const PlannerOptions& o, double L) { return o.sweep_tolerance < 0 ? 0.001 * L : o.sweep_tolerance; }
+double planner_desired(const PlannerOptions& o, double L) { return o.desired_clearance < 0 ? 0.15 * L : o.desired_clearance; }
 
 // ---------------------------------------------------------------------------------------------
 // Checks of one step of the motion: the tip moves from node `from` (index i, arc s_i) to the
@@ -149,7 +160,7 @@ Hit segment_clearance(const Setup& su, const V2& a, const V2& b, double radius, 
 /// The query runs on the last two links (G_{i-2} .. c) while the tip moves from G_i to c: the
 /// leading link sweeps the new corner, the second the corner at G_{i-1} again (already cleared).
 /// A shorter final segment (c = the target) gives the partial family, which LinkSweep covers too.
-Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i) {
+Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i, double cutoff) {
   Points2 tail(4, 2);
   for (int k = 0; k < 3; ++k) tail.row(k) = path.node(i - 2 + k).transpose();
   tail.row(3) = path.node(i + 1).transpose();
@@ -157,7 +168,7 @@ Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i) {
     const FollowTheLeaderd motion(tail, 2, su.L, NodeSpacing::any, su.alpha_max);
     const LinkSweep sweep(motion, su.hw, su.tol);
     ClearanceOptions<double> opt;
-    opt.cutoff = su.margin;  // values above the margin need not be exact: the decision is made
+    opt.cutoff = cutoff;  // values above the cutoff need not be exact: the decision is made
     return to_hit(su, scene_clearance(sweep.region(), su.prepared, opt));
   } catch (const InvalidArgument&) {
     Hit h;  // a corner the envelope cannot bound (it would jump): never safe
@@ -181,15 +192,23 @@ Verdict check_deflection(const Setup& su, const FollowTheLeaderd& path, const V2
 }
 
 /// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
-Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool self_check) {
+/// With `metrics` the verdict also carries the step's figures for the objective (the clearance
+/// then exact up to desired_clearance, and the step's speed gain).
+Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool self_check, bool metrics = false) {
   Verdict v;
   const V2 Gi = path.node(i), c = path.node(i + 1);
   const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
+  const double cutoff = metrics ? std::max(su.margin, su.desired) : su.margin;
   // Collisions first: in clutter they are the common failure, and they give the witness. The
   // DSE method checks the corner's envelope; the expanded-obstacle baseline the node
   // configuration's centreline against the grown obstacles/walls.
-  const Hit h = su.opt.method == PlannerMethod::dse ? corner_clearance(su, path, i)
-                                                    : segment_clearance(su, Gi, c, su.expanded, su.margin);
+  const Hit h = su.opt.method == PlannerMethod::dse ? corner_clearance(su, path, i, cutoff)
+                                                    : segment_clearance(su, Gi, c, su.expanded, cutoff);
+  v.clearance = h.distance;
+  if (metrics) {
+    v.hit = h;  // the nearest shape: the ranking turns away from it
+    v.has_witness = h.shape >= 0 && h.distance < cutoff;
+  }
   if (h.distance <= su.margin) {
     v.reason = Reason::collision;
     v.hit = h;
@@ -200,7 +219,8 @@ Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool se
   // Joint angles along the step: 16 samples, refined only when the largest is near the limit
   // (a joint changes by far less than 0.25 rad between samples 1/15 of a link apart).
   const double jmax = detail::max_trailing_joint(path, x0, x1, 16, su.limit - 0.25);
-  if (jmax > su.limit - su.opt.joint_margin) {
+  v.joint = jmax;
+  if (jmax > su.limit - kMinJointMargin) {
     v.reason = Reason::joint;
     v.value = jmax;
     return v;
@@ -214,8 +234,32 @@ Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool se
       return v;
     }
   }
+  if (metrics) v.gain = detail::max_speed_gain(path, x0, x1, 8);
   return v;
 }
+
+/// The objective's penalty of one admitted step (planning/dse_planner.hpp, "The objective"),
+/// without the tip-travel term.
+double step_penalty(const Setup& su, const Verdict& v) {
+  double p = 0;
+  if (su.desired > su.margin && v.clearance < su.desired) {
+    const double f = std::min(1.0, (su.desired - v.clearance) / (su.desired - su.margin));
+    p += 100 * f * f;
+  }
+  const double M = su.opt.joint_margin;
+  if (M > 0 && su.limit - v.joint < M) {
+    const double f = std::min(1.0, (M - (su.limit - v.joint)) / M);
+    p += 10 * f * f;
+  }
+  if (v.gain > su.opt.max_speed_gain) {
+    const double f = std::min(5.0, std::log10(v.gain / su.opt.max_speed_gain));  // inf -> 5
+    p += f * f;
+  }
+  return p;
+}
+
+/// The tip-travel term of the objective.
+double travel_penalty(const Setup& su, const FollowTheLeaderd& path) { return 0.01 * path.length() / su.L; }
 
 // ---------------------------------------------------------------------------------------------
 // The search
@@ -456,7 +500,38 @@ struct Search {
       }
       double theta = 0;
       bool is_final = false, second = false;
-      if (!next_candidate(lv, theta, is_final, second)) {
+      // Ranking: once the level's scan is over (or its sequence exhausted), its best admissible
+      // candidate is taken; it passed every check with this same chain before.
+      auto take_ranked = [&] {
+        auto best = std::min_element(lv.ranked.begin(), lv.ranked.end(),
+                                     [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+        theta = std::get<1>(*best);
+        is_final = std::get<2>(*best);
+        lv.ranked.erase(best);
+        lv.scan = 0;
+      };
+      bool ranked_pick = false, got = true;
+      if (!lv.ranked.empty() && lv.scan == 0) {
+        take_ranked();
+        ranked_pick = true;
+      } else if (!next_candidate(lv, theta, is_final, second)) {
+        got = false;
+        if (!lv.ranked.empty()) {
+          take_ranked();
+          ranked_pick = true;
+        }
+      }
+      if (ranked_pick) {
+        const V2 c = is_final ? V2(su.scene.target) : V2(Gi + su.L * V2(std::cos(theta), std::sin(theta)));
+        path.push_node(c);
+        if (!is_final && std::abs(wrap(theta - lv.theta0)) > 1e-12) ++res.rotations;
+        Level nx;
+        nx.node = path.nodes() - 1;
+        nx.s_ref = is_final ? ref_length : std::max(lv.s_next, lv.s_ref);
+        levels.push_back(nx);
+        continue;
+      }
+      if (!got) {
         // Exhausted: back off one node.
         const int depth = int(levels.size()) - 1;
         if (depth >= deepest) {
@@ -485,7 +560,8 @@ struct Search {
       if (!second) v = check_deflection(su, path, c);
       const bool pushed = v.reason == Reason::none;
       if (pushed) path.push_node(c);
-      if (pushed && !second) v = check_step(su, path, lv.node, true);
+      const bool rank = su.opt.rank_candidates > 0 && !second && lv.scan != 0;
+      if (pushed && !second) v = check_step(su, path, lv.node, true, rank);
       bool accept = v.reason == Reason::none;
       if (accept && !is_final && !second && su.opt.look_ahead) {
         const Verdict la = look_ahead(lv);
@@ -495,11 +571,29 @@ struct Search {
           v = la;
         }
       }
+      if (lv.scan > 0) --lv.scan;  // an extra evaluation of the ranking
       if (!accept) {
         if (pushed) path.pop_node();
         count(lv, v);
         if (!is_final) decide_direction(lv, v, theta);
         continue;
+      }
+      if (rank) {
+        // The first admissible candidate with a positive penalty opens the scan; while scanning,
+        // every admissible one is ranked; a zero penalty ends the scan (nothing can beat it).
+        const double pen = step_penalty(su, v);
+        if (lv.scan < 0 && (pen == 0 || is_final)) {
+          lv.scan = 0;
+        } else {
+          if (lv.scan < 0) {
+            lv.scan = su.opt.rank_candidates;
+            if (!is_final) decide_direction(lv, v, theta);  // scan away from the nearest shape
+          }
+          lv.ranked.emplace_back(pen, theta, is_final);
+          if (pen == 0) lv.scan = 0;
+          path.pop_node();
+          continue;
+        }
       }
       if (second) ++res.second_choices;
       if (!is_final && std::abs(wrap(theta - lv.theta0)) > 1e-12) ++res.rotations;
@@ -552,6 +646,159 @@ std::string check_start(const Setup& su, const Points2& start) {
   const double sc = detail::self_clearance(motion, motion.end_arc(), su.hw);
   if (sc == sc && sc <= 0) return "non-neighbour links of the start backbone overlap";
   return "";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Post-optimisation of a reached chain (planning/dse_planner.hpp, "The objective")
+
+/// The objective's figures of every step of a chain: per step i (tip from G_i to G_{i+1}, i in
+/// [links, K-2]) the clearance, joint angle and speed gain of check_step().
+struct ChainFigures {
+  std::vector<Verdict> step;  ///< indexed by i - links
+  double penalty(const Setup& su, int i) const { return step_penalty(su, step[size_t(i - su.links)]); }
+  double total(const Setup& su, const FollowTheLeaderd& path) const {
+    double j = travel_penalty(su, path);
+    for (int i = su.links; i + 1 < path.nodes(); ++i) j += penalty(su, i);
+    return j;
+  }
+};
+
+/// Figures of every step of `path` (which passed the search's checks). False when a step breaks
+/// a hard rule (then the chain is not post-optimised).
+bool chain_figures(const Setup& su, const FollowTheLeaderd& path, ChainFigures& f) {
+  f.step.clear();
+  for (int i = su.links; i + 1 < path.nodes(); ++i) {
+    f.step.push_back(check_step(su, path, i, true, true));
+    if (f.step.back().reason != Reason::none) return false;
+  }
+  return true;
+}
+
+/// The steps a move of nodes (k, k+1) changes: the corners at k-1 .. k+3 (corner_clearance(i)
+/// reads nodes i-2 .. i+1) and, for joints, self-overlap and speed gain, every step whose
+/// backbone reaches back over the moved segments (links + 1 chords of up to L sqrt(2) of arc).
+void move_range(const Setup& su, int n, int k, int& c0, int& c1, int& e1) {
+  c0 = std::max(su.links, k - 1);
+  c1 = std::min(n - 2, k + 3);
+  e1 = std::min(n - 2, k + 3 + int(std::ceil(1.5 * (su.links + 1))));
+}
+
+/// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
+/// unchanged corner query) into `out`; false when any breaks a hard rule.
+bool recheck(const Setup& su, const FollowTheLeaderd& m, const ChainFigures& old, int c0, int c1, int e1,
+             std::vector<Verdict>& out) {
+  out.clear();
+  for (int i = c0; i <= e1; ++i) {
+    Verdict v;
+    if (i <= c1) {
+      v = check_step(su, m, i, true, true);
+    } else {
+      v = old.step[size_t(i - su.links)];
+      const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
+      v.joint = detail::max_trailing_joint(m, x0, x1, 16, su.limit - 0.25);
+      if (v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
+      if (v.reason == Reason::none && su.hw > 0) {
+        const double d = detail::certified_self_clearance(m, x0, x1, su.hw, su.margin, 8);
+        if (d == d && d <= su.margin) v.reason = Reason::self;
+      }
+      if (v.reason == Reason::none) v.gain = detail::max_speed_gain(m, x0, x1, 8);
+    }
+    if (v.reason != Reason::none) return false;
+    out.push_back(v);
+  }
+  return true;
+}
+
+/// Moves node pairs of the reached chain to lower the objective (see the header). Every move
+/// keeps the node spacing, G_{k-1} and G_{k+2}; it is kept only when every changed step passes
+/// the hard checks and J drops. Returns the number of moves kept.
+int optimise_chain(const Setup& su, FollowTheLeaderd& path, ChainFigures& fig, PlannerResult& res) {
+  const int n = path.nodes();
+  int budget = su.opt.optimize_moves, kept = 0;
+  const int first = su.links + 1;  // G_1: the start backbone stays
+  if (n - 3 < first || budget <= 0) return 0;
+  double step = 4 * su.opt.delta_theta;
+  const double min_step = 0.25 * su.opt.delta_theta;
+  std::vector<Verdict> figs, best_figs;
+  auto late = [&] { return ms_since(su.t0) > su.deadline_ms; };
+  while (budget > 0 && step >= min_step) {
+    bool improved = false;
+    for (int k = first; k + 2 <= n - 1 && budget > 0; ++k) {
+      int c0 = 0, c1 = 0, e1 = 0;
+      move_range(su, n, k, c0, c1, e1);
+      double old_pen = 0;
+      for (int i = c0; i <= e1; ++i) old_pen += fig.penalty(su, i);
+      if (old_pen <= 0) continue;  // nothing to gain around this pair
+      if (late()) return kept;
+      const Points2& P = path.path();
+      const V2 a = P.row(k - 1).transpose(), gk = P.row(k).transpose(), gk1 = P.row(k + 1).transpose(),
+               b = P.row(k + 2).transpose();
+      const double r2 = (b - gk1).norm();
+      double best = -1e-9 * old_pen;  // a move must lower J
+      Points2 best_P;
+      for (int t = 0; t < 2 && budget > 0; ++t) {
+        const double phi = t == 0 ? step : -step;
+        const V2 d = gk - a;
+        const V2 nk = a + V2(std::cos(phi) * d.x() - std::sin(phi) * d.y(), std::sin(phi) * d.x() + std::cos(phi) * d.y());
+        // G_{k+1}: on the circle of radius L about the new G_k and of radius r2 about G_{k+2},
+        // the intersection nearer the old G_{k+1}.
+        const V2 e = b - nk;
+        const double D = e.norm();
+        if (!(D > 1e-12 * su.L) || D > su.L + r2 || D < std::abs(su.L - r2)) continue;
+        const double along = (su.L * su.L - r2 * r2 + D * D) / (2 * D);
+        const double h = std::sqrt(std::max(0.0, su.L * su.L - along * along));
+        const V2 u = e / D, w(-u.y(), u.x());
+        const V2 p1 = nk + along * u + h * w, p2 = nk + along * u - h * w;
+        const V2 nk1 = (p1 - gk1).squaredNorm() <= (p2 - gk1).squaredNorm() ? p1 : p2;
+        Points2 Q = P;
+        Q.row(k) = nk.transpose();
+        Q.row(k + 1) = nk1.transpose();
+        --budget;
+        try {
+          const FollowTheLeaderd m(Q, su.links, su.L, NodeSpacing::any, su.alpha_max);
+          if (!recheck(su, m, fig, c0, c1, e1, figs)) continue;
+        } catch (const InvalidArgument&) {
+          continue;  // a deflection above alpha_max
+        }
+        double pen = 0;
+        for (const Verdict& v : figs) pen += step_penalty(su, v);
+        if (pen - old_pen < best) {
+          best = pen - old_pen;
+          best_P = Q;
+          best_figs = figs;
+        }
+      }
+      if (best_P.rows() > 0) {
+        path = FollowTheLeaderd(best_P, su.links, su.L, NodeSpacing::any, su.alpha_max);
+        for (int i = c0; i <= e1; ++i) fig.step[size_t(i - su.links)] = best_figs[size_t(i - c0)];
+        ++kept;
+        improved = true;
+      }
+    }
+    if (!improved) step *= 0.5;
+  }
+  (void)res;
+  return kept;
+}
+
+/// The quality figures of a chain (PlannerResult: joint_limit_margin, max_speed_gain and where).
+void quality_figures(const Setup& su, const FollowTheLeaderd& path, PlannerResult& res) {
+  double g = 1, at = path.start_arc();
+  int point = su.links;
+  for (int i = su.links; i + 1 < path.nodes(); ++i) {
+    double x = 0;
+    int j = 0;
+    const double gi = detail::max_speed_gain(path, path.node_arc(i), path.node_arc(i + 1), 16, &x, &j);
+    if (gi > g) {
+      g = gi;
+      at = x;
+      point = j;
+    }
+  }
+  res.max_speed_gain = g;
+  res.max_speed_gain_s = at - path.start_arc();
+  res.max_speed_gain_point = point;
+  if (res.max_joint_angle == res.max_joint_angle) res.joint_limit_margin = su.limit - res.max_joint_angle;
 }
 
 /// The final safety net over the whole motion. Fills the result's clearance statistics; returns
@@ -624,6 +871,7 @@ Setup make_setup(const Scene& scene, const PlannerOptions& opt, Clock::time_poin
   su.margin = planner_margin(opt, su.L);
   su.tol = planner_tolerance(opt, su.L);
   su.expanded = max_expanded_size(scene.robot);
+  su.desired = planner_desired(opt, su.L);
   su.t0 = t0;
   su.deadline_ms = opt.time_limit * 1000.0;
   return su;
@@ -638,6 +886,11 @@ void fill_common(PlannerResult& r, const Scene& scene, const PlannerOptions& opt
   r.min_clearance = std::numeric_limits<double>::quiet_NaN();
   r.min_self_clearance = std::numeric_limits<double>::quiet_NaN();
   r.max_joint_angle = std::numeric_limits<double>::quiet_NaN();
+  r.joint_limit_margin = std::numeric_limits<double>::quiet_NaN();
+  r.max_speed_gain = std::numeric_limits<double>::quiet_NaN();
+  r.max_speed_gain_s = std::numeric_limits<double>::quiet_NaN();
+  r.objective = r.objective_first = std::numeric_limits<double>::quiet_NaN();
+  r.reference_tip_margin = std::numeric_limits<double>::quiet_NaN();
 }
 
 void local_impl(const Scene& scene, const Points2& reference, const PlannerOptions& opt, Clock::time_point t0,
@@ -653,12 +906,32 @@ void local_impl(const Scene& scene, const Points2& reference, const PlannerOptio
   }
   Search search(su, reference, res);
   search.run();
+  // The objective: the figures of the first chain reached, then the post-optimisation. The
+  // first chain is kept: should the optimised one fail the final verification (a bug), the
+  // first is verified and returned instead.
+  FollowTheLeaderd first_chain = search.path;
+  if (res.status == PlanStatus::reached) {
+    ChainFigures fig;
+    if (chain_figures(su, search.path, fig)) {
+      res.objective_first = res.objective = fig.total(su, search.path);
+      res.optimized_moves = optimise_chain(su, search.path, fig, res);
+      res.objective = fig.total(su, search.path);
+    }
+  }
   res.path = search.path.path();
   res.tip_error = (search.path.node(search.path.nodes() - 1) - scene.target).norm();
   res.local_time_ms = ms_since(tl);
   if (res.status == PlanStatus::reached && opt.verify) {
     const Clock::time_point tv = Clock::now();
-    const std::string bad = verify_motion(su, search.path, res);
+    std::string bad = verify_motion(su, search.path, res);
+    if (!bad.empty() && res.optimized_moves > 0 && bad.rfind("time limit:", 0) != 0) {
+      search.path = first_chain;
+      res.path = first_chain.path();
+      res.optimized_moves = 0;
+      res.objective = res.objective_first;
+      bad = verify_motion(su, search.path, res);
+    }
+    if (bad.empty()) quality_figures(su, search.path, res);
     res.verify_time_ms = ms_since(tv);
     if (!bad.empty()) {
       res.status = PlanStatus::failed;
@@ -701,6 +974,12 @@ void validate_planner_options(const PlannerOptions& o) {
     raise<InvalidArgument>("clearance_margin: expected a finite value (< 0 for automatic), got ", o.clearance_margin);
   if (!(o.joint_margin >= 0) || !(o.joint_margin < 0.5))
     raise<InvalidArgument>("joint_margin: expected a value in [0, 0.5) rad, got ", o.joint_margin);
+  if (!std::isfinite(o.desired_clearance))
+    raise<InvalidArgument>("desired_clearance: expected a finite value (< 0 for automatic), got ", o.desired_clearance);
+  if (!(o.max_speed_gain >= 1) || !std::isfinite(o.max_speed_gain))
+    raise<InvalidArgument>("max_speed_gain: expected a finite value >= 1, got ", o.max_speed_gain);
+  if (o.rank_candidates < 0) raise<InvalidArgument>("rank_candidates: expected >= 0, got ", o.rank_candidates);
+  if (o.optimize_moves < 0) raise<InvalidArgument>("optimize_moves: expected >= 0, got ", o.optimize_moves);
   if (!std::isfinite(o.sweep_tolerance) || o.sweep_tolerance == 0)
     raise<InvalidArgument>("sweep_tolerance: expected a finite value > 0 (< 0 for automatic), got ", o.sweep_tolerance);
 }
@@ -734,7 +1013,35 @@ PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options) {
   Scene ref_scene = scene;
   if (options.method == PlannerMethod::expanded) ref_scene.robot.half_width = max_expanded_size(scene.robot);
   const Clock::time_point tr = Clock::now();
-  const ReferenceResult ref = reference_for_scene(ref_scene, ro);
+  ReferenceResult ref = reference_for_scene(ref_scene, ro);
+  // A reference margin that adapts: when no corridor admits the default tip disc, smaller tip
+  // margins are tried (halving, down to the clearance margin: a disc of half_width +
+  // clearance_margin is the narrowest a plan can pass), each with a grid fine enough to resolve
+  // the margin. The margin used is reported (reference_tip_margin).
+  const double L = scene.robot.link_length;
+  double tip_margin = ro.tip_margin >= 0 ? ro.tip_margin : 0.02 * L;
+  const double floor_margin = planner_margin(options, L);
+  while (!ref.found && ref.message.rfind("no corridor", 0) == 0 && tip_margin > floor_margin) {
+    tip_margin = std::max(floor_margin, 0.5 * tip_margin);
+    ReferenceOptions r2 = ro;
+    const double left = options.time_limit - ms_since(t0) / 1000;  // retries share the call's budget
+    if (!(left > 0)) break;
+    r2.time_limit = std::min(ro.time_limit, left);
+    r2.tip_margin = tip_margin;
+    if (r2.grid_resolution < 0) r2.grid_resolution = std::max(0.5 * tip_margin, 1e-3 * L);
+    ReferenceResult again = reference_for_scene(ref_scene, r2);
+    if (!again.found && tip_margin <= floor_margin && again.message.rfind("no corridor", 0) == 0) {
+      // The grid resolves a corridor only to about a cell; at the narrowest disc PS-ABC, seeded
+      // by the straight line when the grid finds nothing, gets the last word.
+      r2.method = ReferenceMethod::psabc;
+      r2.time_limit = std::min(ro.time_limit, options.time_limit - ms_since(t0) / 1000);
+      ReferenceResult last = r2.time_limit > 0 ? reference_for_scene(ref_scene, r2) : ReferenceResult{};
+      if (last.found) again = std::move(last);
+    }
+    if (again.found || again.message.rfind("no corridor", 0) == 0) ref = std::move(again);
+    else break;  // another reason (e.g. the time limit): report the first failure
+  }
+  res.reference_tip_margin = ref.found ? ref.tip_radius - ref_scene.robot.half_width : tip_margin;
   res.reference_time_ms = ms_since(tr);
   if (!ref.found) {
     res.status = PlanStatus::failed;
@@ -796,6 +1103,17 @@ Plan to_plan(const PlannerResult& r, const PlanOutputOptions& out) {
   p.stats.extra["nodes"] = double(r.path.rows() - (links + 1));
   if (std::isfinite(r.max_joint_angle)) p.stats.extra["max_joint_angle"] = r.max_joint_angle;
   if (std::isfinite(r.min_self_clearance)) p.stats.extra["min_self_clearance"] = r.min_self_clearance;
+  // Quality of the plan (planning/dse_planner.hpp, "The objective").
+  if (std::isfinite(r.joint_limit_margin)) p.stats.extra["joint_limit_margin"] = r.joint_limit_margin;
+  if (r.max_speed_gain == r.max_speed_gain) {
+    p.stats.extra["max_speed_gain"] = std::isfinite(r.max_speed_gain) ? r.max_speed_gain : 1e300;
+    p.stats.extra["max_speed_gain_s"] = r.max_speed_gain_s;
+    p.stats.extra["max_speed_gain_point"] = r.max_speed_gain_point;
+  }
+  if (std::isfinite(r.objective)) p.stats.extra["objective"] = r.objective;
+  if (std::isfinite(r.objective_first)) p.stats.extra["objective_first"] = r.objective_first;
+  p.stats.extra["optimized_moves"] = r.optimized_moves;
+  if (std::isfinite(r.reference_tip_margin)) p.stats.extra["reference_tip_margin"] = r.reference_tip_margin;
   return p;
 }
 

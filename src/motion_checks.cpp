@@ -223,4 +223,79 @@ double certified_self_clearance(const FollowTheLeaderd& m, double x0, double x1,
   return best;
 }
 
+namespace {
+
+/// Unit tangent at arc a approached from below: a point within 1e-9 L after a node (or on it)
+/// takes the segment that arrives there.
+V2 left_tangent(const FollowTheLeaderd& m, double a) {
+  int seg = m.segment_at(a);
+  if (seg > 0 && a - m.node_arc(seg) <= 1e-9 * m.link_length()) --seg;
+  return m.direction(seg);
+}
+
+}  // namespace
+
+double speed_gain(const FollowTheLeaderd& m, double x, int* point) {
+  const int links = m.links();
+  double a_next = x;
+  V2 p_next = m.point_at(x);
+  V2 t_next = left_tangent(m, x);
+  double gain = 1.0, best = 1.0;
+  int best_j = links;
+  for (int j = links - 1; j >= 0; --j) {
+    double a = 0;
+    V2 p;
+    if (!m.chord_behind_point(a_next, a, p)) return std::numeric_limits<double>::quiet_NaN();
+    const V2 t = left_tangent(m, a);
+    const V2 c = p_next - p;
+    const double den = c.dot(t), num = c.dot(t_next);
+    if (!(den > 0)) {
+      gain = std::numeric_limits<double>::infinity();
+    } else {
+      gain *= std::max(num, 0.0) / den;
+    }
+    if (gain > best) {
+      best = gain;
+      best_j = j;
+    }
+    a_next = a;
+    p_next = p;
+    t_next = t;
+  }
+  if (point) *point = best_j;
+  return best;
+}
+
+double max_speed_gain(const FollowTheLeaderd& m, double x0, double x1, int samples, double* at_x, int* at_point) {
+  samples = std::max(samples, 2);
+  double best = 1.0, best_x = x1;
+  int best_j = m.links();
+  auto consider = [&](double x) {
+    int j = 0;
+    const double g = speed_gain(m, x, &j);
+    if (g > best) {  // NaN never wins
+      best = g;
+      best_x = x;
+      best_j = j;
+    }
+  };
+  for (int i = 0; i < samples; ++i) consider(i == samples - 1 ? x1 : x0 + (x1 - x0) * i / (samples - 1));
+  // Node arrivals: a point is on node k when the tip is `links - j` chords ahead of it. Arc gaps
+  // between neighbouring points are between L and L sqrt(2) (deflections <= 90 degrees).
+  const double L = m.link_length();
+  const double reach = m.links() * L * 1.5;
+  const int k0 = std::max(1, m.segment_at(std::max(0.0, x0 - reach)));
+  const int k1 = std::min(m.nodes() - 2, m.segment_at(x1));
+  for (int k = k0; k <= k1; ++k) {
+    double a = m.node_arc(k);
+    for (int j = 0; j < m.links() && a <= x1 && std::isfinite(a); ++j) {
+      a = m.chord_ahead(a);
+      if (a >= x0 && a <= x1) consider(a);
+    }
+  }
+  if (at_x) *at_x = best_x;
+  if (at_point) *at_point = best_j;
+  return best;
+}
+
 }  // namespace hrmplan::detail

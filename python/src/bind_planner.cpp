@@ -39,7 +39,8 @@ Scene scene_of(const py::object& obj) {
 PlannerOptions make_options(const std::string& method, std::uint64_t seed, double time_limit, long long max_iterations,
                             int max_backtracks, int max_nodes, double delta_theta, int tries, double clearance_margin,
                             double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-                            bool verify, double reference_time_limit) {
+                            bool verify, double reference_time_limit, double desired_clearance,
+                            double max_speed_gain, int rank_candidates, int optimize_moves) {
   PlannerOptions o;
   o.method = planner_method_from_string(method);
   o.seed = seed;
@@ -55,6 +56,10 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   o.look_ahead = look_ahead;
   o.look_ahead_tries = look_ahead_tries;
   o.verify = verify;
+  o.desired_clearance = desired_clearance;
+  o.max_speed_gain = max_speed_gain;
+  o.rank_candidates = rank_candidates;
+  o.optimize_moves = optimize_moves;
   if (!(reference_time_limit > 0) || !std::isfinite(reference_time_limit))
     detail::raise<InvalidArgument>("reference_time_limit: expected a finite number of seconds > 0, got ",
                                    reference_time_limit);
@@ -74,7 +79,10 @@ const char* kOptionsDoc =
     "baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node "
     "evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next "
     "node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 "
-    "link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
+    "link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); "
+    "desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain "
+    "(speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); "
+    "optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
     "look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, "
     "the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise "
     "it for runs that must be reproducible on a loaded machine).";
@@ -109,6 +117,19 @@ void bind_planner(py::module_& m) {
       .def_readonly("rotations", &PlannerResult::rotations, "accepted nodes rotated away from the prediction")
       .def_readonly("second_choices", &PlannerResult::second_choices, "accepted nodes whose look-ahead failed")
       .def_readonly("tip_error", &PlannerResult::tip_error, "distance from the last node to the target")
+      .def_readonly("joint_limit_margin", &PlannerResult::joint_limit_margin,
+                    "joint_limit - max_joint_angle (rad; NaN when not verified)")
+      .def_readonly("max_speed_gain", &PlannerResult::max_speed_gain,
+                    "largest ratio of a backbone point's speed to the tip's along the motion")
+      .def_readonly("max_speed_gain_s", &PlannerResult::max_speed_gain_s, "tip arc s where the largest speed gain occurs")
+      .def_readonly("max_speed_gain_point", &PlannerResult::max_speed_gain_point,
+                    "backbone point (0 = base) that moves fastest there")
+      .def_readonly("objective", &PlannerResult::objective, "the objective's penalty J of the returned chain")
+      .def_readonly("objective_first", &PlannerResult::objective_first,
+                    "J of the first chain reached (before post-optimisation)")
+      .def_readonly("optimized_moves", &PlannerResult::optimized_moves, "post-optimisation moves kept")
+      .def_readonly("reference_tip_margin", &PlannerResult::reference_tip_margin,
+                    "tip margin of the reference tip disc used (r_tip - half_width)")
       .def("__bool__", [](const PlannerResult& r) { return bool(r); })
       .def("to_plan",
            [](const PlannerResult& r, double frame_step, bool frames, bool arm_joints) {
@@ -132,17 +153,20 @@ void bind_planner(py::module_& m) {
       [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-         bool verify, double reference_time_limit) {
+         bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
+         int optimize_moves) {
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
+                                              max_speed_gain, rank_candidates, optimize_moves);
         return run_planner(s, o);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
-      "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
+      "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
                    "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -153,19 +177,22 @@ void bind_planner(py::module_& m) {
       [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-         bool verify, double reference_time_limit, double frame_step, bool frames, bool arm_joints) {
+         bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
+         int optimize_moves, double frame_step, bool frames, bool arm_joints) {
         const Scene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
+                                              max_speed_gain, rank_candidates, optimize_moves);
         py::gil_scoped_release release;  // planning and the frames are pure C++
         const PlannerResult r = plan_dse(s, o);
         return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
-      "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
-      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "frame_step"_a = 0.0,
+      "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
+      "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
                    "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
@@ -179,11 +206,13 @@ void bind_planner(py::module_& m) {
       [](const std::filesystem::path& scene_path, const std::filesystem::path& out_path, const std::string& method,
          std::uint64_t seed, double time_limit, long long max_iterations, int max_backtracks, int max_nodes,
          double delta_theta, int tries, double clearance_margin, double joint_margin, double sweep_tolerance,
-         bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double frame_step, bool frames,
+         bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double desired_clearance,
+         double max_speed_gain, int rank_candidates, int optimize_moves, double frame_step, bool frames,
          bool arm_joints) {
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify, reference_time_limit);
+                                              look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
+                                              max_speed_gain, rank_candidates, optimize_moves);
         py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const Scene s = read_scene(scene_path.string());
         const PlannerResult r = plan_dse(s, o);
@@ -193,8 +222,9 @@ void bind_planner(py::module_& m) {
       },
       "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 1.0,
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
-      "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 1e-4, "sweep_tolerance"_a = -1.0,
-      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2,
+      "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
+      "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

@@ -16,13 +16,43 @@
 ///      `clearance_margin` to every obstacle and wall (a conservative query: never larger than
 ///      the true clearance; links that straddle two nodes are covered the same way);
 ///   3. every joint angle of the motion over the new step (a joint whose links span two corners
-///      bends more than either node deflection) stays within joint_limit - joint_margin;
+///      bends more than either node deflection) stays within joint_limit - kMinJointMargin;
 ///   4. non-neighbour links keep 2 half_width + clearance_margin apart (sampled along the step).
 /// The paper's look-ahead (the corner at c1, with c2 on the segment c1 G_{i+4}, eq. 16) must pass
 /// 1-3 as well for a candidate to be preferred (when the eq. 16 c2 fails, c2 is rotated about c1 a
 /// few times: the look-ahead asks whether the next corner can be passed at all); candidates that
 /// pass only their own checks are kept as second choices, so a look-ahead false alarm does not
 /// stop the plan.
+///
+/// **The objective.** Rules 1-4 are hard: a plan breaking any of them is never returned, and
+/// nothing below trades them away. Among admissible plans the planner prefers, in this order,
+///   (a) the larger smallest clearance along the motion, up to `desired_clearance` (default
+///       0.15 L): room beyond it earns nothing;
+///   (b) joint angles away from the limit: room of `joint_margin` (default 5 degrees) between
+///       every joint angle and joint_limit, falling back towards the limit only where the scene
+///       leaves no other way (the hard floor is kMinJointMargin);
+///   (c) a bounded speed gain: the largest ratio g of a backbone point's speed to the tip's speed
+///       along the motion (detail::speed_gain; about 1/sin e at a corner of 90 - e degrees, and
+///       corners in series multiply) at most `max_speed_gain`;
+///   (d) the shorter tip travel.
+/// As a number, per step i of the motion (the tip from G_i to G_{i+1}; c_i the clearance of the
+/// corner's envelope, j_i the largest joint angle of the step, g_i its largest speed gain):
+///     J = sum_i [ 100 ((D - c_i)_+ / (D - m))^2 + 10 ((M - (limit - j_i))_+ / M)^2
+///                 + (log10(g_i / G))_+^2 ] + 0.01 (tip travel / L),
+/// D = desired_clearance, m = clearance_margin (so that the term is 1 at the margin), M =
+/// joint_margin, G = max_speed_gain; each bracketed term is clamped to at most 1, 1 and 25 times
+/// its weight, so the weights fix the order (a) > (b) > (c) > (d) for all but extreme gains.
+/// The expanded baseline uses the same J with c_i its centreline clearance beyond e.
+/// The search ranks by it (not first fit): when the first admissible candidate at a node has a
+/// positive penalty, up to `rank_candidates` further candidates of the sequence below are
+/// evaluated and the admissible one with the lowest step penalty is taken (the others stay for
+/// backtracking, best first); with a zero penalty the first is taken at once, so in open space a
+/// run costs what first fit costs. The reached chain is then post-optimised: up to
+/// `optimize_moves` moves, each turning one node pair (G_k, G_{k+1}) about G_{k-1} with G_{k+2}
+/// and the spacing kept (G_{k+1} re-solved on the two circles), every move re-checked against
+/// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops.
+/// Moves are tried in a fixed order, so the result is a pure function of the inputs unless the
+/// time limit ends the run.
 ///
 /// **Update (Algorithm 1, lines 8-15).** The first candidate is the predicted G_{i+1} (eq. 15).
 /// When it fails, c1 is rotated about G_i by delta_theta away from the nearest obstacle (the
@@ -114,7 +144,21 @@ struct PlannerOptions {
   double delta_theta = 0.0261799387799;  ///< rotation step of c1 about G_i (> 0; default 1.5 degrees)
   int tries = 60;                 ///< T: rotations per direction (>= 1)
   double clearance_margin = -1.0; ///< clearance every check must keep (>= 0; < 0: 0.01 link_length)
-  double joint_margin = 1e-4;     ///< joint angles must stay below joint_limit - joint_margin (>= 0)
+  /// Preferred room between every joint angle along the motion and the joint limit (objective,
+  /// see "The objective"; in [0, 0.5) rad; default 5 degrees). The hard rule stays
+  /// joint_limit - kMinJointMargin: a plan falls back towards the limit only where it must.
+  double joint_margin = 0.0872664625997;
+  /// Clearance up to which a larger smallest clearance is preferred (objective; < 0: 0.15
+  /// link_length; 0 or below clearance_margin: no preference).
+  double desired_clearance = -1.0;
+  /// Speed gain (largest ratio of a backbone point's speed to the tip's) above which a plan is
+  /// penalised (objective; >= 1).
+  double max_speed_gain = 20.0;
+  /// Extra candidates evaluated at a node whose first admissible candidate has a positive
+  /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
+  int rank_candidates = 8;
+  /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
+  int optimize_moves = 600;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
@@ -128,6 +172,10 @@ struct PlannerOptions {
     return r;
   }();
 };
+
+/// The hard floor of the joint rule: every joint angle along the motion stays below
+/// joint_limit - kMinJointMargin (rad) whatever the objective's joint_margin.
+constexpr double kMinJointMargin = 1e-4;
 
 /// Throws InvalidArgument naming the first bad option.
 void validate_planner_options(const PlannerOptions& options);
@@ -159,6 +207,15 @@ struct PlannerResult {
   int rotations = 0;             ///< candidates rotated away from the prediction that were accepted
   int second_choices = 0;        ///< accepted candidates whose look-ahead failed
   double tip_error = 0;          ///< distance from the last node to the target
+  // Quality of the plan (see "The objective"; NaN when not computed).
+  double joint_limit_margin = 0; ///< joint_limit - max_joint_angle (rad)
+  double max_speed_gain = 0;     ///< largest speed gain along the motion (detail::speed_gain)
+  double max_speed_gain_s = 0;   ///< tip arc s (from the start tip) where it occurs
+  int max_speed_gain_point = -1; ///< backbone point (0 = base) that moves fastest there
+  double objective = 0;          ///< the objective's penalty J of the returned chain (lower is better)
+  double objective_first = 0;    ///< J of the first chain the search reached (before post-optimisation)
+  int optimized_moves = 0;       ///< post-optimisation moves accepted
+  double reference_tip_margin = 0;  ///< tip margin of the reference tip disc used (r_tip - half_width)
   /// True when reached.
   explicit operator bool() const { return bool(status); }
 };

@@ -39,4 +39,22 @@ double self_clearance(const FollowTheLeaderd& motion, double x, double half_widt
 double certified_self_clearance(const FollowTheLeaderd& motion, double x0, double x1, double half_width,
                                 double threshold, int samples, int max_depth = 16);
 
+/// The speed gain of the motion with the tip at arc x (from path[0]): the largest ratio, over
+/// the backbone points (base included), of a point's speed to the tip's speed. Every point slides
+/// along the polyline, so its speed is |d sigma_j / d x|; differentiating |P_{j+1} - P_j| = L gives
+/// d sigma_j = d sigma_{j+1} (c . t_{j+1}) / (c . t_j), c = P_{j+1} - P_j, t the unit tangent of
+/// the segment a point lies on. The value is the limit from below (the tip arriving at x): a point
+/// exactly on a node takes the incoming segment's tangent, the larger of the two one-sided values
+/// (the gain rises as a trailing point approaches a corner of 90 - e degrees, about 1/sin e, and
+/// drops as it passes it). +inf when a chord is perpendicular to its trailing tangent; NaN where
+/// the motion is undefined (a point before path[0]). `point` receives the index (0 = base) of
+/// the fastest point.
+double speed_gain(const FollowTheLeaderd& motion, double x, int* point = nullptr);
+
+/// Largest speed_gain() over tip arcs x in [x0, x1]: `samples` uniform samples plus every tip arc
+/// in the stretch at which a backbone point arrives at a node (where the one-sided gain peaks).
+/// `at_x` / `at_point` receive where. Returns 1 when no sample is defined (the tip alone moves).
+double max_speed_gain(const FollowTheLeaderd& motion, double x0, double x1, int samples, double* at_x = nullptr,
+                      int* at_point = nullptr);
+
 }  // namespace hrmplan::detail
