@@ -122,6 +122,12 @@ class CheckResult:
             lines.append(f"  planner's own min clearance estimate: {self.planner_min_clearance:.6g} {u}")
         lines.append(f"  max joint angle along the motion: {self.max_joint_angle:.6g} rad "
                      f"({math.degrees(self.max_joint_angle):.4g} deg; limit {self.joint_limit:.6g} rad)")
+        if self.extra.get("joint_limit_margin") is not None:
+            lines.append(f"  joint margin to the limit: {math.degrees(self.extra['joint_limit_margin']):.4g} deg")
+        if self.extra.get("max_speed_gain") is not None:
+            at = self.extra.get("max_speed_gain_at") or {}
+            lines.append(f"  max speed gain (backbone point speed / tip speed): {self.extra['max_speed_gain']:.4g}"
+                         f" at s = {at.get('s', math.nan):.6g} (backbone point {at.get('point')}, 0 = base)")
         lines.append(f"  max node deflection: {self.max_node_deflection:.6g} rad "
                      f"({math.degrees(self.max_node_deflection):.4g} deg)")
         lines.append(f"  tip error to target: {self.tip_error:.6g} {u} (tolerance {self.tolerance:.6g})")
@@ -290,6 +296,76 @@ def _segment_heading(path: np.ndarray, cum: np.ndarray, sigma: np.ndarray, L: fl
     i = np.clip(i, 0, len(path) - 2)
     d = path[i + 1] - path[i]
     return np.arctan2(d[..., 1], d[..., 0])
+
+
+def speed_gains(path, links: int, link_length: float, s) -> np.ndarray:
+    """(N, links+1) speed gains of the follow-the-leader motion at tip arc lengths ``s``.
+
+    Entry j is the ratio of backbone point j's speed (0 = base) to the tip's, as the tip arrives
+    at ``s`` (the limit from below). Every point slides along the polyline at |d sigma_j / d s|;
+    differentiating |P_{j+1} - P_j| = L gives d sigma_j = d sigma_{j+1} (c . t_{j+1}) / (c . t_j),
+    c = P_{j+1} - P_j, t a point's unit tangent (a point on a node, or within 1e-9 L after it,
+    takes the arriving segment's). NaN where the motion is undefined, inf where a chord is
+    perpendicular to its trailing tangent.
+    """
+    path = np.asarray(path, float)
+    L = float(link_length)
+    bb, sigma = ftl_backbones(path, links, L, s, return_arc=True)
+    cum = _cumulative(path)
+    seg = np.searchsorted(cum, sigma, side="right") - 1
+    at_node = (seg > 0) & (sigma - cum[np.clip(seg, 0, len(cum) - 1)] <= 1e-9 * L)
+    seg = np.clip(np.where(at_node, seg - 1, seg), 0, len(path) - 2)
+    d = path[1:] - path[:-1]
+    t = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    tan = t[np.where(np.isfinite(sigma), seg, 0)]                  # (N, links+1, 2)
+    c = bb[:, 1:] - bb[:, :-1]                                     # (N, links, 2)
+    num = np.einsum("nlk,nlk->nl", c, tan[:, 1:])
+    den = np.einsum("nlk,nlk->nl", c, tan[:, :-1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(den > 0, np.maximum(num, 0.0) / np.where(den > 0, den, 1.0), np.inf)
+    g = np.ones((len(bb), links + 1))
+    for j in range(links - 1, -1, -1):
+        g[:, j] = g[:, j + 1] * ratio[:, j]
+    g[~np.all(np.isfinite(sigma), axis=1)] = np.nan
+    return g
+
+
+def max_speed_gain(path, links: int, link_length: float, s_all) -> tuple[float, float, int]:
+    """Largest speed gain of the motion: over the samples ``s_all`` and every tip arc length at
+    which a backbone point arrives at a node (found by bisection on the sampled arcs), where the
+    one-sided gain peaks. Returns (gain, s, point index, 0 = base)."""
+    path = np.asarray(path, float)
+    L = float(link_length)
+    s_all = np.asarray(s_all, float)
+    _, sigma = ftl_backbones(path, links, L, s_all, return_arc=True)
+    cum = _cumulative(path)
+    lo, hi, pts, nodes = [], [], [], []
+    for j in range(links):
+        sj = sigma[:, j]
+        for k in range(1, len(path) - 1):
+            ok = np.isfinite(sj[:-1]) & np.isfinite(sj[1:]) & (sj[:-1] < cum[k]) & (sj[1:] >= cum[k])
+            for i in np.flatnonzero(ok):
+                lo.append(s_all[i]); hi.append(s_all[i + 1]); pts.append(j); nodes.append(k)
+    extra = np.empty(0)
+    if lo:
+        lo, hi, pts, nodes = np.array(lo), np.array(hi), np.array(pts), np.array(nodes)
+        for _ in range(48):
+            mid = 0.5 * (lo + hi)
+            _, sg = ftl_backbones(path, links, L, mid, return_arc=True)
+            past = sg[np.arange(len(mid)), pts] >= cum[nodes]
+            hi = np.where(past, mid, hi)
+            lo = np.where(past, lo, mid)
+        extra = hi
+    s_eval = np.concatenate([s_all, extra])
+    best = (1.0, float(s_all[-1]) if len(s_all) else 0.0, links)
+    for start in range(0, len(s_eval), 2000):
+        ss = s_eval[start: start + 2000]
+        g = speed_gains(path, links, L, ss)
+        g = np.where(np.isnan(g), -np.inf, g)
+        n_i, j_i = np.unravel_index(int(np.argmax(g)), g.shape)
+        if g[n_i, j_i] > best[0]:
+            best = (float(g[n_i, j_i]), float(ss[n_i]), int(j_i))
+    return best
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
@@ -768,6 +844,13 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
         problems.append(f"joint {joint_at['index']} reaches {best_joint[0]:.6g} rad at s = {joint_at['s']:.6g}, "
                         f"beyond joint_limit {limit:.6g}")
 
+    # Quality figures (issue 15): the joints' room to the limit and the largest speed gain.
+    quality = {"joint_limit_margin": float(sc.joint_limit - best_joint[0])}
+    if undefined_at is None and total > 0:
+        g, g_s, g_j = max_speed_gain(path, links, L, s_all)
+        quality["max_speed_gain"] = g if math.isfinite(g) else None
+        quality["max_speed_gain_at"] = {"s": g_s, "point": g_j}
+
     tip_error = float(np.hypot(*(path[-1] - sc.target)))
     if pl.status == "reached":
         if tip_error > sc.tolerance:
@@ -808,4 +891,5 @@ def check_plan(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *,
         min_self_clearance_at=self_at, first_contact=first_contact, tip_error=tip_error, tolerance=sc.tolerance,
         status=pl.status, max_joint_angle=best_joint[0], max_joint_angle_at=joint_at, max_node_deflection=max_defl,
         joint_limit=limit, max_frame_error=max_frame_err, planner_min_clearance=pl.min_clearance, units=sc.units,
-        extra={"clearance_lower_bound": lower if math.isfinite(lower) else None, "refined_samples": refined})
+        extra={"clearance_lower_bound": lower if math.isfinite(lower) else None, "refined_samples": refined,
+               **quality})

@@ -15,6 +15,7 @@ writes to the output folder:
 
 from __future__ import annotations
 
+import math
 import os
 import time
 
@@ -101,12 +102,20 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
             "status": str(plan.status), "message": plan.message, "planning_time_ms": r.planning_time_ms,
             "planner_min_clearance": r.min_clearance, "checked_min_clearance": check.min_clearance,
             "check_ok": bool(check.ok), "plan": out,
+            "max_joint_angle": check.max_joint_angle, "joint_limit_margin": check.extra.get("joint_limit_margin"),
+            "max_speed_gain": check.extra.get("max_speed_gain"),
         }
         line = f"  {method:8s}: {plan.status}"
         line += f" in {r.planning_time_ms:.1f} ms"
         if str(plan.status) == "reached":
             line += (f", {len(np.asarray(plan.path)) - scene.robot.links - 1} nodes, min clearance "
                      f"{check.min_clearance:.2f} mm (independent check: {'pass' if check.ok else 'FAIL'})")
+            gain = check.extra.get("max_speed_gain")
+            at = check.extra.get("max_speed_gain_at") or {}
+            line += (f"\n            largest joint angle {math.degrees(check.max_joint_angle):.1f} deg "
+                     f"({math.degrees(check.extra['joint_limit_margin']):.1f} deg to the limit), largest speed gain "
+                     + (f"{gain:.3g} (backbone point {at.get('point')} at s = {at.get('s', 0):.0f} mm)"
+                        if gain is not None else "unbounded (a 90 degree corner)"))
         else:
             line += f" ({plan.message})"
         print(line, file=stream)
