@@ -160,13 +160,13 @@ Hit segment_clearance(const Setup& su, const V2& a, const V2& b, double radius, 
 /// The query runs on the last two links (G_{i-2} .. c) while the tip moves from G_i to c: the
 /// leading link sweeps the new corner, the second the corner at G_{i-1} again (already cleared).
 /// A shorter final segment (c = the target) gives the partial family, which LinkSweep covers too.
-Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i, double cutoff) {
+Hit corner_clearance(const Setup& su, const FollowTheLeaderd& path, int i, double cutoff, double tol) {
   Points2 tail(4, 2);
   for (int k = 0; k < 3; ++k) tail.row(k) = path.node(i - 2 + k).transpose();
   tail.row(3) = path.node(i + 1).transpose();
   try {
     const FollowTheLeaderd motion(tail, 2, su.L, NodeSpacing::any, su.alpha_max);
-    const LinkSweep sweep(motion, su.hw, su.tol);
+    const LinkSweep sweep(motion, su.hw, tol);
     ClearanceOptions<double> opt;
     opt.cutoff = cutoff;  // values above the cutoff need not be exact: the decision is made
     return to_hit(su, scene_clearance(sweep.region(), su.prepared, opt));
@@ -202,8 +202,13 @@ Verdict check_step(const Setup& su, const FollowTheLeaderd& path, int i, bool se
   // Collisions first: in clutter they are the common failure, and they give the witness. The
   // DSE method checks the corner's envelope; the expanded-obstacle baseline the node
   // configuration's centreline against the grown obstacles/walls.
-  const Hit h = su.opt.method == PlannerMethod::dse ? corner_clearance(su, path, i, cutoff)
-                                                    : segment_clearance(su, Gi, c, su.expanded, cutoff);
+  // The objective's figure comes from a coarser (still conservative) sweep, which is far cheaper
+  // at the larger cutoff; only when it does not clear the margin does the fine query decide.
+  const double coarse = std::max(su.tol, 0.005 * su.L);
+  Hit h = su.opt.method == PlannerMethod::dse ? corner_clearance(su, path, i, cutoff, metrics ? coarse : su.tol)
+                                              : segment_clearance(su, Gi, c, su.expanded, cutoff);
+  if (metrics && su.opt.method == PlannerMethod::dse && h.distance <= su.margin && coarse > su.tol)
+    h = corner_clearance(su, path, i, cutoff, su.tol);
   v.clearance = h.distance;
   if (metrics) {
     v.hit = h;  // the nearest shape: the ranking turns away from it
@@ -676,11 +681,11 @@ bool chain_figures(const Setup& su, const FollowTheLeaderd& path, ChainFigures& 
 
 /// The steps a move of nodes (k, k+1) changes: the corners at k-1 .. k+3 (corner_clearance(i)
 /// reads nodes i-2 .. i+1) and, for joints, self-overlap and speed gain, every step whose
-/// backbone reaches back over the moved segments (links + 1 chords of up to L sqrt(2) of arc).
+/// backbone reaches back over the moved segments (links chords of up to L sqrt(2) of arc each).
 void move_range(const Setup& su, int n, int k, int& c0, int& c1, int& e1) {
   c0 = std::max(su.links, k - 1);
   c1 = std::min(n - 2, k + 3);
-  e1 = std::min(n - 2, k + 3 + int(std::ceil(1.5 * (su.links + 1))));
+  e1 = std::min(n - 2, k + 2 + int(std::ceil(1.5 * su.links)));
 }
 
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
@@ -717,13 +722,24 @@ int optimise_chain(const Setup& su, FollowTheLeaderd& path, ChainFigures& fig, P
   int budget = su.opt.optimize_moves, kept = 0;
   const int first = su.links + 1;  // G_1: the start backbone stays
   if (n - 3 < first || budget <= 0) return 0;
-  double step = 4 * su.opt.delta_theta;
+  double step = 8 * su.opt.delta_theta;
   const double min_step = 0.25 * su.opt.delta_theta;
   std::vector<Verdict> figs, best_figs;
   auto late = [&] { return ms_since(su.t0) > su.deadline_ms; };
   while (budget > 0 && step >= min_step) {
     bool improved = false;
-    for (int k = first; k + 2 <= n - 1 && budget > 0; ++k) {
+    // Worst pairs first (by the penalty of the corners they move; ties by position), so that a
+    // small budget goes to the bottlenecks.
+    std::vector<std::pair<double, int>> order;
+    for (int k = first; k + 2 <= n - 1; ++k) {
+      double p = 0;
+      for (int i = std::max(su.links, k - 1); i <= std::min(n - 2, k + 3); ++i) p += fig.penalty(su, i);
+      if (p > 0) order.emplace_back(-p, k);
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [neg_p, k] : order) {
+      if (budget <= 0) break;
+      (void)neg_p;
       int c0 = 0, c1 = 0, e1 = 0;
       move_range(su, n, k, c0, c1, e1);
       double old_pen = 0;

@@ -166,7 +166,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
                    "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -192,7 +192,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600, "frame_step"_a = 0.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
                    "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
@@ -224,7 +224,7 @@ void bind_planner(py::module_& m) {
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
       "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = 0.2, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 600,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

@@ -50,7 +50,10 @@
 /// run costs what first fit costs. The reached chain is then post-optimised: up to
 /// `optimize_moves` moves, each turning one node pair (G_k, G_{k+1}) about G_{k-1} with G_{k+2}
 /// and the spacing kept (G_{k+1} re-solved on the two circles), every move re-checked against
-/// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops.
+/// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops; the
+/// pairs with the largest penalty are tried first, with turns of 8, 4, 2, 1, 1/2, 1/4 delta_theta.
+/// The objective's clearances come from a coarser sweep (tolerance 0.005 L, still conservative);
+/// the fine one decides whenever the coarse one does not clear the margin.
 /// Moves are tried in a fixed order, so the result is a pure function of the inputs unless the
 /// time limit ends the run.
 ///
@@ -158,7 +161,7 @@ struct PlannerOptions {
   /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
   int rank_candidates = 8;
   /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
-  int optimize_moves = 600;
+  int optimize_moves = 200;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
