@@ -951,6 +951,11 @@ class PlannerResult:
         candidate node evaluations
         """
     @property
+    def joint_limit_margin(self) -> float:
+        """
+        joint_limit - max_joint_angle (rad; NaN when not verified)
+        """
+    @property
     def local_time_ms(self) -> float:
         """
         prediction + update, Algorithm 1 (ms)
@@ -959,6 +964,21 @@ class PlannerResult:
     def max_joint_angle(self) -> float:
         """
         largest |joint angle| over the motion (rad)
+        """
+    @property
+    def max_speed_gain(self) -> float:
+        """
+        largest ratio of a backbone point's speed to the tip's along the motion
+        """
+    @property
+    def max_speed_gain_point(self) -> int:
+        """
+        backbone point (0 = base) that moves fastest there
+        """
+    @property
+    def max_speed_gain_s(self) -> float:
+        """
+        tip arc s where the largest speed gain occurs
         """
     @property
     def message(self) -> str:
@@ -981,6 +1001,21 @@ class PlannerResult:
         smallest distance between non-neighbour link capsules (sampled)
         """
     @property
+    def objective(self) -> float:
+        """
+        the objective's penalty J of the returned chain
+        """
+    @property
+    def objective_first(self) -> float:
+        """
+        J of the first chain reached (before post-optimisation)
+        """
+    @property
+    def optimized_moves(self) -> int:
+        """
+        post-optimisation moves kept
+        """
+    @property
     def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         node chain, shape (K, 2): start backbone (links+1 points, base first) then G_1..G_k
@@ -999,6 +1034,11 @@ class PlannerResult:
     def reference_time_ms(self) -> float:
         """
         reference planner (ms)
+        """
+    @property
+    def reference_tip_margin(self) -> float:
+        """
+        tip margin of the reference tip disc used (r_tip - half_width)
         """
     @property
     def robot(self) -> PlanarRobot:
@@ -1490,15 +1530,15 @@ def parse_scene(text: str, source_name: str = '<scene>') -> typing.Any:
     """
     Parses scene JSON text; `source_name` names it in errors (and is where mesh paths are relative to).
     """
-def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
+    Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
     """
-def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2) -> PlannerResult:
+def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> PlannerResult:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
+    Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
     """
-def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
     """
     Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises FormatError / InvalidArgument before anything is written.
     """
