@@ -4,8 +4,8 @@ planner's plans, before (the paper's first fit: rank_candidates=0, optimize_move
 seeded random scenes (hrmplan.random_scenes, every family in turn). Every figure is the
 independent referee's (hrmplan.check), every reached plan is re-checked (a rejected one is
 counted and printed). A "long" run (10x the iteration budgets, 10x the post-optimisation)
-tells whether a plan with a speed gain above 1000 or a joint within 2 degrees of its limit could
-have been avoided.
+is run on the scenes whose default plan has a speed gain above 1000 or a joint within 2 degrees
+of its limit, to tell whether that could have been avoided.
 
     .venv/bin/python bench/plan_quality.py --scenes 200 --first-seed 0 --modes before after long
 """
@@ -19,6 +19,7 @@ import statistics
 import sys
 
 import hrmplan
+from hrmplan.scenes import bundled_scene_dict
 from hrmplan import check as chk
 from hrmplan.random_scenes import SCENE_FAMILIES, random_cluttered_scene
 
@@ -33,7 +34,7 @@ MODES = {
 
 def scenes(n: int, first: int):
     for name in BUNDLED:
-        yield name, hrmplan.bundled_scene_dict(name)
+        yield name, bundled_scene_dict(name)
     for i in range(n):
         fam = SCENE_FAMILIES[i % len(SCENE_FAMILIES)]
         yield f"random-{first + i}-{fam}", random_cluttered_scene(first + i, fam)
@@ -73,14 +74,23 @@ def main(argv=None) -> int:
     ap.add_argument("--json", help="write the per-scene rows here")
     args = ap.parse_args(argv)
     items = list(scenes(args.scenes, args.first_seed))
-    res = {m: run(m, items, args.time_limit, args.plan_seed) for m in args.modes}
+    res = {}
+    for m in args.modes:
+        todo = items
+        if m == "long" and "after" in res:
+            # Only where the default run's plan has a speed gain above 1000 or a joint within 2
+            # degrees of its limit: could a longer budget avoid it?
+            flagged = {n for n, r in res["after"].items()
+                       if r["reached"] and (r["gain"] > 1000 or r["joint_margin_deg"] < 2)}
+            todo = [(n, d) for n, d in items if n in flagged]
+        res[m] = run(m, todo, args.time_limit, args.plan_seed)
     bad = 0
     for m, rows in res.items():
         reached = [r for r in rows.values() if r["reached"]]
         bad += sum(1 for r in reached if not r["ok"])
         print(f"{m}: reached {len(reached)}/{len(rows)}, rejected {sum(1 for r in reached if not r['ok'])}, "
               f"median min clearance {median([r['clearance'] for r in reached]):.3f} mm, "
-              f"cavity {rows['cavity'].get('clearance', math.nan):.3f} mm, "
+              f"cavity {rows.get('cavity', {}).get('clearance', math.nan):.3f} mm, "
               f"within 3 mm {sum(1 for r in reached if r['clearance'] < 3)}, "
               f"gain > 1000: {sum(1 for r in reached if r['gain'] > 1000)}, "
               f"median gain {median([r['gain'] for r in reached]):.3g}, "
@@ -89,7 +99,7 @@ def main(argv=None) -> int:
               f"(reached: {median([r['time_ms'] for r in reached]):.1f} ms)")
     if "after" in res and "long" in res:
         avoidable = [n for n, r in res["after"].items() if r["reached"] and (r["gain"] > 1000 or r["joint_margin_deg"] < 2)
-                     and res["long"][n]["reached"] and res["long"][n]["gain"] <= 1000
+                     and n in res["long"] and res["long"][n]["reached"] and res["long"][n]["gain"] <= 1000
                      and res["long"][n]["joint_margin_deg"] >= 2]
         print(f"after: plans with gain > 1000 or a joint within 2 deg that the long run avoids: {len(avoidable)} "
               f"{avoidable[:10]}")
