@@ -1037,7 +1037,10 @@ PlannerResult plan_dse(const Scene& scene, const PlannerOptions& options) {
   const double L = scene.robot.link_length;
   double tip_margin = ro.tip_margin >= 0 ? ro.tip_margin : 0.02 * L;
   const double floor_margin = planner_margin(options, L);
-  while (!ref.found && ref.message.rfind("no corridor", 0) == 0 && tip_margin > floor_margin) {
+  // The envelope method only: the expanded baseline stays the paper's (its grown obstacles
+  // with the default margin), so that the comparison of Fig. 11 keeps its meaning.
+  while (options.method == PlannerMethod::dse && !ref.found && ref.message.rfind("no corridor", 0) == 0 &&
+         tip_margin > floor_margin) {
     tip_margin = std::max(floor_margin, 0.5 * tip_margin);
     ReferenceOptions r2 = ro;
     const double left = options.time_limit - ms_since(t0) / 1000;  // retries share the call's budget

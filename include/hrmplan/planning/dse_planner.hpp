@@ -218,7 +218,10 @@ struct PlannerResult {
   double objective = 0;          ///< the objective's penalty J of the returned chain (lower is better)
   double objective_first = 0;    ///< J of the first chain the search reached (before post-optimisation)
   int optimized_moves = 0;       ///< post-optimisation moves accepted
-  double reference_tip_margin = 0;  ///< tip margin of the reference tip disc used (r_tip - half_width)
+  /// Tip margin of the reference tip disc used (r_tip - half_width). For `dse`, when no corridor
+  /// admits the default disc, smaller margins are tried down to clearance_margin (the grid
+  /// resolving the margin, PS-ABC from the straight line last); `expanded` keeps the default.
+  double reference_tip_margin = 0;
   /// True when reached.
   explicit operator bool() const { return bool(status); }
 };
