@@ -1,18 +1,15 @@
-// 3-D corner swept volumes: exact planar reductions and the FCL back-end (FCL stays private here).
+// 3-D swept volumes: exact planar reductions and the FCL back-end (FCL stays private here).
 #include "hrmplan/collision/swept_volume3.hpp"
+#include "hrmplan/collision/sweep_region.hpp"
 #include "hrmplan/core/error.hpp"
 
-#include "detail/planar_cover.hpp"
+#include "detail/collision3.hpp"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <Eigen/Geometry>
@@ -21,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <utility>
 
@@ -41,22 +39,95 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
 }
 
-// ---- obstacle preparation ----------------------------------------------------------------
-
-// Everything a query needs about one obstacle, built once.
-struct Prepared {
-  Shape3 shape;
-  std::shared_ptr<fcl::CollisionGeometryd> geom;
+fcl::Transform3d frame_transform(const CornerFrame3& f) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
-  // Triangle meshes: whether the mesh is closed (then it bounds a solid), for inside tests.
-  bool closed = false;
-  std::vector<Eigen::Vector3d> tv;                 // mesh vertices (world)
-  std::vector<std::array<int, 3>> tt;              // mesh triangles
-};
+  tf.linear().col(0) = f.x;
+  tf.linear().col(1) = f.y;
+  tf.linear().col(2) = f.normal;
+  tf.translation() = f.origin;
+  return tf;
+}
 
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  return a + ab * (vb * den) + ac * (vc * den);
+}
+
+// Ear-clipping triangulation of a simple polygon (either orientation; collinear and repeated
+// vertices allowed). Falls back to clipping the most convex vertex when no clean ear is left
+// (rounding-level slivers), so it always returns n - 2 triangles.
+std::vector<std::array<int, 3>> triangulate(const Points2& P) {
+  const int n = int(P.rows());
+  std::vector<std::array<int, 3>> out;
+  if (n < 3) return out;
+  double area = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    area += P(i, 0) * P(j, 1) - P(j, 0) * P(i, 1);
+  }
+  const double sgn = area >= 0 ? 1.0 : -1.0;
+  std::vector<int> idx(static_cast<size_t>(n));
+  std::iota(idx.begin(), idx.end(), 0);
+  auto cross = [&](int a, int b, int c) {
+    return sgn * ((P(b, 0) - P(a, 0)) * (P(c, 1) - P(a, 1)) - (P(b, 1) - P(a, 1)) * (P(c, 0) - P(a, 0)));
+  };
+  auto inside = [&](int p, int a, int b, int c) {
+    return cross(a, b, p) > 0 && cross(b, c, p) > 0 && cross(c, a, p) > 0;
+  };
+  while (idx.size() > 3) {
+    const size_t m = idx.size();
+    size_t pick = m, best = 0;
+    double best_cross = -std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < m && pick == m; ++k) {
+      const int a = idx[(k + m - 1) % m], b = idx[k], c = idx[(k + 1) % m];
+      const double cr = cross(a, b, c);
+      if (cr > best_cross) {
+        best_cross = cr;
+        best = k;
+      }
+      if (!(cr > 0)) continue;
+      bool ear = true;
+      for (size_t q = 0; q < m && ear; ++q) {
+        const int v = idx[q];
+        if (v != a && v != b && v != c && inside(v, a, b, c)) ear = false;
+      }
+      if (ear) pick = k;
+    }
+    if (pick == m) pick = best;
+    out.push_back({idx[(pick + m - 1) % m], idx[pick], idx[(pick + 1) % m]});
+    idx.erase(idx.begin() + std::ptrdiff_t(pick));
+  }
+  out.push_back({idx[0], idx[1], idx[2]});
+  return out;
+}
+
+}  // namespace
+
+namespace detail {
+
+namespace {
 void check_positive(double v, const std::string& what, const std::string& where) {
   if (!std::isfinite(v) || !(v > 0)) raise(where, what, " = ", v, ": expected a finite value > 0");
 }
+
+}  // namespace
 
 Prepared prepare(Shape3 shape, const std::string& where) {
   Prepared p;
@@ -129,240 +200,451 @@ Prepared prepare(Shape3 shape, const std::string& where) {
     }
     bvh->endModel();
     p.closed = std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+    if (p.closed) p.rays.build(p.tv, p.tt);
     p.geom = bvh;
   }
   p.geom->computeLocalAABB();
   p.shape = std::move(shape);
   return p;
 }
+// ---- the ray tree of closed meshes -------------------------------------------------------------
 
-// Ray-parity inside test for a closed mesh (generic direction; a ray through an edge is
-// practically impossible with it and would only flip a verdict on a measure-zero set).
-bool inside_closed_mesh(const Prepared& m, const Eigen::Vector3d& q) {
-  const Eigen::Vector3d dir = Eigen::Vector3d(0.5772156649, 0.6180339887, 0.5345224838).normalized();
-  int hits = 0;
-  for (const auto& t : m.tt) {
-    const Eigen::Vector3d& a = m.tv[size_t(t[0])];
-    const Eigen::Vector3d e1 = m.tv[size_t(t[1])] - a, e2 = m.tv[size_t(t[2])] - a;
-    const Eigen::Vector3d pv = dir.cross(e2);
-    const double det = e1.dot(pv);
-    if (std::abs(det) < 1e-300) continue;
-    const Eigen::Vector3d tv = q - a;
-    const double u = tv.dot(pv) / det;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d qv = tv.cross(e1);
-    const double v = dir.dot(qv) / det;
-    if (v < 0 || u + v > 1) continue;
-    if (e2.dot(qv) / det > 0) ++hits;
+void RayTree::build(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& t) {
+  order.resize(t.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<Eigen::Vector3d> centre(t.size());
+  for (size_t i = 0; i < t.size(); ++i) centre[i] = (v[size_t(t[i][0])] + v[size_t(t[i][1])] + v[size_t(t[i][2])]) / 3;
+  nodes.clear();
+  nodes.reserve(2 * t.size() / 4 + 2);
+  struct Job { int node, begin, end; };
+  std::vector<Job> stack;
+  nodes.push_back({});
+  stack.push_back({0, 0, int(t.size())});
+  while (!stack.empty()) {
+    const Job j = stack.back();
+    stack.pop_back();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int k = j.begin; k < j.end; ++k)
+      for (int c = 0; c < 3; ++c) {
+        lo = lo.cwiseMin(v[size_t(t[size_t(order[size_t(k)])][size_t(c)])]);
+        hi = hi.cwiseMax(v[size_t(t[size_t(order[size_t(k)])][size_t(c)])]);
+      }
+    nodes[size_t(j.node)].lo = lo;
+    nodes[size_t(j.node)].hi = hi;
+    nodes[size_t(j.node)].begin = j.begin;
+    nodes[size_t(j.node)].end = j.end;
+    if (j.end - j.begin <= 4) continue;
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const int mid = (j.begin + j.end) / 2;
+    std::nth_element(order.begin() + j.begin, order.begin() + mid, order.begin() + j.end,
+                     [&](int a, int b) { return centre[size_t(a)][axis] < centre[size_t(b)][axis]; });
+    const int l = int(nodes.size());
+    nodes.push_back({});
+    nodes.push_back({});
+    nodes[size_t(j.node)].left = l;
+    nodes[size_t(j.node)].right = l + 1;
+    stack.push_back({l, j.begin, mid});
+    stack.push_back({l + 1, mid, j.end});
   }
-  return hits % 2 == 1;
 }
 
+int RayTree::crossings(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& t,
+                       const Eigen::Vector3d& q, const Eigen::Vector3d& dir) const {
+  if (nodes.empty()) return 0;
+  const Eigen::Vector3d inv = dir.cwiseInverse();  // the direction has no zero component
+  int hits = 0;
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    const Node& nd = nodes[size_t(stack.back())];
+    stack.pop_back();
+    // Slab test of the ray (s >= 0) against the node's box.
+    double s0 = 0, s1 = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 3; ++c) {
+      double a = (nd.lo[c] - q[c]) * inv[c], b = (nd.hi[c] - q[c]) * inv[c];
+      if (a > b) std::swap(a, b);
+      s0 = std::max(s0, a);
+      s1 = std::min(s1, b);
+    }
+    if (s0 > s1 * (1 + 1e-12) + 1e-300) continue;
+    if (nd.left >= 0) {
+      stack.push_back(nd.left);
+      stack.push_back(nd.right);
+      continue;
+    }
+    for (int k = nd.begin; k < nd.end; ++k) {
+      const auto& tri = t[size_t(order[size_t(k)])];
+      const Eigen::Vector3d& a = v[size_t(tri[0])];
+      const Eigen::Vector3d e1 = v[size_t(tri[1])] - a, e2 = v[size_t(tri[2])] - a;
+      const Eigen::Vector3d pv = dir.cross(e2);
+      const double det = e1.dot(pv);
+      if (std::abs(det) < 1e-300) continue;
+      const Eigen::Vector3d tv = q - a;
+      const double u = tv.dot(pv) / det;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d qv = tv.cross(e1);
+      const double w = dir.dot(qv) / det;
+      if (w < 0 || u + w > 1) continue;
+      if (e2.dot(qv) / det > 0) ++hits;
+    }
+  }
+  return hits;
+}
+
+bool inside_closed_mesh(const Prepared& m, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.5772156649, 0.6180339887, 0.5345224838).normalized();
+  return m.rays.crossings(m.tv, m.tt, q, dir) % 2 == 1;
+}
+
+// ---- bodies ----------------------------------------------------------------------------------
+
+Distance3 Body3::finish(double centre_dist, const Eigen::Vector3d& on_cover, const Eigen::Vector3d& on_obst, bool exact) const {
+  Distance3 r;
+  r.distance = centre_dist - d_;
+  r.on_obstacle = on_obst;
+  r.exact = exact;
+  const Eigen::Vector3d g = on_obst - on_cover;
+  const double n = g.norm();
+  r.on_body = n > 0 && centre_dist > 0 ? Eigen::Vector3d(on_cover + std::min(d_, n) * g / n) : on_cover;
+  return r;
+}
+
+namespace {
+// Combines a planar signed distance s (<= 0: the projections overlap) with the gap dz >= 0
+// along the plane normal into the distance of the product sets.
+double combine(double s, double dz) { return s > 0 ? std::hypot(s, dz) : (dz > 0 ? dz : s); }
+
+fcl::DistanceRequestd make_request(const SweptVolumeOptions& opt) {
+  return fcl::DistanceRequestd(true, false, 0.0, 0.0, opt.gjk_tolerance,
+                               opt.solver == GjkSolver::Libccd ? fcl::GST_LIBCCD : fcl::GST_INDEP);
+}
 }  // namespace
 
-// ---- the corner ----------------------------------------------------------------------------
-
-struct CornerVolume3::Impl {
-  CornerFrame3 frame;
-  detail::PlanarCover cover;
-  double L = 1, d = 0;
-  SweptVolumeOptions opt;
-  std::shared_ptr<fcl::CollisionGeometryd> geom;  // BVH fan of the cover, or a zero-radius capsule
-  std::unique_ptr<fcl::CollisionObjectd> object;  // geom placed by the corner frame
-  std::unique_ptr<fcl::CollisionObjectd> hull_object;  // the cover's hull triangle T (corners only)
-  Points2 hull, pocket;  // T and the pocket T \ cover (convex: E1(1), ..., E1(0)), corner frame
-
-  void build_fcl() {
-    fcl::Transform3d tf = fcl::Transform3d::Identity();
-    tf.linear().col(0) = frame.x;
-    tf.linear().col(1) = frame.y;
-    tf.linear().col(2) = frame.normal;
-    tf.translation() = frame.origin;
-    if (cover.straight) {
-      // The centreline is the segment from -L to +L along x: a capsule of radius 0 (FCL's
-      // capsules lie along their z axis), so that d_w is subtracted like everywhere else.
-      geom = std::make_shared<fcl::Capsuled>(0.0, 2 * L);
-      fcl::Transform3d turn = fcl::Transform3d::Identity();
-      turn.linear() = frame_with_z(Eigen::Vector3d::UnitX());
-      tf = tf * turn;
-    } else {
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      const Eigen::Index n = cover.polygon.rows();
+PlanarBody3::PlanarBody3(const CornerFrame3& frame, detail::PlanarCover cover, bool corner, double L, double d,
+                         double error, const SweptVolumeOptions& opt)
+    : frame_(frame), cover_(std::move(cover)) {
+  opt_ = opt;
+  L_ = L;
+  d_ = d;
+  error_ = error;
+  fcl::Transform3d tf = frame_transform(frame_);
+  const fcl::Vector3d o(0, 0, 0);
+  if (cover_.straight) {
+    // A segment on the frame's x axis: a capsule of radius 0 (FCL's capsules lie along their z
+    // axis), so that d_w is subtracted like everywhere else.
+    const double a = cover_.polygon(0, 0), b = cover_.polygon(1, 0);
+    geom_ = std::make_shared<fcl::Capsuled>(0.0, std::max(b - a, 1e-300));
+    fcl::Transform3d turn = fcl::Transform3d::Identity();
+    turn.linear() = frame_with_z(Eigen::Vector3d::UnitX());
+    turn.translation() = Eigen::Vector3d(0.5 * (a + b), 0, 0);
+    tf = tf * turn;
+  } else {
+    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    const Eigen::Index n = cover_.polygon.rows();
+    const auto v3 = [&](Eigen::Index i) { return fcl::Vector3d(cover_.polygon(i, 0), cover_.polygon(i, 1), 0); };
+    if (corner) {
       bvh->beginModel(int(n - 2), int(n));
-      const fcl::Vector3d o(0, 0, 0);
-      for (Eigen::Index i = 1; i + 1 < n; ++i)
-        bvh->addTriangle(o, fcl::Vector3d(cover.polygon(i, 0), cover.polygon(i, 1), 0),
-                         fcl::Vector3d(cover.polygon(i + 1, 0), cover.polygon(i + 1, 1), 0));
+      for (Eigen::Index i = 1; i + 1 < n; ++i) bvh->addTriangle(o, v3(i), v3(i + 1));
       bvh->endModel();
-      geom = bvh;
-      hull.resize(3, 2);
-      hull.row(0) = cover.polygon.row(0);
-      hull.row(1) = cover.polygon.row(1);
-      hull.row(2) = cover.polygon.row(n - 1);
-      pocket = cover.polygon.bottomRows(n - 1);
+      hull_.resize(3, 2);
+      hull_.row(0) = cover_.polygon.row(0);
+      hull_.row(1) = cover_.polygon.row(1);
+      hull_.row(2) = cover_.polygon.row(n - 1);
+      pocket_ = cover_.polygon.bottomRows(n - 1);
       auto tri = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       tri->beginModel(1, 3);
-      tri->addTriangle(o, fcl::Vector3d(hull(1, 0), hull(1, 1), 0), fcl::Vector3d(hull(2, 0), hull(2, 1), 0));
+      tri->addTriangle(o, fcl::Vector3d(hull_(1, 0), hull_(1, 1), 0), fcl::Vector3d(hull_(2, 0), hull_(2, 1), 0));
       tri->endModel();
       tri->computeLocalAABB();
-      hull_object = std::make_unique<fcl::CollisionObjectd>(tri, tf);
-      hull_object->computeAABB();
+      hull_object_ = std::make_unique<fcl::CollisionObjectd>(tri, tf);
+      hull_object_->computeAABB();
+    } else {
+      const auto tris = triangulate(cover_.polygon);
+      bvh->beginModel(int(tris.size()), int(n));
+      for (const auto& t : tris) bvh->addTriangle(v3(t[0]), v3(t[1]), v3(t[2]));
+      bvh->endModel();
     }
-    geom->computeLocalAABB();
-    object = std::make_unique<fcl::CollisionObjectd>(geom, tf);
-    object->computeAABB();
+    geom_ = bvh;
   }
+  geom_->computeLocalAABB();
+  object_ = std::make_unique<fcl::CollisionObjectd>(geom_, tf);
+  object_->computeAABB();
+}
 
-  Eigen::Vector3d world2(const Eigen::Vector2d& q, double h = 0) const { return frame.to_world({q.x(), q.y(), h}); }
+Points3 PlanarBody3::points() const {
+  const auto& P = cover_.polygon;
+  Points3 out(P.rows(), 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) out.row(i) = world2(P.row(i).transpose()).transpose();
+  return out;
+}
 
-  // Body witness from a centreline witness and the obstacle witness.
-  Distance3 finish(double centre_dist, const Eigen::Vector3d& on_cover, const Eigen::Vector3d& on_obst, bool exact) const {
-    Distance3 r;
-    r.distance = centre_dist - d;
-    r.on_obstacle = on_obst;
-    r.exact = exact;
-    const Eigen::Vector3d g = on_obst - on_cover;
+std::optional<Distance3> PlanarBody3::exact(const Shape3& shape) const {
+  const double par = 1e-12;  // |sin| of the angle under which an axis counts as normal to the plane
+  if (const auto* s = std::get_if<Sphere>(&shape)) {
+    const Eigen::Vector3d c = frame_.to_local(s->center);
+    const detail::Planar p = detail::cover_point(cover_, c.head<2>());
+    const double h = std::abs(c.z());
+    double dc = (p.distance > 0 ? std::hypot(p.distance, h) : h) - s->radius;
+    if (dc < 0) dc += std::min(p.distance, 0.0);  // deeper when the centre lies over the cover
+    const Eigen::Vector3d q = world2(p.on_cover);
+    const Eigen::Vector3d g = q - s->center;
     const double n = g.norm();
-    r.on_body = n > 0 && centre_dist > 0 ? Eigen::Vector3d(on_cover + std::min(d, n) * g / n) : on_cover;
+    const Eigen::Vector3d w = n > 0 ? Eigen::Vector3d(s->center + std::min(s->radius, n) * g / n) : q;
+    return finish(dc, q, w, true);
+  }
+  if (const auto* c = std::get_if<Cylinder>(&shape)) {
+    const Eigen::Vector3d a = c->axis.normalized();
+    if (a.cross(frame_.normal).norm() > par) return std::nullopt;
+    const Eigen::Vector3d cl = frame_.to_local(c->center);
+    const detail::Planar p = detail::cover_disc(cover_, cl.head<2>(), c->radius);
+    const double half = 0.5 * c->length;
+    const double dz = std::max(0.0, std::abs(cl.z()) - half);
+    const double zw = std::clamp(0.0, cl.z() - half, cl.z() + half);
+    // Overlapping projections: on_cover is a common point (centre or nearest cover point).
+    const Eigen::Vector2d w2 = p.distance > 0 ? p.on_other : p.on_cover;
+    return finish(combine(p.distance, dz), world2(p.on_cover), world2(w2, zw), true);
+  }
+  if (const auto* b = std::get_if<Box>(&shape)) {
+    const Eigen::Matrix3d R = b->rotation;
+    int k = -1;
+    for (int j = 0; j < 3; ++j)
+      if (R.col(j).cross(frame_.normal).norm() <= par) k = j;
+    if (k < 0) return std::nullopt;
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Eigen::Vector3d cl = frame_.to_local(b->center);
+    const Eigen::Vector2d ai(R.col(i).dot(frame_.x), R.col(i).dot(frame_.y));
+    const Eigen::Vector2d aj(R.col(j).dot(frame_.x), R.col(j).dot(frame_.y));
+    const Eigen::Vector2d hi = 0.5 * b->size[i] * ai, hj = 0.5 * b->size[j] * aj;
+    Points2 rect(4, 2);
+    const Eigen::Vector2d c2 = cl.head<2>();
+    rect.row(0) = (c2 - hi - hj).transpose();
+    rect.row(1) = (c2 + hi - hj).transpose();
+    rect.row(2) = (c2 + hi + hj).transpose();
+    rect.row(3) = (c2 - hi + hj).transpose();
+    const detail::Planar p = detail::cover_polygon(cover_, rect);
+    const double half = 0.5 * b->size[k];
+    const double dz = std::max(0.0, std::abs(cl.z()) - half);
+    const double zw = std::clamp(0.0, cl.z() - half, cl.z() + half);
+    const Eigen::Vector2d w2 = p.distance > 0 ? p.on_other : p.on_cover;
+    return finish(combine(p.distance, dz), world2(p.on_cover), world2(w2, zw), true);
+  }
+  return std::nullopt;
+}
+
+// FCL may swap a pair internally (shape vs BVH), and FCL 0.7 reports nearest points in
+// different frames on different paths (world for GJK and BVH-BVH, the shapes' local frames
+// for its sphere-triangle closed form). The obstacle witness is whichever reading lies at the
+// reported distance from the planar set `region` (2-D signed distance, witness); the planar
+// witness is then the point of that set nearest to it (exact).
+template <class Region>
+std::pair<Eigen::Vector3d, Eigen::Vector2d> PlanarBody3::read_witness(const fcl::DistanceResultd& res,
+                                                                      const fcl::CollisionObjectd& obj,
+                                                                      const fcl::CollisionObjectd& mine,
+                                                                      Region region) const {
+  const bool swapped = res.o1 != mine.collisionGeometry().get();
+  const Eigen::Vector3d raw = res.nearest_points[swapped ? 0 : 1];
+  std::pair<Eigen::Vector3d, Eigen::Vector2d> out{raw, Eigen::Vector2d::Zero()};
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& c : {raw, Eigen::Vector3d(obj.getTransform() * raw), Eigen::Vector3d(mine.getTransform() * raw)}) {
+    if (!c.allFinite()) continue;
+    const Eigen::Vector3d l = frame_.to_local(c);
+    const detail::Planar p = region(Eigen::Vector2d(l.head<2>()));
+    const double err = std::abs(std::hypot(std::max(p.distance, 0.0), l.z()) - std::max(res.min_distance, 0.0));
+    if (err < best) {
+      best = err;
+      out = {c, p.on_cover};
+    }
+  }
+  return out;
+}
+
+// FCL: unsigned distance only (never the aborting signed GST_INDEP path).
+Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+  const fcl::DistanceRequestd req = make_request(opt_);
+  const auto cover_region = [this](const Eigen::Vector2d& q) { return detail::cover_point(cover_, q); };
+  // Not for spheres: FCL's sphere-triangle closed form reports its witnesses in the shapes'
+  // local frames, which makes the pocket test below ambiguous (the fan is cheap for them).
+  if (hull_object_ && !std::holds_alternative<TriangleMesh>(ob.shape) && !std::holds_alternative<Sphere>(ob.shape)) {
+    // One GJK call against the cover's convex hull, the triangle T = (O, E1(1), E1(0)). The
+    // cover is T minus the convex pocket between the chord E1(0) E1(1) and the E1 chords; if
+    // T's witness lies outside the pocket it lies in the cover, and d(cover) = d(T).
+    fcl::DistanceResultd rt;
+    fcl::distance(hull_object_.get(), &obj, req, rt);
+    if (rt.min_distance > 0) {
+      const auto hull_region = [this](const Eigen::Vector2d& q) {
+        const Closest2<double> c = point_polygon<double>(q, hull_);
+        return detail::Planar{c.distance, c.distance < 0 ? q : Eigen::Vector2d(c.on_second), q};
+      };
+      const auto [on_obst, w] = read_witness(rt, obj, *hull_object_, hull_region);
+      const double margin = 1e-9 * L_ + 10 * opt_.gjk_tolerance;
+      if (point_polygon<double>(w, pocket_).distance > margin) return finish(rt.min_distance, world2(w), on_obst, false);
+    }
+  }
+  fcl::DistanceResultd res;
+  fcl::distance(object_.get(), &obj, req, res);
+  const auto [on_obst, w] = read_witness(res, obj, *object_, cover_region);
+  const Eigen::Vector3d on_cover = world2(w);
+  const double dc = res.min_distance;
+  if (!(dc > 0)) {
+    // Contact or penetration (FCL's unsigned queries report -1 there, without a depth):
+    // the cover touches or enters the obstacle.
+    return finish(0, on_cover, on_cover, false);
+  }
+  if (ob.closed && inside_closed_mesh(ob, anchor())) {
+    // The whole (connected) cover lies inside the solid the mesh encloses: at least this deep.
+    Distance3 r = finish(0, on_cover, on_obst, false);
+    r.distance = -dc - d_;
     return r;
   }
+  return finish(dc, on_cover, on_obst, false);
+}
 
-  // Combines a planar signed distance s (<= 0: the projections overlap) with the gap dz >= 0
-  // along the plane normal into the distance of the product sets.
-  static double combine(double s, double dz) { return s > 0 ? std::hypot(s, dz) : (dz > 0 ? dz : s); }
+Distance3 PlanarBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+  if (opt_.method == QueryMethod::Automatic)
+    if (auto r = exact(ob.shape)) return *r;
+  return fcl_distance(ob, obj);
+}
 
-  std::optional<Distance3> exact(const Shape3& shape) const {
-    const double par = 1e-12;  // |sin| of the angle under which an axis counts as normal to the plane
-    if (const auto* s = std::get_if<Sphere>(&shape)) {
-      const Eigen::Vector3d c = frame.to_local(s->center);
-      const detail::Planar p = detail::cover_point(cover, c.head<2>());
-      const double h = std::abs(c.z());
-      double dc = (p.distance > 0 ? std::hypot(p.distance, h) : h) - s->radius;
-      if (dc < 0) dc += std::min(p.distance, 0.0);  // deeper when the centre lies over the cover
-      const Eigen::Vector3d q = world2(p.on_cover);
+namespace {
+// Signed distance from p to the tetrahedron (negative inside: minus the depth) and the nearest
+// point of it (p itself inside).
+std::pair<double, Eigen::Vector3d> point_tetra(const std::array<Eigen::Vector3d, 4>& v,
+                                               const std::array<std::array<int, 3>, 4>& faces, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity(), depth = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d on = p;
+  bool inside = true;
+  for (const auto& f : faces) {
+    const Eigen::Vector3d &a = v[size_t(f[0])], &b = v[size_t(f[1])], &c = v[size_t(f[2])];
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    const double h = n.dot(p - a);
+    if (h > 0) inside = false;
+    depth = std::min(depth, -h);
+    const Eigen::Vector3d q = closest_on_triangle(p, a, b, c);
+    const double dq = (q - p).norm();
+    if (dq < best) {
+      best = dq;
+      on = q;
+    }
+  }
+  if (inside) return {-depth, p};
+  return {best, on};
+}
+}  // namespace
+
+TetraBody3::TetraBody3(const std::array<Eigen::Vector3d, 4>& p, double L, double d, double error,
+                       const SweptVolumeOptions& opt)
+    : p_(p) {
+  opt_ = opt;
+  L_ = L;
+  d_ = d;
+  error_ = error;
+  // Faces opposite each vertex, turned outward.
+  for (int k = 0; k < 4; ++k) {
+    std::array<int, 3> f{};
+    int m = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != k) f[size_t(m++)] = j;
+    const Eigen::Vector3d n = (p_[size_t(f[1])] - p_[size_t(f[0])]).cross(p_[size_t(f[2])] - p_[size_t(f[0])]);
+    if (n.dot(p_[size_t(k)] - p_[size_t(f[0])]) > 0) std::swap(f[1], f[2]);
+    faces_[size_t(k)] = f;
+  }
+  auto verts = std::make_shared<std::vector<fcl::Vector3d>>(p_.begin(), p_.end());
+  auto fl = std::make_shared<std::vector<int>>();
+  for (const auto& f : faces_) {
+    fl->push_back(3);
+    for (int i : f) fl->push_back(i);
+  }
+  geom_ = std::make_shared<fcl::Convexd>(verts, 4, fl);
+  geom_->computeLocalAABB();
+  object_ = std::make_unique<fcl::CollisionObjectd>(geom_, fcl::Transform3d::Identity());
+  object_->computeAABB();
+}
+
+Points3 TetraBody3::points() const {
+  Points3 out(4, 3);
+  for (int k = 0; k < 4; ++k) out.row(k) = p_[size_t(k)].transpose();
+  return out;
+}
+
+Distance3 TetraBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+  if (opt_.method == QueryMethod::Automatic) {
+    if (const auto* s = std::get_if<Sphere>(&ob.shape)) {
+      const auto [dc, q] = point_tetra(p_, faces_, s->center);
       const Eigen::Vector3d g = q - s->center;
       const double n = g.norm();
       const Eigen::Vector3d w = n > 0 ? Eigen::Vector3d(s->center + std::min(s->radius, n) * g / n) : q;
-      return finish(dc, q, w, true);
+      return finish(dc - s->radius, q, w, true);
     }
-    if (const auto* c = std::get_if<Cylinder>(&shape)) {
-      const Eigen::Vector3d a = c->axis.normalized();
-      if (a.cross(frame.normal).norm() > par) return std::nullopt;
-      const Eigen::Vector3d cl = frame.to_local(c->center);
-      const detail::Planar p = detail::cover_disc(cover, cl.head<2>(), c->radius);
-      const double half = 0.5 * c->length;
-      const double dz = std::max(0.0, std::abs(cl.z()) - half);
-      const double zw = std::clamp(0.0, cl.z() - half, cl.z() + half);
-      // Overlapping projections: on_cover is a common point (centre or nearest cover point).
-      const Eigen::Vector2d w2 = p.distance > 0 ? p.on_other : p.on_cover;
-      return finish(combine(p.distance, dz), world2(p.on_cover), world2(w2, zw), true);
-    }
-    if (const auto* b = std::get_if<Box>(&shape)) {
-      const Eigen::Matrix3d R = b->rotation;
-      int k = -1;
-      for (int j = 0; j < 3; ++j)
-        if (R.col(j).cross(frame.normal).norm() <= par) k = j;
-      if (k < 0) return std::nullopt;
-      const int i = (k + 1) % 3, j = (k + 2) % 3;
-      const Eigen::Vector3d cl = frame.to_local(b->center);
-      const Eigen::Vector2d ai(R.col(i).dot(frame.x), R.col(i).dot(frame.y));
-      const Eigen::Vector2d aj(R.col(j).dot(frame.x), R.col(j).dot(frame.y));
-      const Eigen::Vector2d hi = 0.5 * b->size[i] * ai, hj = 0.5 * b->size[j] * aj;
-      Points2 rect(4, 2);
-      const Eigen::Vector2d c2 = cl.head<2>();
-      rect.row(0) = (c2 - hi - hj).transpose();
-      rect.row(1) = (c2 + hi - hj).transpose();
-      rect.row(2) = (c2 + hi + hj).transpose();
-      rect.row(3) = (c2 - hi + hj).transpose();
-      const detail::Planar p = detail::cover_polygon(cover, rect);
-      const double half = 0.5 * b->size[k];
-      const double dz = std::max(0.0, std::abs(cl.z()) - half);
-      const double zw = std::clamp(0.0, cl.z() - half, cl.z() + half);
-      const Eigen::Vector2d w2 = p.distance > 0 ? p.on_other : p.on_cover;
-      return finish(combine(p.distance, dz), world2(p.on_cover), world2(w2, zw), true);
-    }
-    return std::nullopt;
   }
-
-  // FCL: unsigned distance only (never the aborting signed GST_INDEP path).
-  // FCL may swap a pair internally (shape vs BVH), and FCL 0.7 reports nearest points in
-  // different frames on different paths (world for GJK and BVH-BVH, the shapes' local frames
-  // for its sphere-triangle closed form). The obstacle witness is whichever reading lies at the
-  // reported distance from the planar set `region` (2-D signed distance, witness); the planar
-  // witness is then the point of that set nearest to it (exact).
-  template <class Region>
-  std::pair<Eigen::Vector3d, Eigen::Vector2d> read_witness(const fcl::DistanceResultd& res, const fcl::CollisionObjectd& obj,
-                                                           const fcl::CollisionObjectd& mine, Region region) const {
-    const bool swapped = res.o1 != mine.collisionGeometry().get();
-    const Eigen::Vector3d raw = res.nearest_points[swapped ? 0 : 1];
-    std::pair<Eigen::Vector3d, Eigen::Vector2d> out{raw, Eigen::Vector2d::Zero()};
-    double best = std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3d& c : {raw, Eigen::Vector3d(obj.getTransform() * raw), Eigen::Vector3d(mine.getTransform() * raw)}) {
-      if (!c.allFinite()) continue;
-      const Eigen::Vector3d l = frame.to_local(c);
-      const detail::Planar p = region(Eigen::Vector2d(l.head<2>()));
-      const double err = std::abs(std::hypot(std::max(p.distance, 0.0), l.z()) - std::max(res.min_distance, 0.0));
-      if (err < best) {
-        best = err;
-        out = {c, p.on_cover};
-      }
+  fcl::DistanceResultd res;
+  fcl::distance(object_.get(), &obj, make_request(opt_), res);
+  const double dc = res.min_distance;
+  // The obstacle witness: whichever frame reading lies at the reported distance.
+  const bool swapped = res.o1 != geom_.get();
+  const Eigen::Vector3d raw = res.nearest_points[swapped ? 0 : 1];
+  Eigen::Vector3d on_obst = raw, on_cover = p_[0];
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& c : {raw, Eigen::Vector3d(obj.getTransform() * raw)}) {
+    if (!c.allFinite()) continue;
+    const auto [dq, q] = point_tetra(p_, faces_, c);
+    const double err = std::abs(std::max(dq, 0.0) - std::max(dc, 0.0));
+    if (err < best) {
+      best = err;
+      on_obst = c;
+      on_cover = q;
     }
-    return out;
   }
-
-  // FCL: unsigned distance only (never the aborting signed GST_INDEP path).
-  Distance3 fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
-    fcl::DistanceRequestd req(true, false, 0.0, 0.0, opt.gjk_tolerance,
-                              opt.solver == GjkSolver::Libccd ? fcl::GST_LIBCCD : fcl::GST_INDEP);
-    const auto cover_region = [this](const Eigen::Vector2d& q) { return detail::cover_point(cover, q); };
-    // Not for spheres: FCL's sphere-triangle closed form reports its witnesses in the shapes'
-    // local frames, which makes the pocket test below ambiguous (the fan is cheap for them).
-    if (hull_object && !std::holds_alternative<TriangleMesh>(ob.shape) && !std::holds_alternative<Sphere>(ob.shape)) {
-      // One GJK call against the cover's convex hull, the triangle T = (O, E1(1), E1(0)). The
-      // cover is T minus the convex pocket between the chord E1(0) E1(1) and the E1 chords; if
-      // T's witness lies outside the pocket it lies in the cover, and d(cover) = d(T).
-      fcl::DistanceResultd rt;
-      fcl::distance(hull_object.get(), &obj, req, rt);
-      if (rt.min_distance > 0) {
-        const auto hull_region = [this](const Eigen::Vector2d& q) {
-          const Closest2<double> c = point_polygon<double>(q, hull);
-          return detail::Planar{c.distance, c.distance < 0 ? q : Eigen::Vector2d(c.on_second), q};
-        };
-        const auto [on_obst, w] = read_witness(rt, obj, *hull_object, hull_region);
-        const double margin = 1e-9 * L + 10 * opt.gjk_tolerance;
-        if (point_polygon<double>(w, pocket).distance > margin) return finish(rt.min_distance, world2(w), on_obst, false);
-      }
-    }
-    fcl::DistanceResultd res;
-    fcl::distance(object.get(), &obj, req, res);
-    const auto [on_obst, w] = read_witness(res, obj, *object, cover_region);
-    const Eigen::Vector3d on_cover = world2(w);
-    const double dc = res.min_distance;
-    if (!(dc > 0)) {
-      // Contact or penetration (FCL's unsigned queries report -1 there, without a depth):
-      // the cover touches or enters the obstacle.
-      return finish(0, on_cover, on_cover, false);
-    }
-    if (ob.closed && inside_closed_mesh(ob, frame.origin)) {
-      // The whole cover lies inside the solid the mesh encloses: at least this deep.
-      Distance3 r = finish(0, on_cover, on_obst, false);
-      r.distance = -dc - d;
-      return r;
-    }
-    return finish(dc, on_cover, on_obst, false);
+  if (!(dc > 0)) return finish(0, on_cover, on_cover, false);
+  if (ob.closed && inside_closed_mesh(ob, anchor())) {
+    Distance3 r = finish(0, on_cover, on_obst, false);
+    r.distance = -dc - d_;
+    return r;
   }
+  return finish(dc, on_cover, on_obst, false);
+}
 
-  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
-    if (opt.method == QueryMethod::Automatic)
-      if (auto r = exact(ob.shape)) return *r;
-    return fcl_distance(ob, obj);
+}  // namespace detail
+
+// ---- the corner ----------------------------------------------------------------------------
+
+void CornerVolume3::Impl::build() {
+  parts.clear();
+  const bool straight = !(alpha > kStraight);
+  if (!partial_range()) {
+    detail::PlanarCover c = detail::make_planar_cover(straight ? 0.0 : alpha, L, opt.tolerance);
+    error = c.error;
+    parts.push_back(std::make_unique<detail::PlanarBody3>(frame, std::move(c), !straight, L, d, error, opt));
+    return;
   }
-};
+  if (straight) {
+    detail::PlanarCover c;
+    c.L = L;
+    c.polygon.resize(2, 2);
+    c.polygon << -(1 - t0) * L, 0, t1 * L, 0;
+    error = 0;
+    parts.push_back(std::make_unique<detail::PlanarBody3>(frame, std::move(c), false, L, d, 0.0, opt));
+    return;
+  }
+  // The lobes of SweepRegion::add_corner_part, in the corner frame (the same cover as the
+  // planar partial corners).
+  const CornerEnvelope<double> env(alpha, L, 0.0);
+  SweepRegion<double> lobes(0.0);
+  lobes.add_corner_part(env, CornerFrame<double>(), t0, t1, opt.tolerance);
+  error = lobes.error_bound();
+  for (const auto& piece : lobes.pieces()) {
+    detail::PlanarCover c;
+    c.alpha = alpha;
+    c.L = L;
+    c.straight = !piece.solid;
+    c.polygon = piece.points;
+    c.error = piece.error;
+    parts.push_back(std::make_unique<detail::PlanarBody3>(frame, std::move(c), false, L, d, piece.error, opt));
+  }
+}
 
-CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
-                             double link_length, double half_width, const SweptVolumeOptions& options,
-                             double max_deflection)
-    : impl_(std::make_unique<Impl>()) {
+namespace {
+void check_corner(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
+                  double link_length, double half_width, const SweptVolumeOptions& options, double max_deflection) {
   if (!finite3(previous)) raise("previous = ", vec_str(previous), ": expected finite numbers");
   if (!finite3(node)) raise("node = ", vec_str(node), ": expected finite numbers");
   if (!finite3(next)) raise("next = ", vec_str(next), ": expected finite numbers");
@@ -373,18 +655,31 @@ CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vecto
   if (!std::isfinite(options.gjk_tolerance) || !(options.gjk_tolerance > 0))
     raise("options.gjk_tolerance = ", options.gjk_tolerance, ": expected a finite value > 0");
   if (!std::isfinite(options.tolerance)) raise("options.tolerance = ", options.tolerance, ": expected a finite value");
+  if (!((node - previous).norm() > 0)) raise("|node - previous| = 0: expected a segment of positive length");
+  if (!((next - node).norm() > 0)) raise("|next - node| = 0: expected a segment of positive length");
+}
+}  // namespace
+
+CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
+                             double link_length, double half_width, const SweptVolumeOptions& options,
+                             double max_deflection)
+    : CornerVolume3(previous, node, next, link_length, half_width, CornerRange{}, options, max_deflection) {}
+
+CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
+                             double link_length, double half_width, CornerRange range,
+                             const SweptVolumeOptions& options, double max_deflection)
+    : impl_(std::make_unique<Impl>()) {
+  const double t_from = range.t_from, t_to = range.t_to;
+  check_corner(previous, node, next, link_length, half_width, options, max_deflection);
+  if (!(t_from >= 0 && t_to <= 1 && t_from <= t_to))
+    raise("corner range [t_from, t_to] = [", t_from, ", ", t_to, "]: expected 0 <= t_from <= t_to <= 1");
   const Eigen::Vector3d in = node - previous, out = next - node;
-  const double slack = 1 - 1e-9;
-  if (!(in.norm() >= slack * link_length))
-    raise("|node - previous| = ", in.norm(), ": expected >= link_length = ", link_length,
-          " (each link end must stay on its segment over the corner's slide)");
-  if (!(out.norm() >= slack * link_length))
-    raise("|next - node| = ", out.norm(), ": expected >= link_length = ", link_length,
-          " (each link end must stay on its segment over the corner's slide)");
   Impl& m = *impl_;
   m.L = link_length;
   m.d = half_width;
   m.opt = options;
+  m.t0 = t_from;
+  m.t1 = t_to;
   if (!(m.opt.tolerance > 0)) m.opt.tolerance = 1e-4 * link_length;
   const Eigen::Vector3d ex = in.normalized(), eo = out.normalized();
   const Eigen::Vector3d cr = ex.cross(eo);
@@ -392,11 +687,23 @@ CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vecto
   if (alpha > max_deflection)
     raise("corner deflection alpha = ", alpha, " rad: expected <= max_deflection = ", max_deflection,
           " (above 90 degrees the follow-the-leader slide is not continuous)");
-  m.frame.origin = node;
-  m.frame.x = ex;
   // Deflections below kStraight are rounding noise of collinear input (their region differs
   // from the segment by L tan(alpha/2)/2 < 1e-12 L): the corner is the straight capsule.
   const bool straight = !(alpha > kStraight);
+  // How far the ends travel along their segments: the trailing end's farthest point from the
+  // node is at t_from, the leading end's at t_to.
+  const CornerEnvelope<double> env(straight ? 0.0 : alpha, link_length, 0.0);
+  const double need_in = -env.trailing_end(t_from).x(), need_out = env.leading_end(t_to).norm();
+  const double slack = 1 - 1e-9;
+  if (!(in.norm() >= slack * need_in))
+    raise("|node - previous| = ", in.norm(), ": expected >= ", need_in, " (link_length = ", link_length,
+          "; the trailing link end must stay on its segment over the corner's slide)");
+  if (!(out.norm() >= slack * need_out))
+    raise("|next - node| = ", out.norm(), ": expected >= ", need_out, " (link_length = ", link_length,
+          "; the leading link end must stay on its segment over the corner's slide)");
+  m.alpha = straight ? 0.0 : alpha;
+  m.frame.origin = node;
+  m.frame.x = ex;
   Eigen::Vector3d nrm = straight ? Eigen::Vector3d::Zero() : Eigen::Vector3d(cr - cr.dot(ex) * ex);
   if (straight) {
     const Eigen::Vector3d t = std::abs(ex.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
@@ -405,17 +712,18 @@ CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vecto
   // Orthonormal by construction (y = normal x x), whatever the rounding in the inputs.
   m.frame.normal = nrm.normalized();
   m.frame.y = m.frame.normal.cross(ex).normalized();
-  m.cover = detail::make_planar_cover(straight ? 0.0 : alpha, link_length, m.opt.tolerance);
-  m.build_fcl();
+  m.build();
 }
 
 CornerVolume3::CornerVolume3(const CornerVolume3& o) : impl_(std::make_unique<Impl>()) {
   impl_->frame = o.impl_->frame;
-  impl_->cover = o.impl_->cover;
+  impl_->alpha = o.impl_->alpha;
   impl_->L = o.impl_->L;
   impl_->d = o.impl_->d;
+  impl_->t0 = o.impl_->t0;
+  impl_->t1 = o.impl_->t1;
   impl_->opt = o.impl_->opt;
-  impl_->build_fcl();
+  impl_->build();
 }
 CornerVolume3::CornerVolume3(CornerVolume3&&) noexcept = default;
 CornerVolume3& CornerVolume3::operator=(const CornerVolume3& o) {
@@ -425,52 +733,52 @@ CornerVolume3& CornerVolume3::operator=(const CornerVolume3& o) {
 CornerVolume3& CornerVolume3::operator=(CornerVolume3&&) noexcept = default;
 CornerVolume3::~CornerVolume3() = default;
 
-double CornerVolume3::alpha() const { return impl_->cover.alpha; }
+double CornerVolume3::alpha() const { return impl_->alpha; }
 double CornerVolume3::link_length() const { return impl_->L; }
 double CornerVolume3::half_width() const { return impl_->d; }
-double CornerVolume3::error_bound() const { return impl_->cover.error; }
+double CornerVolume3::error_bound() const { return impl_->error; }
+double CornerVolume3::t_from() const { return impl_->t0; }
+double CornerVolume3::t_to() const { return impl_->t1; }
+bool CornerVolume3::partial() const { return impl_->partial_range(); }
 const CornerFrame3& CornerVolume3::frame() const { return impl_->frame; }
 const SweptVolumeOptions& CornerVolume3::options() const { return impl_->opt; }
-
-Points3 CornerVolume3::cover_points() const {
-  const auto& P = impl_->cover.polygon;
-  Points3 out(P.rows(), 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) out.row(i) = impl_->world2(P.row(i).transpose()).transpose();
-  return out;
+Points3 CornerVolume3::cover_points() const { return impl_->parts.front()->points(); }
+int CornerVolume3::part_count() const { return int(impl_->parts.size()); }
+Points3 CornerVolume3::part_points(int i) const {
+  if (i < 0 || i >= part_count()) raise("part index ", i, ": expected 0..", part_count() - 1);
+  return impl_->parts[size_t(i)]->points();
 }
 
 Distance3 CornerVolume3::distance(const Shape3& obstacle) const {
-  const Prepared p = prepare(obstacle, "");
+  const detail::Prepared p = detail::prepare(obstacle, "");
   fcl::CollisionObjectd obj(p.geom, p.tf);
   obj.computeAABB();
-  return impl_->distance(p, obj);
+  Distance3 best;
+  for (const auto& part : impl_->parts) {
+    const Distance3 r = part->distance(p, obj);
+    if (r.distance < best.distance) best = r;
+  }
+  return best;
 }
 
 bool CornerVolume3::collides(const Shape3& obstacle) const { return distance(obstacle).distance <= 0; }
 
 // ---- many obstacles --------------------------------------------------------------------------
 
-struct CollisionWorld3::Impl {
-  std::vector<Shape3> shapes;
-  std::vector<Prepared> prepared;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
-
-  void build(std::vector<Shape3> in) {
-    shapes = std::move(in);
-    for (size_t i = 0; i < shapes.size(); ++i) {
-      prepared.push_back(prepare(shapes[i], detail::concat("obstacles[", i, "]: ")));
-      auto o = std::make_unique<fcl::CollisionObjectd>(prepared.back().geom, prepared.back().tf);
-      o->computeAABB();
-      o->setUserData(reinterpret_cast<void*>(i));
-      objects.push_back(std::move(o));
-    }
-    std::vector<fcl::CollisionObjectd*> raw;
-    for (auto& o : objects) raw.push_back(o.get());
-    manager.registerObjects(raw);
-    manager.setup();
+void CollisionWorld3::Impl::build(std::vector<Shape3> in) {
+  shapes = std::move(in);
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    prepared.push_back(detail::prepare(shapes[i], detail::concat("obstacles[", i, "]: ")));
+    auto o = std::make_unique<fcl::CollisionObjectd>(prepared.back().geom, prepared.back().tf);
+    o->computeAABB();
+    o->setUserData(reinterpret_cast<void*>(i));
+    objects.push_back(std::move(o));
   }
-};
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (auto& o : objects) raw.push_back(o.get());
+  manager.registerObjects(raw);
+  manager.setup();
+}
 
 CollisionWorld3::CollisionWorld3(std::vector<Shape3> obstacles) : impl_(std::make_unique<Impl>()) {
   impl_->build(std::move(obstacles));
@@ -502,51 +810,73 @@ const std::vector<Shape3>& CollisionWorld3::obstacles() const { return impl_->sh
 
 namespace {
 struct NearestData {
-  const CornerVolume3::Impl* corner;
-  const std::vector<Prepared>* prepared;
-  const fcl::CollisionObjectd* corner_object;
+  const detail::Body3* body;
+  const std::vector<detail::Prepared>* prepared;
   Distance3 best;
 };
 
 bool nearest_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata, double& dist) {
   auto* data = static_cast<NearestData*>(cdata);
-  const fcl::CollisionObjectd* ob = o1 == data->corner_object ? o2 : o1;
-  const auto i = reinterpret_cast<std::size_t>(ob->getUserData());
-  Distance3 r = data->corner->distance((*data->prepared)[i], *ob);
-  if (r.distance < data->best.distance) {
-    data->best = r;
-    data->best.index = int(i);
+  const double d = data->body->half_width();
+  const fcl::CollisionObjectd* mine = &data->body->object();
+  const fcl::CollisionObjectd* ob = o1 == mine ? o2 : o1;
+  // The broad phase prunes by bounding-box distance to the (ungrown) cover; an obstacle whose
+  // box is no nearer than the best so far (or the caller's bound) is skipped here too.
+  if (mine->getAABB().distance(ob->getAABB()) - d < data->best.distance) {
+    const auto i = reinterpret_cast<std::size_t>(ob->getUserData());
+    Distance3 r = data->body->distance((*data->prepared)[i], *ob);
+    if (r.distance < data->best.distance) {
+      data->best = r;
+      data->best.index = int(i);
+    }
   }
-  // The broad phase prunes by bounding-box distance to the (ungrown) cover.
-  dist = data->best.distance + data->corner->d;
-  return data->best.distance + data->corner->d <= 0;  // contact found: stop
+  dist = data->best.distance + d;
+  return data->best.distance + d <= 0;  // contact found: stop
 }
 }  // namespace
 
-Distance3 CollisionWorld3::nearest(const CornerVolume3& corner) const {
-  NearestData data{&corner.impl(), &impl_->prepared, corner.impl().object.get(), Distance3{}};
-  if (impl_->shapes.empty()) return data.best;
-  impl_->manager.distance(corner.impl().object.get(), &data, nearest_callback);
+Distance3 detail::nearest(const CollisionWorld3& world, const detail::Body3& body, double bound) {
+  NearestData data{&body, &world.impl().prepared, Distance3{}};
+  data.best.distance = bound;
+  if (world.impl().shapes.empty()) return data.best;
+  world.impl().manager.distance(const_cast<fcl::CollisionObjectd*>(&body.object()), &data, nearest_callback);
+  if (data.best.index < 0) data.best.distance = std::numeric_limits<double>::infinity();
   return data.best;
+}
+
+Distance3 CollisionWorld3::nearest(const CornerVolume3& corner) const {
+  Distance3 best;
+  for (const auto& part : corner.impl().parts) {
+    const Distance3 r = detail::nearest(*this, *part, best.distance);
+    if (r.distance < best.distance) best = r;
+    if (best.distance + corner.half_width() <= 0) break;
+  }
+  return best;
 }
 
 Distance3 CollisionWorld3::nearest_naive(const CornerVolume3& corner) const {
   Distance3 best;
-  for (size_t i = 0; i < impl_->prepared.size(); ++i) {
-    Distance3 r = corner.impl().distance(impl_->prepared[i], *impl_->objects[i]);
-    if (r.distance < best.distance) {
-      best = r;
-      best.index = int(i);
+  for (size_t i = 0; i < impl_->prepared.size(); ++i)
+    for (const auto& part : corner.impl().parts) {
+      Distance3 r = part->distance(impl_->prepared[i], *impl_->objects[i]);
+      if (r.distance < best.distance) {
+        best = r;
+        best.index = int(i);
+      }
     }
-  }
   return best;
 }
 
 std::vector<Distance3> CollisionWorld3::distances(const CornerVolume3& corner) const {
   std::vector<Distance3> out;
   for (size_t i = 0; i < impl_->prepared.size(); ++i) {
-    out.push_back(corner.impl().distance(impl_->prepared[i], *impl_->objects[i]));
-    out.back().index = int(i);
+    Distance3 best;
+    for (const auto& part : corner.impl().parts) {
+      const Distance3 r = part->distance(impl_->prepared[i], *impl_->objects[i]);
+      if (r.distance < best.distance) best = r;
+    }
+    best.index = int(i);
+    out.push_back(best);
   }
   return out;
 }

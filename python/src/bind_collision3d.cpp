@@ -1,6 +1,7 @@
 // 3-D corner swept volumes against 3-D obstacles (collision/swept_volume3.hpp).
 #include "bindings.hpp"
 
+#include "hrmplan/collision/motion_sweep3.hpp"
 #include "hrmplan/collision/swept_volume3.hpp"
 #include "hrmplan/core/error.hpp"
 
@@ -98,6 +99,17 @@ Shape3 to_shape(const py::handle& o) {
   detail::raise("obstacle: expected a Sphere, Cylinder, Box or Mesh, got ", std::string(py::str(py::type::of(o))));
 }
 
+py::dict clearance_dict(const MotionClearance3& r) {
+  py::dict d;
+  d["distance"] = r.distance;
+  d["obstacle"] = r.obstacle;
+  d["piece"] = r.piece;
+  d["on_body"] = Eigen::Vector3d(r.on_body);
+  d["on_obstacle"] = Eigen::Vector3d(r.on_obstacle);
+  d["exact"] = r.exact;
+  return d;
+}
+
 py::dict results_dict(const std::vector<Distance3>& r) {
   const py::ssize_t n = py::ssize_t(r.size());
   py::array_t<double> dist(n), on_body({n, py::ssize_t(3)}), on_obst({n, py::ssize_t(3)});
@@ -149,14 +161,17 @@ void bind_collision3d(py::module_& m) {
                             "cylinders/boxes normal to the corner plane, FCL otherwise (method='fcl': FCL throughout).")
       .def(py::init([](const py::object& previous, const py::object& node, const py::object& next, double link_length,
                        double half_width, double tolerance, const std::string& method, const std::string& solver,
-                       double gjk_tolerance, double max_deflection) {
+                       double gjk_tolerance, double max_deflection, double t_from, double t_to) {
              return CornerVolume3(vec3(previous, "previous"), vec3(node, "node"), vec3(next, "next"), link_length,
-                                  half_width, make_options(tolerance, method, solver, gjk_tolerance), max_deflection);
+                                  half_width, CornerRange{t_from, t_to},
+                                  make_options(tolerance, method, solver, gjk_tolerance), max_deflection);
            }),
            "previous"_a, "node"_a, "next"_a, "link_length"_a, "half_width"_a, py::kw_only(), "tolerance"_a = 0.0,
            "method"_a = "automatic", "solver"_a = "libccd", "gjk_tolerance"_a = 1e-9,
-           "max_deflection"_a = 1.5707963267948966,
-           "previous, node, next: (3,) points (scene unit); both segments >= link_length.\n"
+           "max_deflection"_a = 1.5707963267948966, "t_from"_a = 0.0, "t_to"_a = 1.0,
+           "previous, node, next: (3,) points (scene unit); both segments >= link_length (or, for a partial\n"
+           "corner, as long as the travelled parts). t_from, t_to: the covered part of the slide in\n"
+           "t = theta/alpha (0 <= t_from <= t_to <= 1; [0, 1] is the full corner, else two lobes).\n"
            "half_width: link radius d_w >= 0. tolerance: cover chord error (<= 0: 1e-4 link_length).\n"
            "method: 'automatic' | 'fcl'; solver: 'libccd' | 'indep' (FCL GJK); gjk_tolerance: FCL's GJK\n"
            "stopping tolerance (absolute). max_deflection: joint limit in (0, pi/2].")
@@ -164,6 +179,11 @@ void bind_collision3d(py::module_& m) {
       .def_property_readonly("link_length", &CornerVolume3::link_length, "L")
       .def_property_readonly("half_width", &CornerVolume3::half_width, "d_w")
       .def_property_readonly("error_bound", &CornerVolume3::error_bound, "Hausdorff excess of the cover over the region")
+      .def_property_readonly("t_from", &CornerVolume3::t_from, "start of the covered slide (t = theta/alpha)")
+      .def_property_readonly("t_to", &CornerVolume3::t_to, "end of the covered slide")
+      .def_property_readonly("partial", &CornerVolume3::partial, "True unless [t_from, t_to] = [0, 1]")
+      .def_property_readonly("part_count", &CornerVolume3::part_count, "number of cover parts (1, or 2 lobes)")
+      .def("part_points", &CornerVolume3::part_points, "i"_a, "vertices of cover part i, (N, 3) world (2 rows: a segment)")
       .def_property_readonly("cover_points", &CornerVolume3::cover_points,
                              "cover polygon O, E1(1), ..., E1(0), shape (K+2, 3), world (2 points for alpha = 0)")
       .def_property_readonly("frame", [](const CornerVolume3& c) {
@@ -228,6 +248,76 @@ void bind_collision3d(py::module_& m) {
       .def("collides", [](const CollisionWorld3& w, const CornerVolume3& c) { return w.collides(c); }, "corner"_a,
            py::call_guard<py::gil_scoped_release>(),
            "True when the body touches or overlaps any obstacle.");
+
+  py::class_<MotionSweep3>(m, "MotionSweep3",
+                           "The set swept by all links of a 3-D follow-the-leader motion (node chain `path`, tip from\n"
+                           "path[links] to the last node, or the arcs [tip_from, tip_to] from path[0]) as conservative\n"
+                           "cover pieces: corners (in their plane), partial-corner lobes, straddle hulls, segments.\n"
+                           "Distances are never larger than the true clearance of the moving capsules and at most\n"
+                           "error_bound + guard smaller (guard only on GJK answers).")
+      .def(py::init([](const py::object& path, int links, double link_length, double half_width, double tip_from,
+                       double tip_to, double tolerance, const std::string& method, const std::string& solver,
+                       double gjk_tolerance, double max_deflection) {
+             const Arr a = rows_of(path, "path", {3}, "a (K, 3)");
+             FollowTheLeader<double, 3>::Points P(a.shape(0), 3);
+             std::copy(a.data(), a.data() + a.size(), P.data());
+             const SweptVolumeOptions o = make_options(tolerance, method, solver, gjk_tolerance);
+             py::gil_scoped_release release;
+             const FollowTheLeader<double, 3> motion(P, links, link_length, NodeSpacing::any, max_deflection);
+             return MotionSweep3(motion, half_width, o, tip_from, tip_to);
+           }),
+           "path"_a, "links"_a, "link_length"_a, "half_width"_a, py::kw_only(), "tip_from"_a = std::nan(""),
+           "tip_to"_a = std::nan(""), "tolerance"_a = 0.0, "method"_a = "automatic", "solver"_a = "libccd",
+           "gjk_tolerance"_a = 1e-9, "max_deflection"_a = 1.5707963267948966,
+           "path: (K, 3) node chain (the start backbone's links+1 points, then the tip's nodes; any spacing).\n"
+           "half_width: link radius d_w. tip_from, tip_to: tip arcs from path[0] (NaN: the whole motion).\n"
+           "tolerance: cover excess (<= 0: 1e-4 link_length). method/solver/gjk_tolerance as CornerVolume3.")
+      .def_property_readonly("error_bound", &MotionSweep3::error_bound, "largest piece excess over the true sweep")
+      .def_property_readonly("guard", &MotionSweep3::guard, "subtracted from every GJK answer")
+      .def_property_readonly("half_width", &MotionSweep3::half_width, "d_w")
+      .def_property_readonly("piece_count", &MotionSweep3::piece_count, "number of pieces")
+      .def_property_readonly("stats", [](const MotionSweep3& s) {
+        py::dict d;
+        d["full_corners"] = s.stats().full_corners;
+        d["partial_corners"] = s.stats().partial_corners;
+        d["segments"] = s.stats().segments;
+        d["straddle_hulls"] = s.stats().straddle_hulls;
+        return d;
+      }, "piece counts: dict full_corners, partial_corners, segments, straddle_hulls")
+      .def("piece_kind", [](const MotionSweep3& s, int i) {
+        switch (s.piece_kind(i)) {
+          case Sweep3PieceKind::Corner: return "corner";
+          case Sweep3PieceKind::Lobe: return "lobe";
+          case Sweep3PieceKind::Hull: return "hull";
+          default: return "segment";
+        }
+      }, "i"_a, "'corner' | 'lobe' | 'hull' | 'segment'")
+      .def("piece_node", &MotionSweep3::piece_node, "i"_a, "node of a corner or lobe piece, else -1")
+      .def("piece_points", &MotionSweep3::piece_points, "i"_a, "vertices of piece i, (N, 3) world")
+      .def("distance", [](const MotionSweep3& s, const py::object& o) {
+        const Shape3 shape = to_shape(o);
+        MotionClearance3 r;
+        {
+          py::gil_scoped_release release;
+          r = s.distance(shape);
+        }
+        return clearance_dict(r);
+      }, "obstacle"_a, "Signed distance to one obstacle: dict distance, obstacle (-1), piece, on_body, on_obstacle, exact.");
+
+  m.def(
+      "motion_clearance",
+      [](const MotionSweep3& s, const CollisionWorld3& w, bool naive) {
+        MotionClearance3 r;
+        {
+          py::gil_scoped_release release;
+          r = naive ? motion_clearance_naive(s, w) : motion_clearance(s, w);
+        }
+        return clearance_dict(r);
+      },
+      "sweep"_a, "world"_a, py::kw_only(), "naive"_a = false,
+      "Nearest obstacle of `world` to the swept motion (broad phase; naive=True: loop over everything):\n"
+      "dict distance (signed; +inf for an empty world), obstacle, piece, on_body (3,), on_obstacle (3,), exact.\n"
+      "Stops at the first contact found.");
 
   m.def(
       "chain_corner_distances",

@@ -109,6 +109,13 @@ struct Distance3 {
   bool exact = false;      ///< true when a closed form answered (no GJK error)
 };
 
+/// The part of a corner's slide a CornerVolume3 covers, in t = theta/alpha (CornerEnvelope's
+/// sample parameter: 0 = the link on the incoming segment, 1 = on the outgoing one).
+struct CornerRange {
+  double t_from = 0;  ///< start, in [0, t_to]
+  double t_to = 1;    ///< end, in [t_from, 1]
+};
+
 /// Orthonormal frame of a corner (world): see the file comment.
 struct CornerFrame3 {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< the corner node G_i
@@ -141,6 +148,18 @@ public:
   CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
                 double link_length, double half_width, const SweptVolumeOptions& options = {},
                 double max_deflection = 1.5707963267948966);
+  /// A partial corner: only the part t = theta/alpha in [range.t_from, range.t_to] of the slide (the start
+  /// or end of a motion, or a segment shorter than L). Covered like LinkSweep's partial corners:
+  /// the two lobes swept by the link's trailing and leading parts (bounded by the end traces, the
+  /// extreme links and E1), E1 by chords; error_bound() as for the full corner. For alpha = 0 the
+  /// cover is the segment from -(1 - t_from) L to t_to L along x. The segments need only be as
+  /// long as the travelled parts: |node - previous| >= L sin(alpha - theta_from) / sin(alpha)
+  /// (the trailing end's farthest point) and |next - node| >= L sin(theta_to) / sin(alpha)
+  /// (1e-9 relative slack). t_from = 0, t_to = 1 is the full corner (same cover, same answers).
+  /// \throws InvalidArgument as the full constructor, and for t outside 0 <= t_from <= t_to <= 1
+  CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vector3d& node, const Eigen::Vector3d& next,
+                double link_length, double half_width, CornerRange range,
+                const SweptVolumeOptions& options = {}, double max_deflection = 1.5707963267948966);
   CornerVolume3(const CornerVolume3&);
   CornerVolume3(CornerVolume3&&) noexcept;
   CornerVolume3& operator=(const CornerVolume3&);
@@ -153,9 +172,17 @@ public:
   double error_bound() const;    ///< Hausdorff excess of the cover over the centreline region (<= tolerance)
   const CornerFrame3& frame() const;  ///< the corner frame
   const SweptVolumeOptions& options() const;  ///< the settings it was built with (tolerance resolved)
+  double t_from() const;         ///< start of the covered slide (t = theta/alpha), 0 for a full corner
+  double t_to() const;           ///< its end, 1 for a full corner
+  bool partial() const;          ///< true unless [t_from, t_to] = [0, 1]
   /// The cover polygon in the corner plane (world): O, E1(1), ..., E1(0), (K + 2) x 3; for
-  /// alpha = 0 the two ends of the segment, 2 x 3.
+  /// alpha = 0 the two ends of the segment, 2 x 3. Partial corners: part_points(0) (the
+  /// trailing lobe; see part_points for both).
   Points3 cover_points() const;
+  /// Number of cover parts: 1 for a full or straight corner, 1 or 2 lobes for a partial one.
+  int part_count() const;
+  /// Vertices of cover part i (world): a polygon (solid, >= 3 rows) or a segment (2 rows).
+  Points3 part_points(int i) const;
 
   /// Signed distance between the swept body and one obstacle (see the file comment).
   /// \throws InvalidArgument for a degenerate shape (non-positive size, zero axis, bad rotation,
@@ -205,8 +232,10 @@ public:
   /// True when the body touches or overlaps any obstacle; first such index in `hit` (optional).
   bool collides(const CornerVolume3& corner, int* hit = nullptr) const;
 
+  struct Impl;  ///< private (FCL objects); public only so that the library's sources can reach it
+  const Impl& impl() const { return *impl_; }
+
 private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

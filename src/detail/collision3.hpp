@@ -1,0 +1,152 @@
+#pragma once
+// The private side of the 3-D collision queries (swept_volume3.cpp, motion_sweep3.cpp): prepared
+// obstacles (FCL objects, a ray tree for inside tests of closed meshes) and the swept bodies the
+// queries take (a planar piece in its plane, or a tetrahedral hull), each grown by d_w.
+//
+// FCL types stay in the library's sources (toolchain-notes: Eigen alignment across library
+// boundaries); nothing here is installed.
+
+#include "hrmplan/collision/swept_volume3.hpp"
+
+#include "planar_cover.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace hrmplan::detail {
+
+// An axis-aligned bounding-box tree over a mesh's triangles for ray-parity inside tests
+// (O(log F) per ray instead of a loop over every triangle).
+struct RayTree {
+  struct Node {
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    int left = -1, right = -1;  // children (inner node), or -1
+    int begin = 0, end = 0;     // triangle range in `order` (leaf)
+  };
+  std::vector<Node> nodes;
+  std::vector<int> order;  // triangle indices, grouped by leaf
+  void build(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& t);
+  // Number of triangles the ray q + s dir (s > 0) crosses.
+  int crossings(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& t,
+                const Eigen::Vector3d& q, const Eigen::Vector3d& dir) const;
+};
+
+// Everything a query needs about one obstacle, built once.
+struct Prepared {
+  Shape3 shape;
+  std::shared_ptr<fcl::CollisionGeometryd> geom;
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  // Triangle meshes: whether the mesh is closed (then it bounds a solid), for inside tests.
+  bool closed = false;
+  std::vector<Eigen::Vector3d> tv;     // mesh vertices (world)
+  std::vector<std::array<int, 3>> tt;  // mesh triangles
+  RayTree rays;                        // closed meshes only
+};
+
+// Validates and prepares one shape; `where` prefixes error messages (e.g. "obstacles[3]: ").
+Prepared prepare(Shape3 shape, const std::string& where);
+
+// Ray-parity inside test for a closed mesh (a fixed generic direction: a ray through an edge is
+// practically impossible with it and would only flip a verdict on a measure-zero set).
+bool inside_closed_mesh(const Prepared& m, const Eigen::Vector3d& q);
+
+// A swept body: a connected conservative cover of link centrelines, grown by d_w. distance()
+// follows swept_volume3.hpp's sign rules; results from GJK have exact == false.
+class Body3 {
+public:
+  virtual ~Body3() = default;
+  virtual Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const = 0;
+  const fcl::CollisionObjectd& object() const { return *object_; }
+  double half_width() const { return d_; }
+  double error() const { return error_; }  // Hausdorff excess over the centreline sweep it covers
+  // Some point of the cover (for inside tests: a connected cover that does not touch a closed
+  // mesh's surface lies wholly inside or wholly outside it).
+  virtual Eigen::Vector3d anchor() const = 0;
+  virtual Points3 points() const = 0;  // the cover's vertices (world)
+
+protected:
+  Distance3 finish(double centre_dist, const Eigen::Vector3d& on_cover, const Eigen::Vector3d& on_obst, bool exact) const;
+  // Shared FCL tail: unsigned distance from `mine` to the obstacle, contact and closed-mesh
+  // containment handled; `region` maps a world point to its nearest cover point and distance.
+  SweptVolumeOptions opt_;
+  double d_ = 0, error_ = 0, L_ = 1;
+  std::shared_ptr<fcl::CollisionGeometryd> geom_;
+  std::unique_ptr<fcl::CollisionObjectd> object_;
+};
+
+// A planar cover in the plane of `frame`: one polygon (solid; a corner's E1 chord polygon, a lobe
+// of a partial corner, a planar hull) or one segment (a straight part), in frame coordinates.
+class PlanarBody3 final : public Body3 {
+public:
+  // `corner`: the polygon is a full corner's cover O, E1(1), ..., E1(0) (a fan from vertex 0,
+  // and the one-GJK hull shortcut); otherwise any simple polygon (ear-clipped) or 2 points.
+  PlanarBody3(const CornerFrame3& frame, detail::PlanarCover cover, bool corner, double L, double d, double error,
+              const SweptVolumeOptions& opt);
+  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const override;
+  Eigen::Vector3d anchor() const override { return world2(cover_.polygon.row(0).transpose()); }
+  Points3 points() const override;
+  const CornerFrame3& frame() const { return frame_; }
+  const detail::PlanarCover& cover() const { return cover_; }
+  std::optional<Distance3> exact(const Shape3& shape) const;
+
+private:
+  Eigen::Vector3d world2(const Eigen::Vector2d& q, double h = 0) const { return frame_.to_world({q.x(), q.y(), h}); }
+  Distance3 fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const;
+  template <class Region>
+  std::pair<Eigen::Vector3d, Eigen::Vector2d> read_witness(const fcl::DistanceResultd& res, const fcl::CollisionObjectd& obj,
+                                                           const fcl::CollisionObjectd& mine, Region region) const;
+  CornerFrame3 frame_;
+  detail::PlanarCover cover_;
+  std::unique_ptr<fcl::CollisionObjectd> hull_object_;  // full corners: the hull triangle T
+  Points2 hull_, pocket_;
+};
+
+// The convex hull of 4 points that do not lie in one plane (a tetrahedron): the cover of a
+// short stretch of a link whose ends slide on two skew segments.
+class TetraBody3 final : public Body3 {
+public:
+  TetraBody3(const std::array<Eigen::Vector3d, 4>& p, double L, double d, double error, const SweptVolumeOptions& opt);
+  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const override;
+  Eigen::Vector3d anchor() const override { return p_[0]; }
+  Points3 points() const override;
+
+private:
+  std::array<Eigen::Vector3d, 4> p_;
+  std::array<std::array<int, 3>, 4> faces_{};  // outward
+};
+
+// Nearest obstacle of `world` to `body` through the broad phase. Obstacles whose bounding box is
+// at least `bound` + d_w from the body's are skipped (pass +inf for none); when nothing is nearer
+// than `bound` the result has distance +inf, index -1.
+Distance3 nearest(const CollisionWorld3& world, const Body3& body, double bound);
+
+}  // namespace hrmplan::detail
+
+namespace hrmplan {
+
+struct CornerVolume3::Impl {
+  CornerFrame3 frame;
+  double alpha = 0, L = 1, d = 0, t0 = 0, t1 = 1, error = 0;
+  SweptVolumeOptions opt;
+  std::vector<std::unique_ptr<detail::PlanarBody3>> parts;  // the full cover, or the two lobes
+  bool partial_range() const { return !(t0 == 0 && t1 == 1); }
+  void build();
+};
+
+struct CollisionWorld3::Impl {
+  std::vector<Shape3> shapes;
+  std::vector<detail::Prepared> prepared;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  void build(std::vector<Shape3> in);
+};
+
+}  // namespace hrmplan
