@@ -683,10 +683,13 @@ CornerVolume3::CornerVolume3(const Eigen::Vector3d& previous, const Eigen::Vecto
   if (!(m.opt.tolerance > 0)) m.opt.tolerance = 1e-4 * link_length;
   const Eigen::Vector3d ex = in.normalized(), eo = out.normalized();
   const Eigen::Vector3d cr = ex.cross(eo);
-  const double alpha = std::atan2(cr.norm(), ex.dot(eo));
-  if (alpha > max_deflection)
+  double alpha = std::atan2(cr.norm(), ex.dot(eo));
+  // 1e-12 rad of slack: a 90-degree corner built from rounded points (a motion's own check
+  // allows as much) must not be rejected; it is then evaluated at the limit (an O(1e-12 L) change).
+  if (alpha > max_deflection + 1e-12)
     raise("corner deflection alpha = ", alpha, " rad: expected <= max_deflection = ", max_deflection,
           " (above 90 degrees the follow-the-leader slide is not continuous)");
+  alpha = std::min(alpha, max_deflection);
   // Deflections below kStraight are rounding noise of collinear input (their region differs
   // from the segment by L tan(alpha/2)/2 < 1e-12 L): the corner is the straight capsule.
   const bool straight = !(alpha > kStraight);
