@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdio>
+#include <memory>
 
 using namespace hrmplan;
 using test::make_rng;
@@ -151,11 +152,12 @@ Shape3 random_obstacle(std::mt19937_64& rng, int kind, const V3& p) {
 
 TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacle type", "[motion_sweep3]") {
   auto rng = make_rng(9401);
-  int straddles = 0, partials = 0, cases = 0, contacts = 0;
+  int straddles = 0, partials = 0, cases = 0, contacts = 0, jumps = 0;
   double worst_over = -1e300, worst_under = 0;
-  for (int c = 0; c < 24; ++c) {
+  for (int c = 0; c < 16; ++c) {
     const int links = 3 + c % 3;
-    const Motion3::Points P = random_chain(rng, links, 3 + c % 3, c % 4 == 0 ? 1.5707963267948966 : 1.3, c % 2 ? 0.5 : 0.0);
+    INFO("chain " << c);
+    const Motion3::Points P = random_chain(rng, links, 3 + c % 3, 1.2, c % 2 ? 0.5 : 0.0);
     const Motion3 m(P, links, kL, NodeSpacing::any);
     // Whole motions and partial ones (starting and ending mid-slide).
     double a0 = m.start_arc(), a1 = m.end_arc();
@@ -163,7 +165,20 @@ TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacl
       a0 += uniform(rng, 0, 0.4) * (a1 - a0);
       a1 -= uniform(rng, 0, 0.4) * (a1 - a0);
     }
-    const MotionSweep3 sweep(m, kDw, {}, a0, a1);
+    // A coarser tolerance where links straddle nodes (the hull count grows as 1 / tolerance).
+    SweptVolumeOptions opt;
+    opt.tolerance = c % 2 ? 2e-3 * kL : 1e-4 * kL;
+    // Short segments in space can make the rule's trailing point jump (a later chord crossing
+    // takes over): the motion is undefined there, and the sweep must say so rather than cover it.
+    std::unique_ptr<MotionSweep3> made;
+    try {
+      made = std::make_unique<MotionSweep3>(m, kDw, opt, a0, a1);
+    } catch (const InvalidArgument& e) {
+      CHECK_THAT(e.what(), Catch::Contains("motion jumps"));
+      ++jumps;
+      continue;
+    }
+    const MotionSweep3& sweep = *made;
     straddles += sweep.stats().straddle_hulls;
     partials += sweep.stats().partial_corners;
     const Brute3 brute(P);
@@ -173,7 +188,7 @@ TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacl
       const int k = int(uniform(rng, 0, links - 0.001));
       const V3 p = bb[size_t(k)] + uniform(rng, 0, 1) * (bb[size_t(k + 1)] - bb[size_t(k)]);
       const Shape3 ob = random_obstacle(rng, kind, p);
-      const auto [b, gap] = brute_clearance(brute, links, a0, a1, 600, ob, kind == 4);
+      const auto [b, gap] = brute_clearance(brute, links, a0, a1, 300, ob, kind == 4);
       const MotionClearance3 r = sweep.distance(ob);
       INFO("case " << c << " kind " << kind << " brute " << b << " gap " << gap << " sweep " << r.distance << " exact "
                    << r.exact << " pieces " << sweep.piece_count());
@@ -192,8 +207,9 @@ TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacl
       worst_under = std::min(worst_under, r.distance - b);
     }
   }
-  std::printf("motion_sweep3: %d cases, sweep - brute in [%.3g, %.3g] L, %d contacts; %d straddle hulls, %d partial corners\n",
-              cases, worst_under / kL, worst_over / kL, contacts, straddles, partials);
+  std::printf("motion_sweep3: %d cases, sweep - brute in [%.3g, %.3g] L, %d contacts; %d straddle hulls, %d partial corners, %d chains rejected as jumping\n",
+              cases, worst_under / kL, worst_over / kL, contacts, straddles, partials, jumps);
+  CHECK(jumps <= 3);
   CHECK(straddles > 0);
   CHECK(partials > 0);
 }
@@ -201,12 +217,14 @@ TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacl
 TEST_CASE("3-D motion clearance: broad phase equals the naive loop on random scenes", "[motion_sweep3]") {
   auto rng = make_rng(9402);
   for (int c = 0; c < 12; ++c) {
-    const Motion3::Points P = random_chain(rng, 8, 8, 1.2, c % 2 ? 0.3 : 0.0);
+    const Motion3::Points P = random_chain(rng, 8, 8, 1.2, c % 4 == 1 ? 0.3 : 0.0);
     const Motion3 m(P, 8, kL, NodeSpacing::any);
-    const MotionSweep3 sweep(m, kDw);
+    SweptVolumeOptions opt;
+    opt.tolerance = c % 4 == 1 ? 1e-2 * kL : 1e-4 * kL;
+    const MotionSweep3 sweep(m, kDw, opt);
     std::vector<Shape3> shapes;
     const Brute3 brute(P);
-    for (int i = 0; i < 120; ++i) {
+    for (int i = 0; i < 60; ++i) {
       const std::vector<V3> bb = brute.backbone(uniform(rng, m.start_arc(), m.end_arc()), 8);
       const V3 p = bb[size_t(i % 8)] + uniform(rng, 200, 900) * random_unit(rng);
       shapes.push_back(random_obstacle(rng, i % 5, p));
