@@ -2,12 +2,20 @@
 // through the broad phase (FCL throughout, and the automatic mix of exact closed forms and FCL).
 // Each fixture also reports, as counters, the largest disagreement with the exact planar path
 // on the same extruded scene (cylinders normal to the corner plane), in units of L.
+#include "hrmplan/collision/motion_sweep3.hpp"
 #include "hrmplan/collision/swept_volume3.hpp"
+#include "hrmplan/io/scene_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
+#include <array>
+#include <vector>
 
 using namespace hrmplan;
 
@@ -105,5 +113,77 @@ void BM_BuildCorner(benchmark::State& st) {
 BENCHMARK(BM_BuildCorner)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// A closed tube (a casing-like annulus wall) of about 10^4 triangles round a corner: radius
+// 600 mm, length 1200 mm, n x m quads split in two, caps fanned; the corner sits inside it
+// 100-200 mm from the wall.
+TriangleMesh tube(int n, int m) {
+  TriangleMesh t;
+  t.vertices.resize(n * (m + 1) + 2, 3);
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * 3.141592653589793 * i / n;
+      t.vertices.row(j * n + i) << 600 * std::cos(a), 600 * std::sin(a), -600 + 1200.0 * j / m;
+    }
+  const int c0 = n * (m + 1), c1 = c0 + 1;
+  t.vertices.row(c0) << 0, 0, -600;
+  t.vertices.row(c1) << 0, 0, 600;
+  std::vector<std::array<int, 3>> f;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * n + i, b = j * n + (i + 1) % n, c = a + n, d = b + n;
+      f.push_back({a, b, d});
+      f.push_back({a, d, c});
+    }
+  for (int i = 0; i < n; ++i) {
+    f.push_back({c0, (i + 1) % n, i});
+    f.push_back({c1, m * n + i, m * n + (i + 1) % n});
+  }
+  t.triangles.resize(Eigen::Index(f.size()), 3);
+  for (size_t k = 0; k < f.size(); ++k) t.triangles.row(Eigen::Index(k)) << f[k][0], f[k][1], f[k][2];
+  return t;
+}
+
+// One corner against a 10^4-triangle closed mesh: FCL's BVH (exact triangle distances) and
+// the ray-tree inside test. The corner lies inside the solid tube: a contact answer would be
+// a bug, so the distance is reported as a counter (negative: the cover is inside the solid).
+void BM_CornerMesh10k(benchmark::State& st) {
+  const TriangleMesh t = tube(100, 50);
+  const CollisionWorld3 w(std::vector<Shape3>{t});
+  const CornerVolume3 c(Eigen::Vector3d(300, -kL, 0), Eigen::Vector3d(300, 0, 0), Eigen::Vector3d(300 + kL * std::sin(1.2), kL * std::cos(1.2), 50),
+                        kL, kDw);
+  Distance3 r;
+  for (auto _ : st) benchmark::DoNotOptimize(r = w.nearest(c));
+  st.counters["triangles"] = double(t.triangles.rows());
+  st.counters["distance"] = r.distance;
+}
+BENCHMARK(BM_CornerMesh10k)->Unit(benchmark::kMicrosecond);
+
+// The whole motion of the strut-gate example plan (/work/shared/spec/examples: two casing
+// meshes + 26 strut cylinders) against its scene: MotionSweep3 construction and the clearance.
+void BM_MotionStrutGate(benchmark::State& st) {
+  const std::string dir = "/work/shared/spec/examples/";
+  const Scene3 scene = read_scene3(dir + "strut-gate.scene.json");
+  const CollisionWorld3 w(scene);
+  std::ifstream in(dir + "strut-gate.plan.json");
+  const nlohmann::json plan = nlohmann::json::parse(in);
+  const auto& path = plan.at("path");
+  FollowTheLeader<double, 3>::Points P(Eigen::Index(path.size()), 3);
+  for (size_t i = 0; i < path.size(); ++i)
+    for (int k = 0; k < 3; ++k) P(Eigen::Index(i), k) = path[i][size_t(k)].get<double>();
+  const FollowTheLeader<double, 3> m(P, scene.robot.links, scene.robot.link_length, NodeSpacing::any);
+  MotionClearance3 r;
+  int pieces = 0;
+  for (auto _ : st) {
+    const MotionSweep3 s(m, scene.robot.half_width);
+    benchmark::DoNotOptimize(r = motion_clearance(s, w));
+    pieces = s.piece_count();
+  }
+  st.counters["nodes"] = double(P.rows());
+  st.counters["pieces"] = pieces;
+  st.counters["obstacles"] = w.size();
+  st.counters["distance"] = r.distance;
+}
+BENCHMARK(BM_MotionStrutGate)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
