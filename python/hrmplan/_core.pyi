@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'PlanFrame', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_plan', 'parse_scene', 'plan', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'PlanFrame', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_plan', 'parse_scene', 'plan', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1259,9 +1259,11 @@ class CornerVolume3:
     Distances are distance(cover, obstacle) - d_w; exact closed forms for spheres and for
     cylinders/boxes normal to the corner plane, FCL otherwise (method='fcl': FCL throughout).
     """
-    def __init__(self, previous: typing.Any, node: typing.Any, next: typing.Any, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+    def __init__(self, previous: typing.Any, node: typing.Any, next: typing.Any, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, t_from: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_to: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         """
-        previous, node, next: (3,) points (scene unit); both segments >= link_length.
+        previous, node, next: (3,) points (scene unit); both segments >= link_length (or, for a partial
+        corner, as long as the travelled parts). t_from, t_to: the covered part of the slide in
+        t = theta/alpha (0 <= t_from <= t_to <= 1; [0, 1] is the full corner, else two lobes).
         half_width: link radius d_w >= 0. tolerance: cover chord error (<= 0: 1e-4 link_length).
         method: 'automatic' | 'fcl'; solver: 'libccd' | 'indep' (FCL GJK); gjk_tolerance: FCL's GJK
         stopping tolerance (absolute). max_deflection: joint limit in (0, pi/2].
@@ -1275,6 +1277,10 @@ class CornerVolume3:
     def distance(self, obstacle: typing.Any) -> Distance3:
         """
         Signed distance to one Sphere / Cylinder / Box / Mesh (Distance3).
+        """
+    def part_points(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        vertices of cover part i, (N, 3) world (2 rows: a segment)
         """
     @property
     def alpha(self) -> float:
@@ -1305,6 +1311,26 @@ class CornerVolume3:
     def link_length(self) -> float:
         """
         L
+        """
+    @property
+    def part_count(self) -> int:
+        """
+        number of cover parts (1, or 2 lobes)
+        """
+    @property
+    def partial(self) -> bool:
+        """
+        True unless [t_from, t_to] = [0, 1]
+        """
+    @property
+    def t_from(self) -> float:
+        """
+        start of the covered slide (t = theta/alpha)
+        """
+    @property
+    def t_to(self) -> float:
+        """
+        end of the covered slide
         """
 class CollisionWorld3:
     """
@@ -1341,6 +1367,61 @@ class CollisionWorld3:
     def size(self) -> int:
         """
         number of obstacles
+        """
+class MotionSweep3:
+    """
+    The set swept by all links of a 3-D follow-the-leader motion (node chain `path`, tip from
+    path[links] to the last node, or the arcs [tip_from, tip_to] from path[0]) as conservative
+    cover pieces: corners (in their plane), partial-corner lobes, straddle hulls, segments.
+    Distances are never larger than the true clearance of the moving capsules and at most
+    error_bound + guard smaller (guard only on GJK answers).
+    """
+    def __init__(self, path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tip_from: typing.SupportsFloat | typing.SupportsIndex = ..., tip_to: typing.SupportsFloat | typing.SupportsIndex = ..., tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+        """
+        path: (K, 3) node chain (the start backbone's links+1 points, then the tip's nodes; any spacing).
+        half_width: link radius d_w. tip_from, tip_to: tip arcs from path[0] (NaN: the whole motion).
+        tolerance: cover excess (<= 0: 1e-4 link_length). method/solver/gjk_tolerance as CornerVolume3.
+        """
+    def distance(self, obstacle: typing.Any) -> dict:
+        """
+        Signed distance to one obstacle: dict distance, obstacle (-1), piece, on_body, on_obstacle, exact.
+        """
+    def piece_kind(self, i: typing.SupportsInt | typing.SupportsIndex) -> str:
+        """
+        'corner' | 'lobe' | 'hull' | 'segment'
+        """
+    def piece_node(self, i: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        node of a corner or lobe piece, else -1
+        """
+    def piece_points(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        vertices of piece i, (N, 3) world
+        """
+    @property
+    def error_bound(self) -> float:
+        """
+        largest piece excess over the true sweep
+        """
+    @property
+    def guard(self) -> float:
+        """
+        subtracted from every GJK answer
+        """
+    @property
+    def half_width(self) -> float:
+        """
+        d_w
+        """
+    @property
+    def piece_count(self) -> int:
+        """
+        number of pieces
+        """
+    @property
+    def stats(self) -> dict:
+        """
+        piece counts: dict full_corners, partial_corners, segments, straddle_hulls
         """
 class SweepRegion:
     """
@@ -1481,6 +1562,12 @@ def max_incursion(alpha: typing.Any, link_length: typing.SupportsFloat | typing.
     
     alpha: a float or an array of any shape (radians, each in [0, max_deflection]); returns the same
     shape. Lengths in the scene's unit.
+    """
+def motion_clearance(sweep: MotionSweep3, world: CollisionWorld3, *, naive: bool = False) -> dict:
+    """
+    Nearest obstacle of `world` to the swept motion (broad phase; naive=True: loop over everything):
+    dict distance (signed; +inf for an empty world), obstacle, piece, on_body (3,), on_obstacle (3,), exact.
+    Stops at the first contact found.
     """
 def parse_plan(text: str, source_name: str = '<plan>', scene: Scene = None) -> Plan:
     """
