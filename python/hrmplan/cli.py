@@ -222,6 +222,63 @@ def _demo(sub) -> None:
     p.set_defaults(run=run)
 
 
+@subcommand
+def _retime(sub) -> None:
+    p = sub.add_parser(
+        "retime", help="time a plan: a time-optimal trajectory within the robot's limits",
+        description="Reads a reached plan (hrmplan-plan/1) and writes its time-optimal trajectory "
+                    "(hrmplan-trajectory/1 JSON, or CSV for a .csv output: one row per sample, a header naming "
+                    "each column with its unit), sampled at the control period. Limits: the documented defaults "
+                    "(TrajectoryLimits.defaults: base 800 mm/s, the paper's 0.8 m/s; base acceleration 400 mm/s^2; "
+                    "base yaw rate 0.5 rad/s; tip 100 mm/s and 200 mm/s^2; joints 0.5 rad/s and 2 rad/s^2; cables "
+                    "20 mm/s; control period 1 ms; assumptions, since the paper gives only the base speed), replaced "
+                    "whole by --limits FILE, then by the single options. Exit 0 written, 2 bad input (a failed plan, a "
+                    "plan without motion, bad limits; nothing is written).")
+    p.add_argument("plan", metavar="PLAN.json")
+    p.add_argument("-o", "--output", required=True, metavar="TRAJ.json|TRAJ.csv",
+                   help="output trajectory (JSON, or CSV when it ends in .csv; written atomically)")
+    p.add_argument("--limits", metavar="LIMITS.json",
+                   help="limits file: the keys of a trajectory's limits block (top level or under \"limits\"); "
+                        "limits it leaves out are not enforced")
+    for key, unit in [("base-speed", "length/s"), ("base-acceleration", "length/s^2"), ("base-yaw-rate", "rad/s"),
+                      ("tip-speed", "length/s"), ("tip-acceleration", "length/s^2"), ("joint-rate", "rad/s"),
+                      ("joint-acceleration", "rad/s^2"), ("cable-rate", "length/s")]:
+        p.add_argument(f"--{key}", type=float, metavar="V", help=f"{key.replace('-', ' ')} limit ({unit}, plan unit)")
+    p.add_argument("--control-period", type=float, metavar="S", help="sample step in seconds (default 0.001)")
+    p.add_argument("--json", action="store_true", help="print a JSON summary instead of text")
+
+    def run(args) -> int:
+        from . import _core
+
+        _check_output(args.output, args.plan, args.limits)
+        plan = _core.read_plan(args.plan)
+        units = plan.units or "mm"
+        limits = _core.read_limits(args.limits) if args.limits else _core.TrajectoryLimits.defaults(units)
+        for key in ["base_speed", "base_acceleration", "base_yaw_rate", "tip_speed", "tip_acceleration",
+                    "joint_rate", "joint_acceleration", "cable_rate", "control_period"]:
+            value = getattr(args, key)
+            if value is not None:
+                setattr(limits, key, value)
+        limits.validate(units)
+        traj = _core.time_parameterize(plan, limits)
+        record = traj.samples()
+        if args.output.lower().endswith(".csv"):
+            _core.write_trajectory_csv(args.output, record)
+        else:
+            _core.write_trajectory(args.output, record)
+        summary = {"plan": args.plan, "trajectory": args.output, "duration_s": traj.duration,
+                   "samples": len(record), "control_period_s": limits.control_period, "limits": repr(limits)}
+        if args.json:
+            print(json.dumps(summary, indent=2))
+        else:
+            print(f"hrmplan retime {args.plan} -> {args.output}")
+            print(f"duration {traj.duration:.3f} s, {len(record)} samples every {limits.control_period * 1e3:g} ms")
+            print(f"  {limits!r}")
+        return EXIT_OK
+
+    p.set_defaults(run=run)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 

@@ -9,6 +9,8 @@ writes to the output folder:
   by the maximum expanded size) beside the DSE method's success (reference, safety envelopes of
   the corners, the arm at several steps);
 - ``fig12-joints.png``: like Fig. 12, the pitch joint angles along the motion;
+- ``cavity-dse.trajectory.json`` and ``fig-trajectory.png``: the plan timed under the default limits
+  (``hrmplan retime``), joint angles, rates and cable lengths against time with the limits drawn;
 - ``cavity-dse.gif``: the animation of the DSE motion;
 - ``kinematics.png``: the paper's arm in 3-D and its 24 cable lengths along a joint-space wave.
 """
@@ -115,6 +117,7 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
     fig12 = os.path.join(out_dir, "fig12-joints.png")
     _joints_figure(fig12, plans["dse"])
     written = [fig11, fig12]
+    written += run_trajectory_demo(out_dir, plans["dse"], stream=stream)
     stream.flush()  # the animation's progress bar goes to stderr
     if animate and str(plans["dse"].status) == "reached":
         gif = os.path.join(out_dir, "cavity-dse.gif")
@@ -126,6 +129,73 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
     print(f"  wrote {', '.join(written)} and the two plans", file=stream)
     summary["figures"] = written
     return summary
+
+
+def run_trajectory_demo(out_dir: str, plan, stream=None) -> list:
+    """Times the cavity plan under the default limits (hrmplan retime): writes
+    ``cavity-dse.trajectory.json`` and ``fig-trajectory.png`` (joint angles, joint rates and cable
+    lengths against time, the paper's Fig. 12 on a time axis, with the limits drawn). Returns the
+    paths written (none for a failed plan)."""
+    import sys
+
+    stream = stream or sys.stdout
+    if str(plan.status) != "reached":
+        return []
+    limits = _core.TrajectoryLimits.defaults(plan.units or "mm")
+    traj = _core.time_parameterize(plan, limits)
+    record = traj.samples()
+    out = os.path.join(out_dir, "cavity-dse.trajectory.json")
+    _core.write_trajectory(out, record)
+    fig = os.path.join(out_dir, "fig-trajectory.png")
+    _trajectory_figure(fig, record, limits)
+    print(f"  trajectory: {traj.duration:.2f} s under the default limits ({len(record)} samples every "
+          f"{limits.control_period * 1e3:g} ms)", file=stream)
+    return [out, fig]
+
+
+def _trajectory_figure(path, record, limits) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    a = record.arrays()
+    t = a["t"]
+    n = record.robot.links
+    arm = _core.Hrm.paper() if n == 8 else None
+    pitch = [arm.pitch_joint(k) for k in range(n)] if arm is not None else list(range(1, 2 * n, 2))
+    fig = Figure(figsize=(9, 8.5))
+    FigureCanvasAgg(fig)
+    axes = [fig.add_subplot(3, 1, i + 1) for i in range(3)]
+    q = np.degrees(a["arm_joints"][:, pitch])
+    dq = a["arm_joint_rates"][:, pitch]
+    for k in range(len(pitch)):
+        axes[0].plot(t, q[:, k], linewidth=0.9, label=f"theta_p{k + 1}")
+        axes[1].plot(t, dq[:, k], linewidth=0.9)
+    for c in range(a["cable_lengths"].shape[1]):
+        axes[2].plot(t, a["cable_lengths"][:, c], linewidth=0.6)
+    axes[0].set_ylabel("pitch joint angle [deg]")
+    axes[0].legend(fontsize=7, ncol=8, loc="upper left")
+    axes[1].set_ylabel("pitch joint rate [rad/s]")
+    if limits.joint_rate is not None:
+        for sign in (1, -1):
+            axes[1].axhline(sign * limits.joint_rate, color="red", linestyle="--", linewidth=0.8,
+                            label="joint rate limit" if sign > 0 else None)
+        axes[1].legend(fontsize=7, loc="upper right")
+    axes[2].set_ylabel(f"cable length [{record.units}]")
+    if limits.cable_rate is not None:
+        rate = np.abs(a["cable_rates"]).max(axis=1)
+        ax2 = axes[2].twinx()
+        ax2.plot(t, rate, color="0.3", linewidth=0.6, label="max |cable rate|")
+        ax2.axhline(limits.cable_rate, color="red", linestyle="--", linewidth=0.8, label="cable rate limit")
+        ax2.set_ylabel(f"max |cable rate| [{record.units}/s]")
+        ax2.legend(fontsize=7, loc="upper right")
+    axes[2].set_xlabel("time t [s]")
+    axes[0].set_title(f"the DSE cavity motion in time: {record.duration:.2f} s under the default limits "
+                      "(cf. the paper's Fig. 12)", fontsize=10)
+    for ax in axes:
+        ax.grid(True, linewidth=0.3)
+    fig.tight_layout()
+    with atomic_output(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110)
 
 
 class _Quiet:

@@ -14,5 +14,6 @@ void bind_planner(py::module_& m);
 void bind_kinematics(py::module_& m);
 void bind_collision3d(py::module_& m);  // after bind_io (uses Scene3, Sphere, ...)
 void bind_envelope(py::module_& m);
+void bind_trajectory(py::module_& m);  // after bind_io (uses Plan, PlanarRobot)
 
 }  // namespace hrmplan::python

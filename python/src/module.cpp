@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
   hrmplan::python::bind_kinematics(m);
   hrmplan::python::bind_collision3d(m);
   hrmplan::python::bind_envelope(m);
+  hrmplan::python::bind_trajectory(m);
 }

@@ -1,0 +1,65 @@
+// Time-optimal trajectories (planning/trajectory.hpp): retiming the bundled plans under the
+// default limits (the plans are made once, outside the timing, by the DSE planner with seed 1),
+// and Trajectory::sample(t) on a reused sample (what a 1 kHz control loop calls).
+// Run: build/bench/bench/bench_trajectory --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/planning/dse_planner.hpp"
+#include "hrmplan/planning/trajectory.hpp"
+
+#include <string>
+
+namespace {
+
+const char* kScenes[] = {"cavity", "l_corner", "s_bend", "zigzag"};
+
+hrmplan::Plan bundled_plan(int which) {
+  const hrmplan::Scene s = hrmplan::read_scene(std::string(HRMPLAN_SCENES_DIR) + "/" + kScenes[which] + ".scene.json");
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.time_limit = 10.0;
+  return hrmplan::to_plan(hrmplan::plan_dse(s, o));
+}
+
+// Args: scene index. Counters: the trajectory's duration (s) and sample count.
+void BM_retime(benchmark::State& state) {
+  const hrmplan::Plan plan = bundled_plan(int(state.range(0)));
+  state.SetLabel(kScenes[state.range(0)]);
+  if (!plan.status) {
+    state.SkipWithError("the plan failed");
+    return;
+  }
+  double duration = 0;
+  std::size_t pieces = 0;
+  for (auto _ : state) {
+    const hrmplan::Trajectory t = hrmplan::time_parameterize(plan);
+    duration = t.duration();
+    pieces = t.pieces().size();
+    benchmark::DoNotOptimize(duration);
+  }
+  state.counters["duration_s"] = duration;
+  state.counters["pieces"] = double(pieces);
+  state.counters["tip_travel"] = hrmplan::FollowTheLeaderd(plan.path, plan.robot.links, plan.robot.link_length).length();
+}
+BENCHMARK(BM_retime)->ArgName("scene")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// sample(t) at times spread over the cavity trajectory (a fixed pseudo-random sequence).
+void BM_sample(benchmark::State& state) {
+  const hrmplan::Plan plan = bundled_plan(0);
+  const hrmplan::Trajectory t = hrmplan::time_parameterize(plan);
+  hrmplan::TrajectorySample s;
+  t.sample(0.0, s);
+  double x = 0.1234;
+  for (auto _ : state) {
+    x += 0.6180339887498949;
+    if (x >= 1) x -= 1;
+    t.sample(x * t.duration(), s);
+    benchmark::DoNotOptimize(s.cable_rates.data());
+  }
+}
+BENCHMARK(BM_sample)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,207 @@
+// Time-optimal trajectories (planning/trajectory.hpp, io/trajectory_io.hpp): the exact
+// s-derivatives against finite differences, every limit at every sample, the rate-jump rule,
+// the analytic trapezoid of a straight plan, turning in place, bad input, file round trips.
+#include <catch2/catch.hpp>
+
+#include "hrmplan/core/error.hpp"
+#include "hrmplan/io/plan_io.hpp"
+#include "hrmplan/io/trajectory_io.hpp"
+#include "hrmplan/planning/trajectory.hpp"
+
+#include <cmath>
+#include <string>
+
+using namespace hrmplan;
+
+namespace {
+
+// A plan whose start backbone lies along +x and whose path then runs `straight` more links along
+// +x, turns by `turn` rad and runs `after` links on.
+Plan corner_plan(int straight, double turn, int after, int links = 8, double L = 128.5) {
+  Plan p;
+  p.status = PlanStatus::reached;
+  p.robot.links = links;
+  p.robot.link_length = L;
+  const int K = links + 1 + straight + after;
+  p.path.resize(K, 2);
+  Eigen::Vector2d x(0, 0), d(1, 0);
+  for (int i = 0; i < K; ++i) {
+    p.path.row(i) = x.transpose();
+    if (i == links + straight) d = Eigen::Vector2d(std::cos(turn), std::sin(turn));
+    x += L * d;
+  }
+  return p;
+}
+
+double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+}  // namespace
+
+TEST_CASE("motion_derivatives: exact d/ds and d2/ds2 of the backbone match finite differences", "[trajectory]") {
+  const Plan plan = corner_plan(3, 0.7, 12);
+  const FollowTheLeaderd m(plan.path, plan.robot.links, plan.robot.link_length);
+  detail::MotionWork w, wp, wm;
+  const double h = 1e-4;
+  int checked = 0;
+  for (double s = 3.0; s < m.length() - 3.0; s += 7.3) {
+    detail::motion_derivatives(m, s, 0, -1, w);
+    detail::motion_derivatives(m, s + h, 0, int(w.seg[0]), wp);
+    detail::motion_derivatives(m, s - h, 0, int(w.seg[0]), wm);
+    if ((wp.seg - w.seg).cwiseAbs().sum() || (wm.seg - w.seg).cwiseAbs().sum()) continue;  // a passage in between
+    CAPTURE(s);
+    const Eigen::MatrixXd fd1 = (wp.P - wm.P) / (2 * h);
+    const Eigen::MatrixXd fd2 = (wp.P - 2 * w.P + wm.P) / (h * h);
+    CHECK((fd1 - w.dP).cwiseAbs().maxCoeff() < 1e-6);
+    CHECK((fd2 - w.ddP).cwiseAbs().maxCoeff() < 1e-4);
+    // the links keep their length: (p - q).(p' - q') = 0
+    for (int k = 1; k <= plan.robot.links; ++k)
+      CHECK(std::abs((w.P.row(k) - w.P.row(k - 1)).dot(w.dP.row(k) - w.dP.row(k - 1))) < 1e-9 * plan.robot.link_length);
+    ++checked;
+  }
+  CHECK(checked > 20);
+}
+
+TEST_CASE("time_parameterize: a straight plan gives the analytic trapezoid", "[trajectory]") {
+  const Plan plan = corner_plan(10, 0.0, 0);
+  TrajectoryLimits lim;
+  lim.tip_speed = 100;
+  lim.tip_acceleration = 50;
+  TrajectoryOptions o;
+  o.margin = 0;
+  const Trajectory tr = time_parameterize(plan, lim, o);
+  const double S = 10 * 128.5, v = 100, a = 50;
+  CHECK(tr.duration() == Approx(S / v + v / a).epsilon(1e-9));
+  // short: a triangle
+  const Plan short_plan = corner_plan(1, 0.0, 0);
+  lim.tip_speed = 1000;
+  const Trajectory t2 = time_parameterize(short_plan, lim, o);
+  CHECK(t2.duration() == Approx(2 * std::sqrt(128.5 / a)).epsilon(1e-9));
+  // the base's speed limit applies too (all points move with the tip on a straight plan)
+  TrajectoryLimits lb;
+  lb.base_speed = 80;
+  lb.base_acceleration = 40;
+  const Trajectory t3 = time_parameterize(plan, lb, o);
+  CHECK(t3.duration() == Approx(S / 80 + 80.0 / 40).epsilon(1e-9));
+}
+
+TEST_CASE("time_parameterize: every sample within every limit, rate changes within acceleration x period", "[trajectory]") {
+  for (double turn : {0.4, -0.9, 1.3}) {
+    CAPTURE(turn);
+    const Plan plan = corner_plan(2, turn, 14);
+    const TrajectoryLimits lim = TrajectoryLimits::defaults();
+    const Trajectory tr = time_parameterize(plan, lim);
+    const TrajectoryRecord r = tr.record();
+    REQUIRE(r.samples.size() > 10);
+    const double T = lim.control_period;
+    const double tol = 1 + 1e-9;
+    bool turned = false;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      const TrajectorySample& s = r.samples[i];
+      CAPTURE(i, s.t, s.s);
+      CHECK(s.s_dot <= *lim.tip_speed * tol);
+      CHECK(std::abs(s.base_velocity[0]) <= *lim.base_speed * tol);
+      CHECK(std::abs(s.base_velocity[1]) <= *lim.base_yaw_rate * tol);
+      CHECK(max_abs(s.arm_joint_rates) <= *lim.joint_rate * tol);
+      CHECK(max_abs(s.cable_rates) <= *lim.cable_rate * tol);
+      // the base turns only in place
+      if (s.base_velocity[1] != 0) {
+        CHECK(s.base_velocity[0] == 0);
+        CHECK(s.s_dot == 0);
+        turned = true;
+      }
+      if (i == 0) continue;
+      const TrajectorySample& p = r.samples[i - 1];
+      const double dt = s.t - p.t;
+      CHECK(dt <= T * (1 + 1e-9));
+      CHECK(s.s >= p.s);
+      CHECK(std::abs(s.s_dot - p.s_dot) <= *lim.tip_acceleration * T * tol);
+      CHECK(std::abs(s.base_velocity[0] - p.base_velocity[0]) <= *lim.base_acceleration * T * tol);
+      CHECK(max_abs(s.arm_joint_rates - p.arm_joint_rates) <= *lim.joint_acceleration * T * tol);
+    }
+    CHECK(turned);  // the base passes the corner node
+    CHECK(r.samples.back().s == Approx(FollowTheLeaderd(plan.path, 8, 128.5).length()));
+    CHECK(r.samples.front().s_dot == 0);
+    CHECK(r.samples.back().s_dot == Approx(0).margin(1e-9));
+  }
+}
+
+TEST_CASE("Trajectory::sample: the motion at s(t) is the plan's motion", "[trajectory]") {
+  const Plan plan = corner_plan(2, 0.8, 10);
+  const Trajectory tr = time_parameterize(plan);
+  const FollowTheLeaderd& m = tr.motion();
+  const Hrmd arm = arm_model_for(plan.robot);
+  TrajectorySample s;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = tr.duration() * k / 200.0;
+    tr.sample(t, s);
+    CAPTURE(t, s.s);
+    const FollowTheLeaderd::Points bb = m.backbone(s.s);
+    CHECK((s.work.P - Eigen::MatrixXd(bb)).cwiseAbs().maxCoeff() < 1e-6 * 128.5);
+    // the joints rebuild the backbone through the planar chain from the base pose
+    const Eigen::VectorXd planar = arm.planar_from_arm_joints(s.arm_joints);
+    const FollowTheLeaderd::Points re =
+        planar_backbone<double>(Eigen::Vector2d(s.base[0], s.base[1]), s.base[2], planar, 128.5);
+    CHECK((re - bb).cwiseAbs().maxCoeff() < 1e-6 * 128.5);
+  }
+}
+
+TEST_CASE("time_parameterize: bad input is refused with a clear message", "[trajectory]") {
+  Plan plan = corner_plan(2, 0.5, 4);
+  plan.status = PlanStatus::failed;
+  plan.message = "time limit: ...";
+  CHECK_THROWS_WITH(time_parameterize(plan), Catch::Contains("failed"));
+  plan = corner_plan(0, 0.0, 0);
+  CHECK_THROWS_WITH(time_parameterize(plan), Catch::Contains("without motion"));
+  plan = corner_plan(2, 0.5, 4);
+  TrajectoryLimits l;
+  l.joint_rate = 0.0;
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("limits.joint_rate"));
+  l = TrajectoryLimits{};
+  l.cable_rate = -2;
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("limits.cable_rate"));
+  l = TrajectoryLimits{};
+  l.base_speed = 0.8;  // m/s given for a mm plan
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("m/s"));
+  l.base_speed = 1e-4;
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("m/s"));
+  l = TrajectoryLimits{};
+  l.control_period = 0;
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("control_period"));
+}
+
+TEST_CASE("trajectory files: JSON round trip, CSV header with units, errors name the key path", "[trajectory][io]") {
+  const Plan plan = read_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.plan.json");
+  TrajectoryLimits lim = TrajectoryLimits::defaults();
+  lim.control_period = 0.05;
+  const TrajectoryRecord r = time_parameterize(plan, lim).record();
+  const std::string text = format_trajectory(r);
+  const TrajectoryRecord back = parse_trajectory(text, "t.json");
+  REQUIRE(back.samples.size() == r.samples.size());
+  CHECK(back.duration == r.duration);
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    CHECK(back.samples[i].t == r.samples[i].t);
+    CHECK(back.samples[i].arm_joints == r.samples[i].arm_joints);
+    CHECK(back.samples[i].cable_rates == r.samples[i].cable_rates);
+  }
+  CHECK(format_trajectory(back) == text);
+  const std::string csv = format_trajectory_csv(r);
+  CHECK(csv.rfind("t [s],s [mm],s_dot [mm/s],base_x [mm]", 0) == 0);
+  CHECK(csv.find("q15_rate [rad/s]") != std::string::npos);
+  CHECK(csv.find("cable23_rate [mm/s]") != std::string::npos);
+  std::size_t rows = 0;
+  for (char c : csv) rows += c == '\n';
+  CHECK(rows == r.samples.size() + 1);
+
+  TrajectoryRecord bad = r;
+  bad.samples[3].arm_joints.resize(15);
+  CHECK_THROWS_WITH(format_trajectory(bad), Catch::Contains("samples[3].arm_joints") && Catch::Contains("got 15"));
+  bad = r;
+  bad.samples[2].t += 0.01;
+  CHECK_THROWS_WITH(format_trajectory(bad), Catch::Contains("samples[2].t"));
+  std::string broken = text;
+  broken.replace(broken.find("\"control_period\""), 16, "\"control_perio\"");
+  CHECK_THROWS_WITH(parse_trajectory(broken, "t.json"), Catch::Contains("t.json: limits.control_period"));
+  CHECK_THROWS_WITH(parse_limits("{\"joint_rte\": 1}", "l.json"), Catch::Contains("unknown limit \"joint_rte\""));
+  CHECK_THROWS_WITH(parse_limits("{\"limits\": {\"joint_rate\": -1}}", "l.json"), Catch::Contains("l.json: limits.joint_rate"));
+  CHECK(*parse_limits("{\"joint_rate\": 0.25}").joint_rate == 0.25);
+}

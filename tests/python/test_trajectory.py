@@ -1,0 +1,214 @@
+"""Time-optimal trajectories from Python: limits at every sample, the rate-jump rule, the motion at
+s(t), rates against finite differences, optimality, turning in place, files, CLI, bad input."""
+
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+import hrmplan
+from hrmplan.cli import main
+
+DATA = pathlib.Path(__file__).resolve().parents[1] / "data"
+PLAN = DATA / "two-pillars.plan.json"
+L = 128.5
+
+
+def corner_plan(straight=2, turn=0.8, after=12, links=8):
+    """Start backbone along +x, `straight` more links along +x, a turn by `turn`, `after` links."""
+    pts, x, d = [], np.zeros(2), np.array([1.0, 0.0])
+    for i in range(links + 1 + straight + after):
+        pts.append(x.copy())
+        if i == links + straight:
+            d = np.array([math.cos(turn), math.sin(turn)])
+        x = x + L * d
+    p = hrmplan.Plan()
+    p.status = "reached"
+    p.robot = hrmplan.PlanarRobot(links=links, link_length=L)
+    p.path = np.array(pts)
+    return p
+
+
+@pytest.fixture(scope="module")
+def corner():
+    plan = corner_plan()
+    lim = hrmplan.TrajectoryLimits.defaults()
+    tr = hrmplan.time_parameterize(plan, lim)
+    return plan, lim, tr, tr.samples().arrays()
+
+
+def test_limits_at_every_sample_and_rate_changes(corner):
+    _, lim, tr, a = corner
+    tol = 1 + 1e-9
+    T = lim.control_period
+    assert np.all(np.diff(a["t"]) <= T * tol) and a["t"][-1] == tr.duration
+    np.testing.assert_allclose(np.diff(a["t"])[:-1], T, rtol=0, atol=1e-9)
+    assert np.all(np.diff(a["s"]) >= 0)
+    assert np.all(a["s_dot"] <= lim.tip_speed * tol)
+    assert np.all(np.abs(a["base_velocity"][:, 0]) <= lim.base_speed * tol)
+    assert np.all(np.abs(a["base_velocity"][:, 1]) <= lim.base_yaw_rate * tol)
+    assert np.all(np.abs(a["arm_joint_rates"]) <= lim.joint_rate * tol)
+    assert np.all(np.abs(a["cable_rates"]) <= lim.cable_rate * tol)
+    assert np.all(np.abs(np.diff(a["s_dot"])) <= lim.tip_acceleration * T * tol)
+    assert np.all(np.abs(np.diff(a["base_velocity"][:, 0])) <= lim.base_acceleration * T * tol)
+    assert np.all(np.abs(np.diff(a["arm_joint_rates"], axis=0)) <= lim.joint_acceleration * T * tol)
+    assert a["s_dot"][0] == 0 and a["s_dot"][-1] == pytest.approx(0, abs=1e-9)
+
+
+def test_motion_at_s_of_t_is_the_plans(corner):
+    plan, _, _, a = corner
+    idx = np.arange(0, len(a["t"]), 97)
+    bb = hrmplan.follow_the_leader_backbone(plan.path, 8, L, a["s"][idx])
+    # the base point and the joints rebuild the plan's backbone (planar chain from the base pose)
+    arm = hrmplan.Hrm.paper()
+    planar = arm.planar_from_arm_joints(a["arm_joints"][idx])
+    for j, i in enumerate(idx):
+        base = a["base"][i]
+        phi = base[2] + np.cumsum(planar[j])
+        pts = base[:2] + np.vstack([[0, 0], np.cumsum(L * np.c_[np.cos(phi), np.sin(phi)], axis=0)])
+        np.testing.assert_allclose(pts, bb[j], atol=1e-6 * L)
+    # and the cables are the model's cable lengths at those joints
+    np.testing.assert_allclose(arm.cable_lengths(a["arm_joints"][idx]), a["cable_lengths"][idx], atol=1e-9)
+
+
+def test_rates_match_finite_differences_away_from_passages(corner):
+    _, _, tr, a = corner
+    passages = np.array(tr.passages)
+    h = 1e-6
+    checked = 0
+    for t in np.linspace(0.01, tr.duration - 0.01, 400):
+        lo, mid, hi = tr.sample(t - h), tr.sample(t), tr.sample(t + h)
+        if np.min(np.abs(passages - mid["s"])) < 1e-3 * L or (lo["base"][2] != hi["base"][2] and mid["s_dot"] > 0):
+            continue
+        if (lo["s_dot"] == 0) != (hi["s_dot"] == 0):
+            continue
+        for key, rate in [("arm_joints", "arm_joint_rates"), ("cable_lengths", "cable_rates")]:
+            fd = (hi[key] - lo[key]) / (2 * h)
+            np.testing.assert_allclose(fd, mid[rate], atol=2e-5 * (1 + np.abs(mid[rate]).max()))
+        fd_s = (hi["s"] - lo["s"]) / (2 * h)
+        assert fd_s == pytest.approx(mid["s_dot"], abs=1e-5)
+        u = np.hypot(*(hi["base"][:2] - lo["base"][:2])) / (2 * h)
+        assert u == pytest.approx(abs(mid["base_velocity"][0]), abs=1e-4)
+        checked += 1
+    assert checked > 300
+
+
+def test_base_never_moves_sideways_and_turns_only_in_place(corner):
+    _, _, tr, a = corner
+    d = np.diff(a["base"][:, :2], axis=0)
+    h = a["base"][:-1, 2]
+    sideways = -d[:, 0] * np.sin(h) + d[:, 1] * np.cos(h)
+    assert np.abs(sideways).max() < 1e-9 * L
+    turning = a["base_velocity"][:, 1] != 0
+    assert turning.any()  # the base passes the corner node
+    assert np.all(a["base_velocity"][turning, 0] == 0) and np.all(a["s_dot"][turning] == 0)
+    # the heading turns by the node deflection, the backbone stays put while it does
+    assert a["base"][-1, 2] - a["base"][0, 2] == pytest.approx(0.8, abs=1e-12)
+    s_turn = a["s"][turning]
+    assert np.ptp(s_turn) == 0
+
+
+def test_optimality_one_limit_tight_at_each_sample(corner):
+    _, lim, tr, a = corner
+    passages = np.array(tr.passages)
+    h = 1e-7
+    ratios = []
+    for t in a["t"][1:-1:7]:
+        lo, mid, hi = tr.sample(t - h), tr.sample(t), tr.sample(t + h)
+        r = [mid["s_dot"] / lim.tip_speed, abs(mid["base_velocity"][0]) / lim.base_speed,
+             abs(mid["base_velocity"][1]) / lim.base_yaw_rate, np.abs(mid["arm_joint_rates"]).max() / lim.joint_rate,
+             np.abs(mid["cable_rates"]).max() / lim.cable_rate]
+        acc = [abs(hi["s_dot"] - lo["s_dot"]) / (2 * h) / lim.tip_acceleration,
+               abs(hi["base_velocity"][0] - lo["base_velocity"][0]) / (2 * h) / lim.base_acceleration,
+               np.abs(hi["arm_joint_rates"] - lo["arm_joint_rates"]).max() / (2 * h) / lim.joint_acceleration]
+        near = np.min(np.abs(passages - mid["s"])) < 1.0
+        # in a jump window the acceleration limits are halved
+        ratios.append((max(max(r), max(acc) * (2 if near else 1)), mid["s"]))
+    worst = sorted(ratios)[:5]
+    assert all(v > 0.95 for v, _ in ratios), worst
+
+
+def test_straight_plan_is_the_analytic_trapezoid():
+    plan = corner_plan(straight=10, turn=0.0, after=0)
+    tr = hrmplan.time_parameterize(plan, {"tip_speed": 100.0, "tip_acceleration": 50.0}, margin=0.0)
+    S = 10 * L
+    assert tr.duration == pytest.approx(S / 100 + 100 / 50, rel=1e-9)
+
+
+def test_sample_scalar_and_array_agree(corner):
+    _, _, tr, _ = corner
+    ts = np.linspace(0, tr.duration, 11)
+    many = tr.sample(ts)
+    assert many["arm_joints"].shape == (11, 16) and many["cable_lengths"].shape == (11, 24)
+    for i, t in enumerate(ts):
+        one = tr.sample(float(t))
+        assert isinstance(one["s"], float)
+        np.testing.assert_array_equal(one["arm_joints"], many["arm_joints"][i])
+        np.testing.assert_array_equal(one["cable_rates"], many["cable_rates"][i])
+
+
+def test_bad_inputs():
+    plan = corner_plan()
+    plan.status = "failed"
+    with pytest.raises(hrmplan.InvalidArgument, match="failed"):
+        hrmplan.time_parameterize(plan)
+    with pytest.raises(hrmplan.InvalidArgument, match="without motion"):
+        hrmplan.time_parameterize(corner_plan(straight=0, turn=0, after=0))
+    for key, value in [("joint_rate", 0.0), ("cable_rate", -1.0), ("tip_speed", float("nan"))]:
+        with pytest.raises(hrmplan.InvalidArgument, match=f"limits.{key}"):
+            hrmplan.time_parameterize(corner_plan(), {key: value})
+    for speed in (0.8, 1e-4):
+        with pytest.raises(hrmplan.InvalidArgument, match="likely given in m/s"):
+            hrmplan.time_parameterize(corner_plan(), {"base_speed": speed})
+
+
+def test_files_round_trip_and_csv(tmp_path):
+    plan = hrmplan.read_plan(PLAN)
+    lim = hrmplan.TrajectoryLimits.defaults()
+    lim.control_period = 0.02
+    rec = hrmplan.time_parameterize(plan, lim).samples()
+    out = tmp_path / "t.json"
+    hrmplan.write_trajectory(out, rec)
+    back = hrmplan.read_trajectory(out)
+    assert len(back) == len(rec) and back.duration == rec.duration
+    for k, v in rec.arrays().items():
+        np.testing.assert_array_equal(back.arrays()[k], v)
+    j = json.loads(out.read_text())
+    assert j["format"] == "hrmplan-trajectory/1" and j["limits"]["base_speed"] == 800.0
+    j["samples"][4]["cable_rates"] = j["samples"][4]["cable_rates"][:-1]
+    with pytest.raises(hrmplan.FormatError, match=r"x.json: samples\[4\].cable_rates"):
+        hrmplan.parse_trajectory(json.dumps(j), "x.json")
+    csv = tmp_path / "t.csv"
+    hrmplan.write_trajectory_csv(csv, rec)
+    lines = csv.read_text().splitlines()
+    assert lines[0].startswith("t [s],s [mm],s_dot [mm/s]") and "cable23_rate [mm/s]" in lines[0]
+    assert len(lines) == len(rec) + 1
+    arr = np.loadtxt(csv, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(arr[:, 0], rec.arrays()["t"])
+
+
+def test_cli_retime(tmp_path, capsys):
+    out = tmp_path / "t.json"
+    assert main(["retime", str(PLAN), "-o", str(out), "--control-period", "0.01"]) == 0
+    rec = hrmplan.read_trajectory(out)
+    assert rec.limits.control_period == 0.01 and rec.limits.base_speed == 800.0
+    lim = tmp_path / "lim.json"
+    lim.write_text(json.dumps({"tip_speed": 50.0, "joint_rate": 0.3}))
+    assert main(["retime", str(PLAN), "-o", str(tmp_path / "t.csv"), "--limits", str(lim)]) == 0
+    assert (tmp_path / "t.csv").read_text().startswith("t [s],")
+    capsys.readouterr()
+    assert main(["retime", str(PLAN), "-o", str(tmp_path / "x.json"), "--base-speed", "0.8"]) == 2
+    assert "m/s" in capsys.readouterr().err and not (tmp_path / "x.json").exists()
+    assert main(["retime", str(PLAN), "-o", str(tmp_path / "x.json"), "--joint-rate", "-1"]) == 2
+    assert "limits.joint_rate" in capsys.readouterr().err
+    failed = json.loads(PLAN.read_text())
+    failed["status"] = "failed"
+    fp = tmp_path / "failed.plan.json"
+    fp.write_text(json.dumps(failed))
+    assert main(["retime", str(fp), "-o", str(tmp_path / "x.json")]) == 2
+    assert "failed" in capsys.readouterr().err and not (tmp_path / "x.json").exists()
+    lim.write_text(json.dumps({"joint_rte": 1}))
+    assert main(["retime", str(PLAN), "-o", str(tmp_path / "x.json"), "--limits", str(lim)]) == 2
+    assert "unknown limit" in capsys.readouterr().err
