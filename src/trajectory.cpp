@@ -526,7 +526,7 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
     } else {
       seeds.push_back({p.s, true});
     }
-    if (p.point == 0) {
+    if (p.point == 0 && std::abs(m.deflection(p.node)) > 1e-12) {  // a straight node needs no turn
       seeds.back().stop = true;
       seeds.back().stop_node = p.node;
     }

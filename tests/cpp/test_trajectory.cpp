@@ -41,7 +41,7 @@ TEST_CASE("motion_derivatives: exact d/ds and d2/ds2 of the backbone match finit
   const Plan plan = corner_plan(3, 0.7, 12);
   const FollowTheLeaderd m(plan.path, plan.robot.links, plan.robot.link_length);
   detail::MotionWork w, wp, wm;
-  const double h = 1e-4;
+  const double h = 1e-3;
   int checked = 0;
   for (double s = 3.0; s < m.length() - 3.0; s += 7.3) {
     detail::motion_derivatives(m, s, 0, -1, w);
