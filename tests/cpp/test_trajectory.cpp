@@ -70,7 +70,10 @@ TEST_CASE("time_parameterize: a straight plan gives the analytic trapezoid", "[t
   o.margin = 0;
   const Trajectory tr = time_parameterize(plan, lim, o);
   const double S = 10 * 128.5, v = 100, a = 50;
-  CHECK(tr.duration() == Approx(S / v + v / a).epsilon(1e-9));
+  // exact but for the grid: where the profile reaches the cruise speed inside a grid interval
+  // that interval accelerates a little less (1e-4 relative at the default grid of L/16)
+  CHECK(tr.duration() >= (S / v + v / a) * (1 - 1e-12));
+  CHECK(tr.duration() == Approx(S / v + v / a).epsilon(1e-4));
   // short: a triangle
   const Plan short_plan = corner_plan(1, 0.0, 0);
   lim.tip_speed = 1000;
@@ -81,7 +84,8 @@ TEST_CASE("time_parameterize: a straight plan gives the analytic trapezoid", "[t
   lb.base_speed = 80;
   lb.base_acceleration = 40;
   const Trajectory t3 = time_parameterize(plan, lb, o);
-  CHECK(t3.duration() == Approx(S / 80 + 80.0 / 40).epsilon(1e-9));
+  CHECK(t3.duration() >= (S / 80 + 80.0 / 40) * (1 - 1e-12));
+  CHECK(t3.duration() == Approx(S / 80 + 80.0 / 40).epsilon(1e-4));
 }
 
 TEST_CASE("time_parameterize: every sample within every limit, rate changes within acceleration x period", "[trajectory]") {

@@ -134,7 +134,9 @@ def test_straight_plan_is_the_analytic_trapezoid():
     plan = corner_plan(straight=10, turn=0.0, after=0)
     tr = hrmplan.time_parameterize(plan, {"tip_speed": 100.0, "tip_acceleration": 50.0}, margin=0.0)
     S = 10 * L
-    assert tr.duration == pytest.approx(S / 100 + 100 / 50, rel=1e-9)
+    # exact but for the grid interval where the cruise speed is reached (1e-4 relative at L/16)
+    assert S / 100 + 100 / 50 <= tr.duration * (1 + 1e-12)
+    assert tr.duration == pytest.approx(S / 100 + 100 / 50, rel=1e-4)
 
 
 def test_sample_scalar_and_array_agree(corner):
