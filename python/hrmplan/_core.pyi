@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'PlanFrame', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_plan', 'parse_scene', 'plan', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'PlanFrame', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1381,6 +1381,177 @@ class SweepRegion:
         """
         the cover's pieces: (M_i, 2) polygons (or 2-row segments), world frame
         """
+class TrajectoryLimits:
+    """
+    Limits of a trajectory (formats.md `limits`): each optional (None: not enforced), > 0 when given; lengths in the plan's unit per second, angles rad.
+    """
+    @staticmethod
+    def defaults(units: str = 'mm') -> TrajectoryLimits:
+        """
+        The documented defaults (the paper's 0.8 m/s base; assumed joint and cable limits), in `units`.
+        """
+    def __init__(self, base_speed: typing.SupportsFloat | typing.SupportsIndex | None = None, base_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, base_yaw_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, tip_speed: typing.SupportsFloat | typing.SupportsIndex | None = None, tip_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, joint_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, joint_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, cable_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, control_period: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> None:
+        """
+        Limits; the ones not given are not enforced (TrajectoryLimits.defaults() has the documented defaults).
+        """
+    def __repr__(self) -> str:
+        ...
+    def problem(self, units: str = 'mm') -> str:
+        """
+        '' when valid, else the first problem.
+        """
+    def validate(self, units: str = 'mm') -> None:
+        """
+        Raises InvalidArgument when not valid.
+        """
+    @property
+    def base_acceleration(self) -> float | None:
+        """
+        |u_dot| (length/s^2) or None
+        """
+    @base_acceleration.setter
+    def base_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def base_speed(self) -> float | None:
+        """
+        |u| (length/s) or None
+        """
+    @base_speed.setter
+    def base_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def base_yaw_rate(self) -> float | None:
+        """
+        |r| (rad/s) or None
+        """
+    @base_yaw_rate.setter
+    def base_yaw_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def cable_rate(self) -> float | None:
+        """
+        every |cable rate| (length/s) or None
+        """
+    @cable_rate.setter
+    def cable_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def control_period(self) -> float:
+        """
+        sample step (s)
+        """
+    @control_period.setter
+    def control_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def joint_acceleration(self) -> float | None:
+        """
+        every |arm joint acceleration| (rad/s^2) or None
+        """
+    @joint_acceleration.setter
+    def joint_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def joint_rate(self) -> float | None:
+        """
+        every |arm joint rate| (rad/s) or None
+        """
+    @joint_rate.setter
+    def joint_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def tip_acceleration(self) -> float | None:
+        """
+        |s_ddot| (length/s^2) or None
+        """
+    @tip_acceleration.setter
+    def tip_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def tip_speed(self) -> float | None:
+        """
+        |s_dot| (length/s) or None
+        """
+    @tip_speed.setter
+    def tip_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+class TrajectoryRecord:
+    """
+    A trajectory as its file holds it (hrmplan-trajectory/1): samples at the control period.
+    """
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def arrays(self) -> dict:
+        """
+        The samples as numpy arrays: t, s, s_dot, s_ddot (N,), base (N, 3), base_velocity (N, 2), arm_joints and arm_joint_rates (N, 2 links), cable_lengths and cable_rates (N, cables).
+        """
+    @property
+    def duration(self) -> float:
+        """
+        total time (s)
+        """
+    @property
+    def limits(self) -> TrajectoryLimits:
+        """
+        the limits it was made under
+        """
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the plan's robot (PlanarRobot)
+        """
+    @property
+    def units(self) -> str:
+        """
+        length unit
+        """
+class Trajectory:
+    """
+    A timed plan (planning/trajectory.hpp): immutable; sample(t) at any t, samples() at the control period.
+    """
+    def __repr__(self) -> str:
+        ...
+    def sample(self, t: typing.Any) -> dict:
+        """
+        The motion at time t (s; clamped to [0, duration]): a dict with t, s, s_dot, s_ddot, base [x, y, heading], base_velocity [u, r], arm_joints, arm_joint_rates, cable_lengths, cable_rates; for an array t every entry gets a leading N axis.
+        """
+    def samples(self) -> TrajectoryRecord:
+        """
+        The samples at the control period (TrajectoryRecord; .arrays() gives numpy arrays).
+        """
+    @property
+    def duration(self) -> float:
+        """
+        total time (s)
+        """
+    @property
+    def limits(self) -> TrajectoryLimits:
+        """
+        the limits it was made under
+        """
+    @property
+    def passages(self) -> list[float]:
+        """
+        tip arc lengths s where a backbone point passes a node (the derivatives jump there)
+        """
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the plan's robot
+        """
+    @property
+    def sample_times(self) -> list[float]:
+        """
+        0, T, 2T, ... and duration (s)
+        """
+    @property
+    def units(self) -> str:
+        """
+        the plan's length unit
+        """
 def arc_node_chain(center: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, start: typing.SupportsFloat | typing.SupportsIndex, span: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     Nodes (K, 2) of a circular arc cut into chords of one link length (Fig. 7d), from angle start over span (rad).
@@ -1447,6 +1618,14 @@ def format_scene(scene: Scene) -> str:
 @typing.overload
 def format_scene(scene: Scene3) -> str:
     ...
+def format_trajectory(record: TrajectoryRecord) -> str:
+    """
+    The JSON text of a trajectory record.
+    """
+def format_trajectory_csv(record: TrajectoryRecord) -> str:
+    """
+    CSV text: one row per sample, a header naming each column with its unit.
+    """
 def joints_from_cable_lengths(layout: CableLayout, lengths: typing.Any, q0: typing.Any = None, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100, residual_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, initial_damping: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> tuple:
     """
     Joint angles from cable lengths (damped Gauss-Newton / Levenberg-Marquardt).
@@ -1482,6 +1661,10 @@ def max_incursion(alpha: typing.Any, link_length: typing.SupportsFloat | typing.
     alpha: a float or an array of any shape (radians, each in [0, max_deflection]); returns the same
     shape. Lengths in the scene's unit.
     """
+def parse_limits(text: str, source_name: str = '<limits>') -> TrajectoryLimits:
+    """
+    Parses limits JSON text.
+    """
 def parse_plan(text: str, source_name: str = '<plan>', scene: Scene = None) -> Plan:
     """
     Parses plan JSON text.
@@ -1489,6 +1672,10 @@ def parse_plan(text: str, source_name: str = '<plan>', scene: Scene = None) -> P
 def parse_scene(text: str, source_name: str = '<scene>') -> typing.Any:
     """
     Parses scene JSON text; `source_name` names it in errors (and is where mesh paths are relative to).
+    """
+def parse_trajectory(text: str, source_name: str = '<trajectory>') -> TrajectoryRecord:
+    """
+    Parses trajectory JSON text.
     """
 def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
     """
@@ -1562,6 +1749,10 @@ def project_onto_polyline(polyline: typing.Any, point: typing.Any) -> tuple[floa
     """
     Closest point of an (M, 2) polyline to a (2,) point -> (s, point (2,), distance, segment index); on ties the smallest arc length s.
     """
+def read_limits(path: os.PathLike | str | bytes) -> TrajectoryLimits:
+    """
+    Reads a limits JSON file (the keys of a trajectory's `limits`, top level or under "limits").
+    """
 def read_mesh(path: str) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]]:
     """
     Reads an STL (ASCII/binary) or OBJ file: (vertices (N, 3) float, triangles (F, 3) int).
@@ -1573,6 +1764,10 @@ def read_plan(path: os.PathLike | str | bytes, scene: Scene = None) -> Plan:
 def read_scene(path: os.PathLike | str | bytes) -> typing.Any:
     """
     Reads a scene file (hrmplan-scene/1). Returns a Scene (dimension 2) or a Scene3 (dimension 3). Raises FormatError naming the file and key path on bad input.
+    """
+def read_trajectory(path: os.PathLike | str | bytes) -> TrajectoryRecord:
+    """
+    Reads a trajectory file (hrmplan-trajectory/1); FormatError names the key path.
     """
 def safety_envelope(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex = 0.0, samples: typing.SupportsInt | typing.SupportsIndex = 200, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -1594,6 +1789,10 @@ def swept_region(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length
     the exact region (E2's chords and the circumscribed corner arc lie outside it). For half_width = 0 it
     is the centreline sweep between the path and E1. The corner arc of E3 uses arc_segments circumscribed
     chords (0: 16 per 90 degrees). Same frame and units as safety_envelope.
+    """
+def time_parameterize(plan: Plan, limits: typing.Any = None, grid_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_refinements: typing.SupportsInt | typing.SupportsIndex = 12, margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001) -> Trajectory:
+    """
+    Times a reached planar plan's motion, time-optimally under `limits` (a TrajectoryLimits, a dict of its keyword arguments, or None: TrajectoryLimits.defaults(plan units)). Returns a Trajectory. Raises InvalidArgument for a failed plan, a plan without motion or bad limits.
     """
 def universal_joint_cable_length(theta_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], theta_n: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], phi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rho: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
@@ -1634,5 +1833,13 @@ def write_scene(path: os.PathLike | str | bytes, scene: Scene) -> None:
 @typing.overload
 def write_scene(path: os.PathLike | str | bytes, scene: Scene3) -> None:
     ...
+def write_trajectory(path: os.PathLike | str | bytes, record: TrajectoryRecord) -> None:
+    """
+    Writes a trajectory file atomically (validated first).
+    """
+def write_trajectory_csv(path: os.PathLike | str | bytes, record: TrajectoryRecord) -> None:
+    """
+    Writes the CSV form atomically.
+    """
 __version__: str = '0.1.0'
 follow_the_leader_frames = plan_frames
