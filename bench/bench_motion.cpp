@@ -105,3 +105,4 @@ void BM_max_arm_joint_whole(benchmark::State& st) {
 BENCHMARK(BM_max_arm_joint_whole)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+BENCHMARK_MAIN();

@@ -101,7 +101,14 @@ TEST_CASE("follow-the-leader 3-D: a planar chain embedded at z = const gives the
     for (int q = 0; q <= 40; ++q) {
       const double s = m2.length() * q / 40.0;
       CAPTURE(s);
-      const Points2 b2 = m2.backbone(s);
+      Points2 b2;
+      try {
+        b2 = m2.backbone(s);
+      } catch (const hrmplan::InvalidArgument&) {
+        // Undefined in the plane (a point before path[0]): undefined in space too.
+        REQUIRE_THROWS_AS(m3.backbone(s), hrmplan::InvalidArgument);
+        continue;
+      }
       const Points3 b3 = m3.backbone(s);
       REQUIRE((b3.leftCols(2) - b2).cwiseAbs().maxCoeff() <= tol);
       REQUIRE((b3.col(2).array() == z).all());

@@ -85,9 +85,14 @@ TEST_CASE("3-D plan files: the example pair reads, matches its frames and round-
   }
   // plan_frames gives the same sampling as the example's frames and is itself a valid plan.
   hrmplan::Plan3 q = p;
-  q.frames = hrmplan::plan_frames(p.path, p.robot.links, L, 0.0, true);
-  REQUIRE(q.frames.size() == p.frames.size());
+  const double step = p.frames[1].s - p.frames[0].s;  // the example samples every link
+  q.frames = hrmplan::plan_frames(p.path, p.robot.links, L, step, true);
+  // (The example repeats its final frame: its last regular sample is the end itself, which
+  // frame_s() does not sample twice.)
+  REQUIRE(q.frames.size() >= p.frames.size() - 1);
+  REQUIRE(q.frames.size() <= p.frames.size());
   for (std::size_t i = 0; i < q.frames.size(); ++i) CHECK(q.frames[i].s == Approx(p.frames[i].s).margin(1e-9 * L));
+  CHECK(q.frames.back().s == Approx(p.frames.back().s).margin(1e-9 * L));
   REQUIRE(q.frames[0].cable_lengths);
   CHECK(q.frames[0].cable_lengths->size() == 24);
   // Round trip through the writer and reader, bitwise.
@@ -199,7 +204,7 @@ TEST_CASE("3-D scenes: both start forms, the first segment in the base plane", "
   q[arm.yaw_joint(2)] = -0.2;
   json j = good;
   j["start"] = {{"base", {100.0, 200.0, 0.7}}, {"height", -50.0}, {"arm_joints", std::vector<double>(q.data(), q.data() + 16)}};
-  const hrmplan::Scene3 s2 = hrmplan::parse_scene3(j.dump(), "fk.json");
+  const hrmplan::Scene3 s2 = hrmplan::parse_scene3(j.dump(), kData + "/fk.json");
   const hrmplan::Points3 fk = hrmplan::backbone_of_arm_joints(arm, Eigen::Vector3d(100.0, 200.0, 0.7), -50.0, q);
   CHECK((s2.start_backbone - fk).cwiseAbs().maxCoeff() == 0.0);
   CHECK(s2.start_backbone(0, 2) == -50.0);
@@ -214,19 +219,19 @@ TEST_CASE("3-D scenes: both start forms, the first segment in the base plane", "
   // Pair 0 pitched: the first segment leaves the base plane.
   q[arm.pitch_joint(0)] = 0.2;
   j["start"]["arm_joints"] = std::vector<double>(q.data(), q.data() + 16);
-  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), "fk.json"); }),
+  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), kData + "/fk.json"); }),
              Contains("fk.json: start.arm_joints: the backbone they give leaves the base plane on its first segment"));
   j["start"]["arm_joints"] = {0.0, 0.1};
-  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), "fk.json"); }), Contains("fk.json: start.arm_joints: expected 2 x links = 16 angles"));
+  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), kData + "/fk.json"); }), Contains("fk.json: start.arm_joints: expected 2 x links = 16 angles"));
   j["start"] = {{"base", {100.0, 200.0, 0.7}}, {"arm_joints", std::vector<double>(16, 0.0)}};
-  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), "fk.json"); }), Contains("fk.json: start.height: required key is missing"));
+  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), kData + "/fk.json"); }), Contains("fk.json: start.height: required key is missing"));
   j["start"] = {{"base", {100.0, 200.0}}, {"heading", 0.1}, {"joints", std::vector<double>(8, 0.0)}};
-  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), "fk.json"); }), Contains("fk.json: start: \"joints\" and \"heading\" belong to the planar start form"));
+  CHECK_THAT(format_error([&] { hrmplan::parse_scene3(j.dump(), kData + "/fk.json"); }), Contains("fk.json: start: \"joints\" and \"heading\" belong to the planar start form"));
   // The backbone form: its first segment in the base plane.
   json b = good;
   b["start"]["backbone"][1][2] = b["start"]["backbone"][1][2].get<double>() + 1e-3;
   b["start"]["backbone"][1][0] = b["start"]["backbone"][1][0].get<double>();
-  const std::string why = format_error([&] { hrmplan::parse_scene3(b.dump(), "bb.json"); });
+  const std::string why = format_error([&] { hrmplan::parse_scene3(b.dump(), kData + "/bb.json"); });
   CAPTURE(why);
   CHECK((why.find("bb.json: start.backbone[1]") != std::string::npos));
 }

@@ -5,6 +5,7 @@
 
 #include "hrmplan/kinematics/cable_kinematics.hpp"
 #include "hrmplan/planning/motion_joints.hpp"
+#include "hrmplan/planning/plan.hpp"
 #include "support/random.hpp"
 
 #include <Eigen/Geometry>
@@ -21,12 +22,10 @@ using hrmplan::test::uniform;
 namespace {
 
 Hrmd arm(int links, double L) {
-  hrmplan::HrmParameters p = hrmplan::HrmParameters::paper();
-  p.universal_joints = links;
-  p.link_length = L;
-  p.pair_orders.clear();  // Table II's alternation for any pair count
-  p.cables = hrmplan::CableLayout::paper(links);
-  return Hrmd(p);
+  hrmplan::PlanarRobot r;  // the arm a plan's robot block means (plan.hpp)
+  r.links = links;
+  r.link_length = L;
+  return Hrmd(hrmplan::plan_arm_parameters(r));
 }
 
 // A random 3-D chain that keeps the base plane: the first `flat` segments horizontal (bends

@@ -74,7 +74,7 @@ def test_arm_joints_round_trip_and_frames():
         np.testing.assert_allclose(hrmplan.arm_joints_of_backbone(arm, m.backbone(si), base[2], z0), qi, atol=1e-12)
     frames = m.frames(cable_lengths=True)
     assert isinstance(frames[0], hrmplan.PlanFrame3) and frames[0].cable_lengths.shape == (24,)
-    np.testing.assert_allclose(m.cable_lengths(arm, s[1]), hrmplan.plan_frames(plan.path, 8, 128.5, 0.0, True)[1].cable_lengths)
+    np.testing.assert_allclose(m.cable_lengths(arm, s[1]), hrmplan.plan_frames(plan.path, 8, 128.5, s[1], True)[1].cable_lengths)
     angle, s_at, joint = m.max_arm_joint(arm, 0.0, m.length)
     dense = np.abs(m.arm_joints(arm, np.linspace(0, m.length, 4001))).max()
     assert angle >= dense - 1e-9
