@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'PlanFrame', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_plan', 'parse_scene', 'plan', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_plan', 'parse_scene', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -710,6 +710,54 @@ class PlanFrame:
     @s.setter
     def s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class PlanFrame3:
+    """
+    One sample of a 3-D plan's motion (formats.md, "3-D scenes and plans"): no planar joints.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def arm_joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the arm's 2 links joint angles (model order; FK from [Rz(heading), (x, y, z0)] gives backbone)
+        """
+    @arm_joints.setter
+    def arm_joints(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def backbone(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        backbone, shape (links+1, 3), base first
+        """
+    @backbone.setter
+    def backbone(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        base x, y and the heading (rad) of the path segment it lies on, shape (3,)
+        """
+    @base.setter
+    def base(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def cable_lengths(self) -> typing.Any:
+        """
+        optional cable lengths at arm_joints (the robot model's cables), or None
+        """
+    @cable_lengths.setter
+    def cable_lengths(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def s(self) -> float:
+        """
+        tip arc length from the start tip path[links] (plan unit)
+        """
+    @s.setter
+    def s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class PlanStats:
     """
     Planner statistics; every entry may be None.
@@ -812,6 +860,75 @@ class Plan:
     @units.setter
     def units(self, arg0: str | None) -> None:
         ...
+class Plan3:
+    """
+    A 3-D plan (hrmplan-plan/1 with 3-component path): node chain `path` plus frames and stats.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def dimension(self) -> int:
+        """
+        3
+        """
+    @property
+    def frames(self) -> list[PlanFrame3]:
+        """
+        list of PlanFrame3 (a copy)
+        """
+    @frames.setter
+    def frames(self, arg0: collections.abc.Sequence[PlanFrame3]) -> None:
+        ...
+    @property
+    def message(self) -> str:
+        """
+        why a plan failed and where
+        """
+    @message.setter
+    def message(self, arg0: str) -> None:
+        ...
+    @property
+    def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        node chain G, shape (K, 3): start backbone then the nodes the tip visits
+        """
+    @path.setter
+    def path(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the robot (PlanarRobot)
+        """
+    @robot.setter
+    def robot(self, arg0: PlanarRobot) -> None:
+        ...
+    @property
+    def stats(self) -> PlanStats:
+        """
+        PlanStats
+        """
+    @stats.setter
+    def stats(self, arg0: PlanStats) -> None:
+        ...
+    @property
+    def status(self) -> PlanStatus:
+        """
+        PlanStatus (assigning 'reached'/'failed' works too)
+        """
+    @status.setter
+    def status(self, arg0: PlanStatus) -> None:
+        ...
+    @property
+    def units(self) -> str | None:
+        """
+        length unit or None
+        """
+    @units.setter
+    def units(self, arg0: str | None) -> None:
+        ...
 class NodeSpacing:
     """
     Which node spacings after the start backbone a FollowTheLeader accepts.
@@ -861,7 +978,7 @@ class NodeSpacing:
         ...
 class FollowTheLeader:
     """
-    The follow-the-leader motion of a node chain (formats.md): the tip slides along the path from path[links]; each other backbone point is the polyline point, searched backwards from its successor, one link_length (chord) from it. `s` is the tip's arc length from path[links], in [0, length]. Methods taking `s` accept a number or an (N,) array and return one result or N stacked results.
+    The follow-the-leader motion of a planar node chain (formats.md): the tip slides along the path from path[links]; each other backbone point is the polyline point, searched backwards from its successor, one link_length (chord) from it. `s` is the tip's arc length from path[links], in [0, length]. Methods taking `s` accept a number or an (N,) array and return one result or N stacked results.
     """
     def __init__(self, path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, spacing: NodeSpacing = ..., max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
         """
@@ -873,9 +990,25 @@ class FollowTheLeader:
         """
         backbone(s): (links+1, 2) for a number, (N, links+1, 2) for an (N,) array
         """
+    def backbone_arcs(self, tip: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        arcs from path[0] of the links+1 backbone points, tip at arc `tip`
+        """
     def base(self, s: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
         """
-        base x, y, heading (rad): (3,) or (N, 3)
+        base x, y, heading (rad) of the segment the base point lies on: (3,) or (N, 3)
+        """
+    def chord_ahead(self, x: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        arc of the first point ahead of arc x one link_length from it; inf when none up to the last node
+        """
+    def chord_behind(self, x: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        arc of the first polyline point behind arc x one link_length from point_at(x); raises where the motion is undefined (before path[0])
+        """
+    def deflection(self, node: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        signed deflection (rad, counter-clockwise positive) at a node; 0 at the two ends
         """
     def frame_s(self, step: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
@@ -889,13 +1022,29 @@ class FollowTheLeader:
         """
         relative joint angles (rad, in (-pi, pi]): (links,) or (N, links)
         """
+    def node_arc(self, i: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        arc length of node i from path[0]
+        """
     def node_deflections(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        deflection (rad) at nodes 1..K-2, shape (K-2,)
+        deflection (rad, in [0, pi]) at nodes 1..K-2, shape (K-2,)
         """
     def node_s(self, k: typing.SupportsInt | typing.SupportsIndex) -> float:
         """
         tip arc length at which the tip is on node k (links <= k < K)
+        """
+    def point_at(self, x: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        polyline point at arc x from path[0]
+        """
+    def pop_node(self) -> None:
+        """
+        removes the last node (never the start backbone)
+        """
+    def push_node(self, p: typing.Any) -> None:
+        """
+        appends a node (the rules of the constructor); the motion is unchanged when it raises
         """
     @property
     def end_arc(self) -> float:
@@ -917,6 +1066,110 @@ class FollowTheLeader:
     def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         node chain, shape (K, 2)
+        """
+    @property
+    def start_arc(self) -> float:
+        """
+        arc length of path[links] from path[0]: the tip at s is at arc start_arc + s
+        """
+class FollowTheLeader3:
+    """
+    The follow-the-leader motion of a node chain in space (formats.md, "3-D scenes and plans"): the same rule and queries as FollowTheLeader, with (K, 3) nodes and (links+1, 3) backbones; the chord search is a sphere-segment intersection and node deflections are unsigned. The base heading is atan2 of the xy of the path segment the base point lies on.
+    """
+    def __init__(self, path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, spacing: NodeSpacing = ..., max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+        """
+        path: (K, 3) node chain, K >= links+1; raises InvalidArgument for a spacing that `spacing` rejects or a node deflection above max_deflection (rad, in (0, pi/2]).
+        """
+    def __repr__(self) -> str:
+        ...
+    def arm_joints(self, model: ..., s: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        the arm's 2 links joint angles (model order) at s, base frame [Rz(heading), (x, y, path[0].z)]: (2 links,) or (N, 2 links); raises where the base leaves the base plane
+        """
+    def backbone(self, s: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        backbone(s): (links+1, 3) for a number, (N, links+1, 3) for an (N,) array
+        """
+    def backbone_arcs(self, tip: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        arcs from path[0] of the links+1 backbone points, tip at arc `tip`
+        """
+    def base(self, s: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        base x, y, heading (rad) of the segment the base point lies on: (3,) or (N, 3)
+        """
+    def cable_lengths(self, model: ..., s: typing.Any) -> typing.Any:
+        """
+        the model's cable lengths at arm_joints(model, s): (cables,) or (N, cables)
+        """
+    def chord_ahead(self, x: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        arc of the first point ahead of arc x one link_length from it; inf when none up to the last node
+        """
+    def chord_behind(self, x: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        arc of the first polyline point behind arc x one link_length from point_at(x); raises where the motion is undefined (before path[0])
+        """
+    def deflection(self, node: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        deflection (rad, the unsigned angle between the segment directions) at a node; 0 at the ends
+        """
+    def frame_s(self, step: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        frame sampling: 0, step, 2 step, ... plus the end; step <= 0 means half a link
+        """
+    def frames(self, step: typing.SupportsFloat | typing.SupportsIndex = 0.0, cable_lengths: bool = False) -> list[PlanFrame3]:
+        """
+        list of PlanFrame3 sampled every `step` (default half a link) plus the end, with arm_joints of the plan's arm model (and cable_lengths when asked)
+        """
+    def max_arm_joint(self, model: ..., s0: typing.SupportsFloat | typing.SupportsIndex, s1: typing.SupportsFloat | typing.SupportsIndex, samples_per_link: typing.SupportsInt | typing.SupportsIndex = 16) -> tuple[float, float, int]:
+        """
+        (angle, s, joint): the largest |arm joint angle| over tip arcs [s0, s1], sampled at the node passages plus samples_per_link per link and refined (mid-slide bends count)
+        """
+    def node_arc(self, i: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        arc length of node i from path[0]
+        """
+    def node_deflections(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        deflection (rad, in [0, pi]) at nodes 1..K-2, shape (K-2,)
+        """
+    def node_s(self, k: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        tip arc length at which the tip is on node k (links <= k < K)
+        """
+    def point_at(self, x: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        polyline point at arc x from path[0]
+        """
+    def pop_node(self) -> None:
+        """
+        removes the last node (never the start backbone)
+        """
+    def push_node(self, p: typing.Any) -> None:
+        """
+        appends a node (the rules of the constructor); the motion is unchanged when it raises
+        """
+    @property
+    def end_arc(self) -> float:
+        """
+        arc length of the last node from path[0]
+        """
+    @property
+    def length(self) -> float:
+        """
+        total tip travel (path unit)
+        """
+    @property
+    def link_length(self) -> float:
+        ...
+    @property
+    def links(self) -> int:
+        ...
+    @property
+    def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        node chain, shape (K, 3)
         """
     @property
     def start_arc(self) -> float:
@@ -1385,6 +1638,14 @@ def arc_node_chain(center: typing.Annotated[numpy.typing.ArrayLike, numpy.float6
     """
     Nodes (K, 2) of a circular arc cut into chords of one link length (Fig. 7d), from angle start over span (rad).
     """
+def arm_joints_of_backbone(model: ..., backbone: typing.Any, heading: typing.SupportsFloat | typing.SupportsIndex, z0: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The arm joints (2 links) of a world backbone ((links+1, 3)) in the base frame [Rz(heading), (x0, y0, z0)]: the model's backbone inverse.
+    """
+def backbone_of_arm_joints(model: ..., base: typing.Any, z0: typing.SupportsFloat | typing.SupportsIndex, arm_joints: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+    """
+    The world backbone ((n+1, 3)) of arm joints from the base frame [Rz(base[2]), (base[0], base[1], z0)].
+    """
 def cable_jacobian(layout: CableLayout, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
     """
     Analytic Jacobian J_L_q = dL/dq of the cable lengths.
@@ -1415,10 +1676,14 @@ def chain_swept_regions(nodes: typing.Annotated[numpy.typing.ArrayLike, numpy.fl
     """
     Every interior node's C_p polygon (list of (M_i, 2) arrays, world frame); their union is the chain's region.
     """
+@typing.overload
 def check_plan_matches_scene(plan: Plan, scene: Scene, plan_source: str = '<plan>') -> None:
     """
     Raises FormatError when the plan's units or robot (links, link_length, half_width) differ from the scene's.
     """
+@typing.overload
+def check_plan_matches_scene(plan: Plan3, scene: Scene3, plan_source: str = '<plan>') -> None:
+    ...
 def corner_sweep(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex = 0.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> SweepRegion:
     """
     Swept body of one corner (paper frame) as a SweepRegion; tolerance <= 0 means 1e-4 link_length.
@@ -1435,9 +1700,15 @@ def follow_the_leader_backbone(path: typing.Any, links: typing.SupportsInt | typ
     """
     Backbones of the follow-the-leader motion of `path` ((K, 2)) at tip arc lengths `s` from path[links]: (links+1, 2) for a number, (N, links+1, 2) for an (N,) array. spacing and max_deflection as in FollowTheLeader.
     """
+@typing.overload
 def format_plan(plan: Plan) -> str:
     """
     The JSON text of a plan.
+    """
+@typing.overload
+def format_plan(plan: Plan3) -> str:
+    """
+    The JSON text of a 3-D plan.
     """
 @typing.overload
 def format_scene(scene: Scene) -> str:
@@ -1482,9 +1753,9 @@ def max_incursion(alpha: typing.Any, link_length: typing.SupportsFloat | typing.
     alpha: a float or an array of any shape (radians, each in [0, max_deflection]); returns the same
     shape. Lengths in the scene's unit.
     """
-def parse_plan(text: str, source_name: str = '<plan>', scene: Scene = None) -> Plan:
+def parse_plan(text: str, source_name: str = '<plan>', scene: typing.Any = None) -> typing.Any:
     """
-    Parses plan JSON text.
+    Parses plan JSON text: a Plan or a Plan3 (told apart by the path's points).
     """
 def parse_scene(text: str, source_name: str = '<scene>') -> typing.Any:
     """
@@ -1494,6 +1765,10 @@ def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | t
     """
     Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
     """
+def plan_arm(robot: PlanarRobot, units: str = 'mm') -> ...:
+    """
+    The arm model a plan's robot block means: one universal joint per link, tip one link beyond, Table II pairs.
+    """
 def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2) -> PlannerResult:
     """
     Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
@@ -1502,9 +1777,9 @@ def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str
     """
     Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises FormatError / InvalidArgument before anything is written.
     """
-def plan_frames(path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[PlanFrame]:
+def plan_frames(path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.0, cable_lengths: bool = False) -> typing.Any:
     """
-    Frames (list of PlanFrame) of the motion of `path`, every `step` (default half a link) plus the end.
+    Frames of the motion of `path`, every `step` (default half a link) plus the end: a list of PlanFrame for a (K, 2) path, of PlanFrame3 (with arm_joints, and cable_lengths when asked) for a (K, 3) path.
     """
 def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.025, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """
@@ -1566,9 +1841,9 @@ def read_mesh(path: str) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.fl
     """
     Reads an STL (ASCII/binary) or OBJ file: (vertices (N, 3) float, triangles (F, 3) int).
     """
-def read_plan(path: os.PathLike | str | bytes, scene: Scene = None) -> Plan:
+def read_plan(path: os.PathLike | str | bytes, scene: typing.Any = None) -> typing.Any:
     """
-    Reads a plan file (hrmplan-plan/1); with `scene`, also checks units and robot against it. Raises FormatError naming the file and key path on bad input.
+    Reads a plan file (hrmplan-plan/1): a Plan (2-component path) or a Plan3 (3-component path); with `scene` (Scene or Scene3), also checks units and robot against it. Raises FormatError naming the file and key path on bad input.
     """
 def read_scene(path: os.PathLike | str | bytes) -> typing.Any:
     """
@@ -1610,9 +1885,15 @@ def universal_joint_transform(theta_m: typing.SupportsFloat | typing.SupportsInd
     Rotation theta_m (rad) about y_M, then theta_n (rad) about the rotated x_M, both through the
     joint centre [0, 0, h]; at zero angles a translation by 2h along z_M.
     """
+@typing.overload
 def validate_plan(plan: Plan, source_name: str = '<plan>') -> None:
     """
     Checks a Plan against the format's rules; raises FormatError.
+    """
+@typing.overload
+def validate_plan(plan: Plan3, source_name: str = '<plan>') -> None:
+    """
+    Checks a Plan3 against the format's rules (base plane, frames); raises FormatError.
     """
 @typing.overload
 def validate_scene(scene: Scene, source_name: str = '<scene>') -> None:
@@ -1622,10 +1903,14 @@ def validate_scene(scene: Scene, source_name: str = '<scene>') -> None:
 @typing.overload
 def validate_scene(scene: Scene3, source_name: str = '<scene>') -> None:
     ...
+@typing.overload
 def write_plan(path: os.PathLike | str | bytes, plan: Plan) -> None:
     """
     Writes a plan file atomically (validated first; nothing written on error).
     """
+@typing.overload
+def write_plan(path: os.PathLike | str | bytes, plan: Plan3) -> None:
+    ...
 @typing.overload
 def write_scene(path: os.PathLike | str | bytes, scene: Scene) -> None:
     """

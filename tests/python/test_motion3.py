@@ -54,8 +54,8 @@ def test_motion3_queries_push_pop_and_errors():
     with pytest.raises(hrmplan.InvalidArgument, match=r"path: expected an \(N, 3\) array"):
         hrmplan.FollowTheLeader3(plan.path[:, :2], 8, 128.5)
     with pytest.raises(hrmplan.InvalidArgument, match=r"node deflection"):
-        bad = plan.path.copy()
-        bad[9] = bad[8] - (bad[9] - bad[8])  # folds back: 180 degrees
+        bad = plan.path[:10].copy()
+        bad[9] = bad[8] - (bad[8] - bad[7])  # folds back onto the last link: 180 degrees
         hrmplan.FollowTheLeader3(bad, 8, 128.5)
 
 
