@@ -235,7 +235,7 @@ void compare_motions(const Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::Row
     // rounding of the same chain may pick roots on either side of the node, so their backbones
     // differ by a good part of a link. Only finiteness is checked there.
     if (near_right_angle) continue;
-    const double err = (bf.cast<double>() - bd).cwiseAbs().maxCoeff();
+    const double err = (bf.template cast<double>() - bd).cwiseAbs().maxCoeff();
     if (verbose()) std::fprintf(stderr, "ftl%d s %g err %g (L %g scale %g)\n", Dim, double(s), err, L, scale);
     // At a corner of exactly 90 degrees the trailing end is a near-tangent root: its position is
     // sqrt-conditioned, so float rounding of the chain moves it by ~sqrt(eps scale L).
