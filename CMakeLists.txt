@@ -48,14 +48,16 @@ target_compile_options(hrmplan_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
 
 # The compiled part: explicit double instantiations and everything touching FCL, JSON or files.
-file(GLOB HRMPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/ mirrors include/hrmplan/'s areas (kinematics, envelope, collision, geometry, planning, io,
+# core); each area's private headers are in its detail/.
+file(GLOB_RECURSE HRMPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(hrmplan STATIC ${HRMPLAN_SOURCES})
 # The SIMD kinematics kernels must not fuse a*b+c (FMA) so that every instruction set, and a
-# batch versus a loop of single calls, give the same bits (see src/hrm_kernels.cpp). No errno
+# batch versus a loop of single calls, give the same bits (see src/kinematics/hrm_kernels.cpp). No errno
 # from sqrt either: with it GCC cannot vectorise the backbone inverse's lane loops.
-# src/envelope_kernels.cpp likewise (its AVX2/AVX-512 loops equal the scalar CornerEnvelope::e2).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hrm_kernels.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/envelope_kernels.cpp PROPERTIES
+# src/envelope/envelope_kernels.cpp likewise (its AVX2/AVX-512 loops equal the scalar CornerEnvelope::e2).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/hrm_kernels.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/envelope/envelope_kernels.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>;$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
 add_library(hrmplan::hrmplan ALIAS hrmplan)
 set_target_properties(hrmplan PROPERTIES
@@ -64,6 +66,7 @@ set_target_properties(hrmplan PROPERTIES
 target_include_directories(hrmplan PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(hrmplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # "core/detail/isa_dispatch.hpp"
 target_compile_features(hrmplan PUBLIC cxx_std_17)
 target_compile_definitions(hrmplan PRIVATE HRMPLAN_VERSION_STRING="${PROJECT_VERSION}")
 # FCL and JSON types never appear in public headers, so they are private link dependencies.

@@ -60,7 +60,7 @@ void BM_EnvelopeBatch(benchmark::State& st) {
 }
 
 // The header's portable Eigen-block path (what sample_e1/e2<double> ran before the compiled,
-// run-time dispatched kernels of src/envelope_kernels.cpp; float still uses it).
+// run-time dispatched kernels of src/envelope/envelope_kernels.cpp; float still uses it).
 template <class S>
 void BM_EnvelopeBlocks(benchmark::State& st) {
   const int n = int(st.range(0));

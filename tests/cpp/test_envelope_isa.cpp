@@ -1,4 +1,4 @@
-// The compiled, run-time dispatched double envelope samplers (src/envelope_kernels.cpp): every
+// The compiled, run-time dispatched double envelope samplers (src/envelope/envelope_kernels.cpp): every
 // ISA path the CPU has (baseline SSE2, AVX2, AVX-512; forced one after the other) must equal the
 // scalar CornerEnvelope::e1/e2 sample by sample, in the plain, trimmed and fully-trimmed E2
 // regimes, at alpha = 0, tiny and small angles, and for every tail length (n mod 8).

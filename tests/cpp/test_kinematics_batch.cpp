@@ -1,4 +1,4 @@
-// Batched kinematics kernels (src/hrm_kernels.cpp, hrm_lanes.inc): the lane kernels with their
+// Batched kinematics kernels (src/kinematics/hrm_kernels.cpp, hrm_lanes.inc): the lane kernels with their
 // in-register transposes (AVX-512), the lane-parallel Jacobians, and arms whose pair counts are
 // not multiples of the 8-pair blocks / 8-column groups, on every instruction set this CPU has.
 #include <catch2/catch.hpp>

@@ -19,7 +19,7 @@
 namespace hrmplan {
 
 namespace detail {
-/// The compiled double samplers behind sample_e1/sample_e2<double> (src/envelope_kernels.cpp):
+/// The compiled double samplers behind sample_e1/sample_e2<double> (src/envelope/envelope_kernels.cpp):
 /// E2 (inner) or E1 of the corner with constants `k` at t[0..n) into x, y. A SIMD kernel chosen
 /// at run time ("avx512", "avx2" or "baseline"; GCC x86 builds only, else always "baseline"),
 /// bit-identical to the scalar CornerEnvelope::e1/e2 at the default x86-64 flags.

@@ -194,6 +194,6 @@ using CableInverseReportf = CableInverseReport<float>;   ///< float report
 #include "hrmplan/kinematics/detail/cable_kinematics.hxx"
 
 namespace hrmplan {
-// Compiled once in src/cable_kinematics.cpp; float (and other Scalars) instantiate from the headers.
+// Compiled once in src/kinematics/cable_kinematics.cpp; float (and other Scalars) instantiate from the headers.
 extern template class CableKinematics<double>;
 }  // namespace hrmplan

@@ -281,7 +281,7 @@ bool set_kinematics_isa(const std::string& name);
 /// Vectorised double sin/cos of \p n angles (the kernels' polynomial; exposed for its tests).
 void sincos_poly(const double* x, double* s, double* c, long n);
 
-/// The double FK kernels (src/hrm_kernels.cpp). Raw buffers, rows with strides (in doubles).
+/// The double FK kernels (src/kinematics/hrm_kernels.cpp). Raw buffers, rows with strides (in doubles).
 void hrm_fk_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,
                    const double* q, double* points, double* frames, double* tip);
 void hrm_fk_batch_double(int pairs, double link_length, double tip_offset, const unsigned char* yaw_pitch,

@@ -1,7 +1,7 @@
 // Structure-aware forward kinematics of the HRM, written over "lanes" (L configurations side by
 // side, structure of arrays) so that one source serves three uses:
 //  - the generic header path (any Scalar, L = 1, std::sin/std::cos),
-//  - src/hrm_kernels.cpp, which includes this file once per instruction set (baseline, AVX2,
+//  - src/kinematics/hrm_kernels.cpp, which includes this file once per instruction set (baseline, AVX2,
 //    AVX-512) under `#pragma GCC target` so the lane loops vectorise across configurations,
 //  - the single-configuration double path (L = 1) of the same kernels.
 // Every lane performs the same IEEE operations in the same order whatever L is, and the kernels'

@@ -15,7 +15,7 @@
 // Clang (the sanitizer build) ignores `#pragma GCC target`; there only the baseline exists.
 #include "hrmplan/envelope/envelope_batch.hpp"
 
-#include "detail/isa_dispatch.hpp"
+#include "core/detail/isa_dispatch.hpp"
 
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Run-time choice among the instruction-set variants of a kernel table, shared by the
-// kinematics kernels (src/hrm_kernels.cpp) and the envelope samplers (src/envelope_kernels.cpp).
+// kinematics kernels (src/kinematics/hrm_kernels.cpp) and the envelope samplers (src/envelope/envelope_kernels.cpp).
 //
 // Each of those files compiles the same loops several times under `#pragma GCC target` and
 // describes each build by a table of function pointers with a `name` ("baseline", "avx2",

@@ -34,7 +34,7 @@
 
 #include "hrmplan/kinematics/hrm_model.hpp"
 
-#include "detail/isa_dispatch.hpp"
+#include "core/detail/isa_dispatch.hpp"
 
 namespace hrmplan {
 namespace detail {
@@ -45,24 +45,9 @@ constexpr int kLanes = 8;
 namespace isa_base {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 #include "detail/hrm_single.inc"
-void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
-              long fs, double* t, long ts) {
-  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
-}
-void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
-}
+#include "detail/hrm_entry_points.inc"
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   jac_loop(sh, count, q, qs, j, js, body);  // faster than the lane kernel at this vector width
-}
-void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
-  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
-}
-double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
-void sincos_n(const double* x, double* s, double* c, long n) {
-  long i = 0;
-  for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
-  for (; i < n; ++i) PolySinCos::apply<1>(x + i, s + i, c + i);
 }
 }  // namespace isa_base
 
@@ -77,24 +62,9 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 namespace isa_avx2 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 #include "detail/hrm_single.inc"
-void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
-              long fs, double* t, long ts) {
-  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
-}
-void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
-}
+#include "detail/hrm_entry_points.inc"
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   jac_loop(sh, count, q, qs, j, js, body);  // faster than the lane kernel at this vector width
-}
-void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
-  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
-}
-double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
-void sincos_n(const double* x, double* s, double* c, long n) {
-  long i = 0;
-  for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
-  for (; i < n; ++i) PolySinCos::apply<1>(x + i, s + i, c + i);
 }
 }  // namespace isa_avx2
 #undef HRM_AVX2_TRANSPOSE
@@ -116,24 +86,9 @@ void sincos_n(const double* x, double* s, double* c, long n) {
 namespace isa_avx512 {
 #include "hrmplan/kinematics/detail/hrm_lanes.inc"
 #include "detail/hrm_single.inc"
-void fk_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* p, long ps, double* f,
-              long fs, double* t, long ts) {
-  fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, p, ps, f, fs, t, ts);
-}
-void fk_one(const LaneShape<double>& sh, const double* q, double* p, double* f, double* t) {
-  fk_single_straight<double, PolySinCos>(sh, q, p, f, t);
-}
+#include "detail/hrm_entry_points.inc"
 void jac_batch(const LaneShape<double>& sh, long count, const double* q, long qs, double* j, long js, bool body) {
   fk_lanes<double, PolySinCos, kLanes>(sh, count, q, qs, nullptr, 0, nullptr, 0, nullptr, 0, j, js, body);
-}
-void inv_batch(const LaneShape<double>& sh, long count, const double* p, long ps, double* q, long qs) {
-  inverse_lanes<double, kLanes>(sh, count, p, ps, q, qs);
-}
-double atan2_one(double y, double x) { return lane_atan2<double>(y, x); }
-void sincos_n(const double* x, double* s, double* c, long n) {
-  long i = 0;
-  for (; i + kLanes <= n; i += kLanes) PolySinCos::apply<kLanes>(x + i, s + i, c + i);
-  for (; i < n; ++i) PolySinCos::apply<1>(x + i, s + i, c + i);
 }
 }  // namespace isa_avx512
 #undef HRM_AVX512_TRANSPOSE

@@ -1106,20 +1106,17 @@ Plan to_plan(const PlannerResult& r, const PlanOutputOptions& out) {
   if (out.frames && r.path.rows() > links + 1) {
     p.frames = plan_frames(r.path, links, r.robot.link_length, out.frame_step);
     if (out.arm_joints) {
-      // The arm model with one universal joint per link: planar angles on the pitch joints.
-      HrmParameters hp = HrmParameters::paper();
-      hp.universal_joints = links;
-      hp.link_length = r.robot.link_length;
-      hp.half_width = r.robot.half_width;
-      hp.joint_limit = r.robot.joint_limit;
-      hp.units = r.units.empty() ? "mm" : r.units;
-      hp.pair_orders.clear();  // Table II's alternating axis orders, for any pair count
-      hp.tip_offset.reset();
-      // The cable routing plays no part in the joint angles; cables of the paper's arm that would
-      // end beyond the last pair of a shorter arm end at its last pair instead.
-      for (int& e : hp.cables.end_joint) e = std::min(e, links - 1);
-      if (hp.problem().empty()) {
-        const Hrm<double> arm(hp);
+      // The arm model with one universal joint per link (plan_arm_parameters): planar angles on
+      // the pitch joints. A robot block the model cannot take (none is known) leaves them out.
+      const std::optional<HrmParameters> hp = [&]() -> std::optional<HrmParameters> {
+        try {
+          return plan_arm_parameters(r.robot, r.units);
+        } catch (const Error&) {
+          return std::nullopt;
+        }
+      }();
+      if (hp) {
+        const Hrm<double> arm(*hp);
         for (PlanFrame& f : p.frames) f.arm_joints = arm.arm_joints_from_planar(f.joints);
       }
     }

@@ -336,19 +336,11 @@ void TrajectoryLimits::validate(const std::string& units) const {
 // ------------------------------------------------------------------ model
 
 Hrmd arm_model_for(const PlanarRobot& robot, const std::string& units) {
-  HrmParameters hp = HrmParameters::paper();
-  hp.universal_joints = robot.links;
-  hp.link_length = robot.link_length;
-  hp.half_width = robot.half_width;
-  hp.joint_limit = robot.joint_limit;
-  hp.units = units.empty() ? "mm" : units;
-  hp.pair_orders.clear();  // Table II's alternating axis orders, for any pair count
-  hp.tip_offset.reset();
-  // Cables of the paper's arm that would end beyond the last pair of a shorter arm end there.
-  for (int& e : hp.cables.end_joint) e = std::min(e, robot.links - 1);
-  const std::string p = hp.problem();
-  if (!p.empty()) detail::raise("arm model of the plan's robot: ", p);
-  return Hrmd(hp);
+  try {
+    return Hrmd(plan_arm_parameters(robot, units));
+  } catch (const InvalidArgument& e) {
+    detail::raise("arm model of the plan's robot: ", e.what());
+  }
 }
 
 const PlanarRobot& Trajectory::robot() const noexcept { return model_->robot; }

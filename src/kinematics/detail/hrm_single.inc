@@ -1,5 +1,5 @@
 // The straight-line single-configuration FK of the double kernels (no Jacobian), included by
-// src/hrm_kernels.cpp once per instruction set after hrm_lanes.inc (it uses pair_step,
+// src/kinematics/hrm_kernels.cpp once per instruction set after hrm_lanes.inc (it uses pair_step,
 // store_pose and advance from there). No include guard on purpose.
 
 /// One configuration: sin/cos of all 2n angles first (vectorised over the angles, 16 at a time),
