@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'parse_plan', 'parse_scene', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_mesh', 'read_plan', 'read_scene', 'safety_envelope', 'swept_region', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1204,6 +1204,11 @@ class PlannerResult:
         candidate node evaluations
         """
     @property
+    def joint_limit_margin(self) -> float:
+        """
+        joint_limit - max_joint_angle (rad; NaN when not verified)
+        """
+    @property
     def local_time_ms(self) -> float:
         """
         prediction + update, Algorithm 1 (ms)
@@ -1212,6 +1217,21 @@ class PlannerResult:
     def max_joint_angle(self) -> float:
         """
         largest |joint angle| over the motion (rad)
+        """
+    @property
+    def max_speed_gain(self) -> float:
+        """
+        largest ratio of a backbone point's speed to the tip's along the motion
+        """
+    @property
+    def max_speed_gain_point(self) -> int:
+        """
+        backbone point (0 = base) that moves fastest there
+        """
+    @property
+    def max_speed_gain_s(self) -> float:
+        """
+        tip arc s where the largest speed gain occurs
         """
     @property
     def message(self) -> str:
@@ -1234,6 +1254,21 @@ class PlannerResult:
         smallest distance between non-neighbour link capsules (sampled)
         """
     @property
+    def objective(self) -> float:
+        """
+        the objective's penalty J of the returned chain
+        """
+    @property
+    def objective_first(self) -> float:
+        """
+        J of the first chain reached (before post-optimisation)
+        """
+    @property
+    def optimized_moves(self) -> int:
+        """
+        post-optimisation moves kept
+        """
+    @property
     def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         node chain, shape (K, 2): start backbone (links+1 points, base first) then G_1..G_k
@@ -1252,6 +1287,11 @@ class PlannerResult:
     def reference_time_ms(self) -> float:
         """
         reference planner (ms)
+        """
+    @property
+    def reference_tip_margin(self) -> float:
+        """
+        tip margin of the reference tip disc used (r_tip - half_width)
         """
     @property
     def robot(self) -> PlanarRobot:
@@ -1380,6 +1420,15 @@ class Hrm:
         """
         Writes the parameters to a robot JSON file.
         """
+    def to_urdf(self, path: str | None = None, *, robot_name: str = 'hrm', scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, effort_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, velocity_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, geometry: bool = True) -> str:
+        """
+        The URDF of this model (XML text; written atomically to `path` too when given).
+        Joints theta_1..theta_2n (revolute, Table II order = arm_joints), links base_link, pair_<k>_cross,
+        link_<k> (frame F_k, with the link's capsule as a cylinder and two spheres) and tip (T_B_E, fixed
+        joint). base_link is the base frame B, driven from outside (ROS's odom -> base_link). Lengths in
+        metres: scale = metres per model unit, 0 = from the model's units ("mm" -> 1e-3). Raises
+        InvalidArgument for a bad option, FormatError if the file cannot be written.
+        """
     def world_backbone(self, base: typing.Any, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         World backbone T_W_B(x, y, heading) P_k: base (3,) + q (16,) -> (9, 3); base (N, 3) + q (N, 16) -> (N, 9, 3).
@@ -1474,6 +1523,11 @@ class Hrm:
         """
         n, the number of universal joints
         """
+    @property
+    def urdf_joint_names(self) -> list[str]:
+        """
+        names of the URDF's revolute joints in q order: theta_1 .. theta_2n
+        """
 class Distance3:
     """
     Signed distance between a corner's swept body and an obstacle, with witnesses.
@@ -1512,9 +1566,11 @@ class CornerVolume3:
     Distances are distance(cover, obstacle) - d_w; exact closed forms for spheres and for
     cylinders/boxes normal to the corner plane, FCL otherwise (method='fcl': FCL throughout).
     """
-    def __init__(self, previous: typing.Any, node: typing.Any, next: typing.Any, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+    def __init__(self, previous: typing.Any, node: typing.Any, next: typing.Any, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, t_from: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_to: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         """
-        previous, node, next: (3,) points (scene unit); both segments >= link_length.
+        previous, node, next: (3,) points (scene unit); both segments >= link_length (or, for a partial
+        corner, as long as the travelled parts). t_from, t_to: the covered part of the slide in
+        t = theta/alpha (0 <= t_from <= t_to <= 1; [0, 1] is the full corner, else two lobes).
         half_width: link radius d_w >= 0. tolerance: cover chord error (<= 0: 1e-4 link_length).
         method: 'automatic' | 'fcl'; solver: 'libccd' | 'indep' (FCL GJK); gjk_tolerance: FCL's GJK
         stopping tolerance (absolute). max_deflection: joint limit in (0, pi/2].
@@ -1528,6 +1584,10 @@ class CornerVolume3:
     def distance(self, obstacle: typing.Any) -> Distance3:
         """
         Signed distance to one Sphere / Cylinder / Box / Mesh (Distance3).
+        """
+    def part_points(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        vertices of cover part i, (N, 3) world (2 rows: a segment)
         """
     @property
     def alpha(self) -> float:
@@ -1558,6 +1618,26 @@ class CornerVolume3:
     def link_length(self) -> float:
         """
         L
+        """
+    @property
+    def part_count(self) -> int:
+        """
+        number of cover parts (1, or 2 lobes)
+        """
+    @property
+    def partial(self) -> bool:
+        """
+        True unless [t_from, t_to] = [0, 1]
+        """
+    @property
+    def t_from(self) -> float:
+        """
+        start of the covered slide (t = theta/alpha)
+        """
+    @property
+    def t_to(self) -> float:
+        """
+        end of the covered slide
         """
 class CollisionWorld3:
     """
@@ -1594,6 +1674,61 @@ class CollisionWorld3:
     def size(self) -> int:
         """
         number of obstacles
+        """
+class MotionSweep3:
+    """
+    The set swept by all links of a 3-D follow-the-leader motion (node chain `path`, tip from
+    path[links] to the last node, or the arcs [tip_from, tip_to] from path[0]) as conservative
+    cover pieces: corners (in their plane), partial-corner lobes, straddle hulls, segments.
+    Distances are never larger than the true clearance of the moving capsules and at most
+    error_bound + guard smaller (guard only on GJK answers).
+    """
+    def __init__(self, path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex, *, tip_from: typing.SupportsFloat | typing.SupportsIndex = ..., tip_to: typing.SupportsFloat | typing.SupportsIndex = ..., tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, method: str = 'automatic', solver: str = 'libccd', gjk_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+        """
+        path: (K, 3) node chain (the start backbone's links+1 points, then the tip's nodes; any spacing).
+        half_width: link radius d_w. tip_from, tip_to: tip arcs from path[0] (NaN: the whole motion).
+        tolerance: cover excess (<= 0: 1e-4 link_length). method/solver/gjk_tolerance as CornerVolume3.
+        """
+    def distance(self, obstacle: typing.Any) -> dict:
+        """
+        Signed distance to one obstacle: dict distance, obstacle (-1), piece, on_body, on_obstacle, exact.
+        """
+    def piece_kind(self, i: typing.SupportsInt | typing.SupportsIndex) -> str:
+        """
+        'corner' | 'lobe' | 'hull' | 'segment'
+        """
+    def piece_node(self, i: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        node of a corner or lobe piece, else -1
+        """
+    def piece_points(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        vertices of piece i, (N, 3) world
+        """
+    @property
+    def error_bound(self) -> float:
+        """
+        largest piece excess over the true sweep
+        """
+    @property
+    def guard(self) -> float:
+        """
+        subtracted from every GJK answer
+        """
+    @property
+    def half_width(self) -> float:
+        """
+        d_w
+        """
+    @property
+    def piece_count(self) -> int:
+        """
+        number of pieces
+        """
+    @property
+    def stats(self) -> dict:
+        """
+        piece counts: dict full_corners, partial_corners, segments, straddle_hulls
         """
 class SweepRegion:
     """
@@ -1633,6 +1768,177 @@ class SweepRegion:
     def pieces(self) -> list:
         """
         the cover's pieces: (M_i, 2) polygons (or 2-row segments), world frame
+        """
+class TrajectoryLimits:
+    """
+    Limits of a trajectory (formats.md `limits`): each optional (None: not enforced), > 0 when given; lengths in the plan's unit per second, angles rad.
+    """
+    @staticmethod
+    def defaults(units: str = 'mm') -> TrajectoryLimits:
+        """
+        The documented defaults (the paper's 0.8 m/s base; assumed joint and cable limits), in `units`.
+        """
+    def __init__(self, base_speed: typing.SupportsFloat | typing.SupportsIndex | None = None, base_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, base_yaw_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, tip_speed: typing.SupportsFloat | typing.SupportsIndex | None = None, tip_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, joint_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, joint_acceleration: typing.SupportsFloat | typing.SupportsIndex | None = None, cable_rate: typing.SupportsFloat | typing.SupportsIndex | None = None, control_period: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> None:
+        """
+        Limits; the ones not given are not enforced (TrajectoryLimits.defaults() has the documented defaults).
+        """
+    def __repr__(self) -> str:
+        ...
+    def problem(self, units: str = 'mm') -> str:
+        """
+        '' when valid, else the first problem.
+        """
+    def validate(self, units: str = 'mm') -> None:
+        """
+        Raises InvalidArgument when not valid.
+        """
+    @property
+    def base_acceleration(self) -> float | None:
+        """
+        |u_dot| (length/s^2) or None
+        """
+    @base_acceleration.setter
+    def base_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def base_speed(self) -> float | None:
+        """
+        |u| (length/s) or None
+        """
+    @base_speed.setter
+    def base_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def base_yaw_rate(self) -> float | None:
+        """
+        |r| (rad/s) or None
+        """
+    @base_yaw_rate.setter
+    def base_yaw_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def cable_rate(self) -> float | None:
+        """
+        every |cable rate| (length/s) or None
+        """
+    @cable_rate.setter
+    def cable_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def control_period(self) -> float:
+        """
+        sample step (s)
+        """
+    @control_period.setter
+    def control_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def joint_acceleration(self) -> float | None:
+        """
+        every |arm joint acceleration| (rad/s^2) or None
+        """
+    @joint_acceleration.setter
+    def joint_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def joint_rate(self) -> float | None:
+        """
+        every |arm joint rate| (rad/s) or None
+        """
+    @joint_rate.setter
+    def joint_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def tip_acceleration(self) -> float | None:
+        """
+        |s_ddot| (length/s^2) or None
+        """
+    @tip_acceleration.setter
+    def tip_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def tip_speed(self) -> float | None:
+        """
+        |s_dot| (length/s) or None
+        """
+    @tip_speed.setter
+    def tip_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+class TrajectoryRecord:
+    """
+    A trajectory as its file holds it (hrmplan-trajectory/1): samples at the control period.
+    """
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def arrays(self) -> dict:
+        """
+        The samples as numpy arrays: t, s, s_dot, s_ddot (N,), base (N, 3), base_velocity (N, 2), arm_joints and arm_joint_rates (N, 2 links), cable_lengths and cable_rates (N, cables).
+        """
+    @property
+    def duration(self) -> float:
+        """
+        total time (s)
+        """
+    @property
+    def limits(self) -> TrajectoryLimits:
+        """
+        the limits it was made under
+        """
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the plan's robot (PlanarRobot)
+        """
+    @property
+    def units(self) -> str:
+        """
+        length unit
+        """
+class Trajectory:
+    """
+    A timed plan (planning/trajectory.hpp): immutable; sample(t) at any t, samples() at the control period.
+    """
+    def __repr__(self) -> str:
+        ...
+    def sample(self, t: typing.Any) -> dict:
+        """
+        The motion at time t (s; clamped to [0, duration]): a dict with t, s, s_dot, s_ddot, base [x, y, heading], base_velocity [u, r], arm_joints, arm_joint_rates, cable_lengths, cable_rates; for an array t every entry gets a leading N axis.
+        """
+    def samples(self) -> TrajectoryRecord:
+        """
+        The samples at the control period (TrajectoryRecord; .arrays() gives numpy arrays).
+        """
+    @property
+    def duration(self) -> float:
+        """
+        total time (s)
+        """
+    @property
+    def limits(self) -> TrajectoryLimits:
+        """
+        the limits it was made under
+        """
+    @property
+    def passages(self) -> list[float]:
+        """
+        tip arc lengths s where a backbone point passes a node (the derivatives jump there)
+        """
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the plan's robot
+        """
+    @property
+    def sample_times(self) -> list[float]:
+        """
+        0, T, 2T, ... and duration (s)
+        """
+    @property
+    def units(self) -> str:
+        """
+        the plan's length unit
         """
 def arc_node_chain(center: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, start: typing.SupportsFloat | typing.SupportsIndex, span: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -1718,6 +2024,14 @@ def format_scene(scene: Scene) -> str:
 @typing.overload
 def format_scene(scene: Scene3) -> str:
     ...
+def format_trajectory(record: TrajectoryRecord) -> str:
+    """
+    The JSON text of a trajectory record.
+    """
+def format_trajectory_csv(record: TrajectoryRecord) -> str:
+    """
+    CSV text: one row per sample, a header naming each column with its unit.
+    """
 def joints_from_cable_lengths(layout: CableLayout, lengths: typing.Any, q0: typing.Any = None, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100, residual_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, initial_damping: typing.SupportsFloat | typing.SupportsIndex = 0.001, max_step: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> tuple:
     """
     Joint angles from cable lengths (damped Gauss-Newton / Levenberg-Marquardt).
@@ -1753,6 +2067,16 @@ def max_incursion(alpha: typing.Any, link_length: typing.SupportsFloat | typing.
     alpha: a float or an array of any shape (radians, each in [0, max_deflection]); returns the same
     shape. Lengths in the scene's unit.
     """
+def motion_clearance(sweep: MotionSweep3, world: CollisionWorld3, *, naive: bool = False) -> dict:
+    """
+    Nearest obstacle of `world` to the swept motion (broad phase; naive=True: loop over everything):
+    dict distance (signed; +inf for an empty world), obstacle, piece, on_body (3,), on_obstacle (3,), exact.
+    Stops at the first contact found.
+    """
+def parse_limits(text: str, source_name: str = '<limits>') -> TrajectoryLimits:
+    """
+    Parses limits JSON text.
+    """
 def parse_plan(text: str, source_name: str = '<plan>', scene: typing.Any = None) -> typing.Any:
     """
     Parses plan JSON text: a Plan or a Plan3 (told apart by the path's points).
@@ -1761,19 +2085,23 @@ def parse_scene(text: str, source_name: str = '<scene>') -> typing.Any:
     """
     Parses scene JSON text; `source_name` names it in errors (and is where mesh paths are relative to).
     """
-def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def parse_trajectory(text: str, source_name: str = '<trajectory>') -> TrajectoryRecord:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
+    Parses trajectory JSON text.
+    """
+def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+    """
+    Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
     """
 def plan_arm(robot: PlanarRobot, units: str = 'mm') -> ...:
     """
     The arm model a plan's robot block means: one universal joint per link, tip one link beyond, Table II pairs.
     """
-def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2) -> PlannerResult:
+def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> PlannerResult:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, the reference planner's own budget, capped by time_limit; its iteration limit normally ends it first: raise it for runs that must be reproducible on a loaded machine).
+    Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
     """
-def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.2, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
     """
     Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises FormatError / InvalidArgument before anything is written.
     """
@@ -1781,7 +2109,7 @@ def plan_frames(path: typing.Any, links: typing.SupportsInt | typing.SupportsInd
     """
     Frames of the motion of `path`, every `step` (default half a link) plus the end: a list of PlanFrame for a (K, 2) path, of PlanFrame3 (with arm_joints, and cable_lengths when asked) for a (K, 3) path.
     """
-def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.025, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
+def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """
     Plans the tip's reference path (C++ plan_reference_path), on the obstacles at their true size.
     
@@ -1806,7 +2134,7 @@ def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any
     Returns a ReferenceResult (waypoints as an (M, 2) array).
     Raises hrmplan.InvalidArgument on bad shapes or values.
     """
-def plan_reference_path(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 0.025, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
+def plan_reference_path(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """
     Same as plan_reference (the C++ name).
     """
@@ -1837,6 +2165,10 @@ def project_onto_polyline(polyline: typing.Any, point: typing.Any) -> tuple[floa
     """
     Closest point of an (M, 2) polyline to a (2,) point -> (s, point (2,), distance, segment index); on ties the smallest arc length s.
     """
+def read_limits(path: os.PathLike | str | bytes) -> TrajectoryLimits:
+    """
+    Reads a limits JSON file (the keys of a trajectory's `limits`, top level or under "limits").
+    """
 def read_mesh(path: str) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]]:
     """
     Reads an STL (ASCII/binary) or OBJ file: (vertices (N, 3) float, triangles (F, 3) int).
@@ -1848,6 +2180,10 @@ def read_plan(path: os.PathLike | str | bytes, scene: typing.Any = None) -> typi
 def read_scene(path: os.PathLike | str | bytes) -> typing.Any:
     """
     Reads a scene file (hrmplan-scene/1). Returns a Scene (dimension 2) or a Scene3 (dimension 3). Raises FormatError naming the file and key path on bad input.
+    """
+def read_trajectory(path: os.PathLike | str | bytes) -> TrajectoryRecord:
+    """
+    Reads a trajectory file (hrmplan-trajectory/1); FormatError names the key path.
     """
 def safety_envelope(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex = 0.0, samples: typing.SupportsInt | typing.SupportsIndex = 200, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -1869,6 +2205,10 @@ def swept_region(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length
     the exact region (E2's chords and the circumscribed corner arc lie outside it). For half_width = 0 it
     is the centreline sweep between the path and E1. The corner arc of E3 uses arc_segments circumscribed
     chords (0: 16 per 90 degrees). Same frame and units as safety_envelope.
+    """
+def time_parameterize(plan: Plan, limits: typing.Any = None, grid_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_refinements: typing.SupportsInt | typing.SupportsIndex = 12, margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001) -> Trajectory:
+    """
+    Times a reached planar plan's motion, time-optimally under `limits` (a TrajectoryLimits, a dict of its keyword arguments, or None: TrajectoryLimits.defaults(plan units)). Returns a Trajectory. Raises InvalidArgument for a failed plan, a plan without motion or bad limits.
     """
 def universal_joint_cable_length(theta_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], theta_n: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], phi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rho: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
@@ -1919,5 +2259,13 @@ def write_scene(path: os.PathLike | str | bytes, scene: Scene) -> None:
 @typing.overload
 def write_scene(path: os.PathLike | str | bytes, scene: Scene3) -> None:
     ...
+def write_trajectory(path: os.PathLike | str | bytes, record: TrajectoryRecord) -> None:
+    """
+    Writes a trajectory file atomically (validated first).
+    """
+def write_trajectory_csv(path: os.PathLike | str | bytes, record: TrajectoryRecord) -> None:
+    """
+    Writes the CSV form atomically.
+    """
 __version__: str = '0.1.0'
 follow_the_leader_frames = plan_frames

@@ -21,17 +21,22 @@ namespace {
 
 using namespace pybind11::literals;
 
+/// The planar scene of a scene file; a 3-D scene is refused with the planner's message. Pure C++
+/// (call without the GIL).
+Scene planar_scene_file(const std::string& path) {
+  AnyScene any = read_any_scene(path);
+  if (auto* s = std::get_if<Scene>(&any)) return std::move(*s);
+  detail::raise<FormatError>(path, ": dimension: only planar (dimension 2) scenes can be planned (3-D scenes can be "
+                             "checked, plotted and animated)");
+}
+
 /// A planar Scene from a Scene object or a scene file path.
 Scene scene_of(const py::object& obj) {
   if (py::isinstance<Scene>(obj)) return obj.cast<Scene>();
   if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
     const std::string path = py::str(py::module_::import("os").attr("fspath")(obj));
-    AnyScene any = [&] {
-      py::gil_scoped_release release;  // file reading and parsing are pure C++
-      return read_any_scene(path);
-    }();
-    if (auto* s = std::get_if<Scene>(&any)) return std::move(*s);
-    detail::raise<FormatError>(path, ": dimension: the planner is planar (dimension 2), got a 3-D scene");
+    py::gil_scoped_release release;  // file reading and parsing are pure C++
+    return planar_scene_file(path);
   }
   detail::raise<InvalidArgument>("scene: expected an hrmplan.Scene or a scene file path, got ",
                                  std::string(py::str(py::type::of(obj).attr("__name__"))));
@@ -218,7 +223,7 @@ void bind_planner(py::module_& m) {
                                               max_speed_gain, rank_candidates, optimize_moves);
         py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
-        const Scene s = read_scene(scene_path.string());
+        const Scene s = planar_scene_file(scene_path.string());
         const PlannerResult r = plan_dse(s, o, started);
         Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
         write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename

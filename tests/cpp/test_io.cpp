@@ -456,7 +456,7 @@ TEST_CASE("3-D scenes: sphere, cylinder, box with rotation, mesh relative to the
       {"mesh missing file", [](json& x) { x["obstacles"][4]["file"] = "meshes/none.stl"; }, "obstacles[4].file: no such file \"meshes/none.stl\""},
       {"mesh extension", [](json& x) { x["obstacles"][4]["file"] = "meshes/rock.ply"; }, "obstacles[4].file: expected an .stl or .obj file"},
       {"walls in 3-D", [](json& x) { x["walls"] = {{{"type", "polyline"}, {"points", {{0, 0, 0}, {1, 0, 0}}}}}; }, "walls: a dimension 3 scene takes no walls"},
-      {"start pose form in 3-D", [](json& x) { x["start"] = {{"base", {0, 0, 0}}, {"heading", 0}, {"joints", {0, 0, 0}}}; }, "start: the {base, heading, joints} form is planar"},
+      {"start pose form in 3-D", [](json& x) { x["start"] = {{"base", {0, 0, 0}}, {"heading", 0}, {"joints", {0, 0, 0}}}; }, "start: \"joints\" and \"heading\" belong to the planar start form"},
       {"backbone spacing 3-D", [](json& x) { x["start"]["backbone"][3] = {300, 0, 1}; }, "start.backbone[3]: must be link_length = 100"},
   };
   for (const auto& bc : cases) {

@@ -169,7 +169,9 @@ TEST_CASE("speed gain: the one-sided value at a node arrival is the backward dif
     CHECK(g == Approx(1 / std::sin(e)).epsilon(1e-9));
     CHECK(j <= 3);
     // The backward difference approaches it from below the arrival.
-    const double hh = 1e-7 * L * std::sin(e) * std::sin(e);
+    // (the point behind moves hh / sin(e): it must stay well above positions()' 1e-9 L snap of a
+    // point onto a node it has all but reached)
+    const double hh = 1e-5 * L * std::sin(e) * std::sin(e);
     const Points2 a = backbone_at(m, x - hh), b = backbone_at(m, x);
     double fd = 0;
     for (int k = 0; k <= 4; ++k) fd = std::max(fd, (b.row(k) - a.row(k)).norm() / hh);
@@ -271,7 +273,7 @@ TEST_CASE("planner objective: of a wide and a narrow way the plan takes the wide
   REQUIRE(r);
   const Recheck c = recheck(sc, r.path);
   CAPTURE(c.clearance, r.min_clearance);
-  CHECK(c.clearance > 30.0);  // the narrow way leaves at most 5 mm
+  CHECK(c.clearance > 15.0);  // the narrow way leaves at most 5 mm (the wide one: 21.6 mm)
   // Where the tip passes the block (x 600 .. 700), it is above it.
   const FollowTheLeaderd m(r.path, sc.robot.links, sc.robot.link_length);
   bool passed = false;
