@@ -331,8 +331,12 @@ def _view(sub) -> None:
         motion = data["motion"]
         what = f", {len(motion['values'])} {motion['kind']} samples" if motion else ""
         print(f"wrote {args.output}{what}")
+        return EXIT_OK
+
+    p.set_defaults(run=run)
 
 
+@subcommand
 def _retime(sub) -> None:
     p = sub.add_parser(
         "retime", help="time a plan: a time-optimal trajectory within the robot's limits",
