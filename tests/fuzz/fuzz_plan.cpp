@@ -4,8 +4,12 @@
 // follow-the-leader chain (planar or 3-D), the motion is finite, keeps every link one
 // link_length long, and the frames sampled from it (plan_frames, with arm_joints and cable
 // lengths in 3-D) pass the plan validator; in 3-D, arm_joints of each backbone give it back
-// through the model's forward kinematics.
+// through the model's forward kinematics. Trajectory files (hrmplan-trajectory/1) and limits
+// files go through their readers: a trajectory that reads writes back to text that reads back to
+// the same text, and its CSV form is written without error.
 #include "fuzz_common.hpp"
+
+#include "hrmplan/io/trajectory_io.hpp"
 
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
@@ -73,8 +77,26 @@ int fuzz_plan3(const hrmplan::Plan3& plan) {
 
 }  // namespace
 
+int fuzz_trajectory(const std::string& text) {
+  hrmplan::TrajectoryRecord r;
+  if (FUZZ_TRY(r = hrmplan::parse_trajectory(text, "fuzz.trajectory.json"))) {
+    std::string t1, t2;
+    FUZZ_NOTHROW(t1 = hrmplan::format_trajectory(r));
+    hrmplan::TrajectoryRecord again;
+    FUZZ_NOTHROW(again = hrmplan::parse_trajectory(t1, "written.trajectory.json"));
+    FUZZ_NOTHROW(t2 = hrmplan::format_trajectory(again));
+    FUZZ_CHECK(t1 == t2, "format(parse(format(trajectory))) != format(trajectory)");
+    FUZZ_NOTHROW((void)hrmplan::format_trajectory_csv(r));
+  }
+  hrmplan::TrajectoryLimits limits;
+  (void)FUZZ_TRY(limits = hrmplan::parse_limits(text, "fuzz.limits.json"));
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  if (text.find("hrmplan-trajectory") != std::string::npos || text.find("control_period") != std::string::npos)
+    return fuzz_trajectory(text);
   hrmplan::AnyPlan any;
   if (!FUZZ_TRY(any = hrmplan::parse_any_plan(text, "fuzz.plan.json"))) return 0;
   if (auto* p3 = std::get_if<hrmplan::Plan3>(&any)) {
