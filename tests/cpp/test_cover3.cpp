@@ -140,7 +140,8 @@ TEST_CASE("3-D corner covers, full and partial, against brute-force capsule ladd
                  Kind::ClosedMesh, Kind::OpenMesh}) {
     Stats st;
     Stats st_fcl;
-    for (int c = 0; c < 60; ++c) {
+    // Under the sanitizers (about 50x slower) a subset: every shape kind still occurs.
+    for (int c = 0; c < (hrmplan::test::kSanitized ? 8 : 60); ++c) {
       const int shape = c % 4;  // full; partial start; partial end; partial with short segments
       const double alpha = c % 9 == 0 ? 0.0 : (c % 7 == 0 ? kHalfPi : uniform(rng, 0.05, kHalfPi));
       double t0 = 0, t1 = 1;

@@ -154,7 +154,8 @@ TEST_CASE("3-D motion sweeps against brute-force backbone ladders, every obstacl
   auto rng = make_rng(9401);
   int straddles = 0, partials = 0, cases = 0, contacts = 0, jumps = 0;
   double worst_over = -1e300, worst_under = 0;
-  for (int c = 0; c < 16; ++c) {
+  // Under the sanitizers (about 50x slower) the first 6 chains: straddles and partial corners occur.
+  for (int c = 0; c < (hrmplan::test::kSanitized ? 6 : 16); ++c) {
     const int links = 3 + c % 3;
     INFO("chain " << c);
     const Motion3::Points P = random_chain(rng, links, 3 + c % 3, 1.2, c % 2 ? 0.5 : 0.0);

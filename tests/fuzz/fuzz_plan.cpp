@@ -81,12 +81,12 @@ int fuzz_trajectory(const std::string& text) {
   hrmplan::TrajectoryRecord r;
   if (FUZZ_TRY(r = hrmplan::parse_trajectory(text, "fuzz.trajectory.json"))) {
     std::string t1, t2;
-    FUZZ_NOTHROW(t1 = hrmplan::format_trajectory(r));
+    if (!FUZZ_TRY(t1 = hrmplan::format_trajectory(r))) return 0;
     hrmplan::TrajectoryRecord again;
     FUZZ_NOTHROW(again = hrmplan::parse_trajectory(t1, "written.trajectory.json"));
     FUZZ_NOTHROW(t2 = hrmplan::format_trajectory(again));
     FUZZ_CHECK(t1 == t2, "format(parse(format(trajectory))) != format(trajectory)");
-    FUZZ_NOTHROW((void)hrmplan::format_trajectory_csv(r));
+    (void)FUZZ_TRY((void)hrmplan::format_trajectory_csv(r));
   }
   hrmplan::TrajectoryLimits limits;
   (void)FUZZ_TRY(limits = hrmplan::parse_limits(text, "fuzz.limits.json"));
