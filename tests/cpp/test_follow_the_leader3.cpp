@@ -212,7 +212,7 @@ TEST_CASE("follow-the-leader 3-D: chord queries and backbones match a brute-forc
       REQUIRE(base[1] == bb(0, 1));
     }
   }
-  CHECK(compared > 500);
+  CHECK(compared > (hrmplan::test::kSanitized ? 100 : 500));  // 4 of 24 chains under the sanitizers
   INFO("undefined chord queries: " << undefined);
 }
 
