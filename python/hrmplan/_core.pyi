@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'PlannerResult3', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_local', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1178,7 +1178,7 @@ class FollowTheLeader3:
         """
 class PlannerResult:
     """
-    Outcome of plan_dse(): node chain, status, message and diagnostics. to_plan() makes the Plan file value.
+    Outcome of plan_dse() on a planar scene: node chain, status, message and diagnostics. to_plan() makes the Plan file value.
     """
     def __bool__(self) -> bool:
         ...
@@ -1282,6 +1282,158 @@ class PlannerResult:
     def reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         the tip reference path tracked, shape (M, 2)
+        """
+    @property
+    def reference_time_ms(self) -> float:
+        """
+        reference planner (ms)
+        """
+    @property
+    def reference_tip_margin(self) -> float:
+        """
+        tip margin of the reference tip disc used (r_tip - half_width)
+        """
+    @property
+    def robot(self) -> PlanarRobot:
+        """
+        the scene's robot (PlanarRobot)
+        """
+    @property
+    def rotations(self) -> int:
+        """
+        accepted nodes rotated away from the prediction
+        """
+    @property
+    def second_choices(self) -> int:
+        """
+        accepted nodes whose look-ahead failed
+        """
+    @property
+    def status(self) -> PlanStatus:
+        """
+        PlanStatus
+        """
+    @property
+    def tip_error(self) -> float:
+        """
+        distance from the last node to the target
+        """
+    @property
+    def units(self) -> str:
+        """
+        the scene's length unit
+        """
+    @property
+    def verify_time_ms(self) -> float:
+        """
+        final verification (ms)
+        """
+class PlannerResult3:
+    """
+    Outcome of plan_dse() on a 3-D scene: node chain (K, 3), status, message and diagnostics (the arm's 2 links joints). to_plan() makes the Plan3 file value.
+    """
+    def __bool__(self) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_plan(self, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, cable_lengths: bool = True) -> Plan3:
+        """
+        The Plan3: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link) and, with cable_lengths, the robot model's cable lengths.
+        """
+    @property
+    def backtracks(self) -> int:
+        """
+        nodes removed again
+        """
+    @property
+    def expanded_size(self) -> float:
+        """
+        (L/2) tan(alpha_max/2) + d_w
+        """
+    @property
+    def iterations(self) -> int:
+        """
+        candidate node evaluations
+        """
+    @property
+    def joint_limit_margin(self) -> float:
+        """
+        joint_limit - max_joint_angle (rad; NaN when not verified)
+        """
+    @property
+    def local_time_ms(self) -> float:
+        """
+        prediction + update, Algorithm 1 (ms)
+        """
+    @property
+    def max_joint_angle(self) -> float:
+        """
+        largest |arm joint angle| (any of the 2 links angles) over the motion (rad)
+        """
+    @property
+    def max_speed_gain(self) -> float:
+        """
+        largest ratio of a backbone point's speed to the tip's along the motion
+        """
+    @property
+    def max_speed_gain_point(self) -> int:
+        """
+        backbone point (0 = base) that moves fastest there
+        """
+    @property
+    def max_speed_gain_s(self) -> float:
+        """
+        tip arc s where the largest speed gain occurs
+        """
+    @property
+    def message(self) -> str:
+        """
+        why and where it failed ('' when reached)
+        """
+    @property
+    def method(self) -> str:
+        """
+        'dse' or 'expanded'
+        """
+    @property
+    def min_clearance(self) -> float:
+        """
+        smallest clearance of the whole motion (conservative; NaN when not verified)
+        """
+    @property
+    def min_self_clearance(self) -> float:
+        """
+        smallest distance between non-neighbour link capsules (sampled)
+        """
+    @property
+    def objective(self) -> float:
+        """
+        the objective's penalty J of the returned chain
+        """
+    @property
+    def objective_first(self) -> float:
+        """
+        J of the first chain reached (before post-optimisation)
+        """
+    @property
+    def optimized_moves(self) -> int:
+        """
+        post-optimisation moves kept
+        """
+    @property
+    def path(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        node chain, shape (K, 3): start backbone (links+1 points, base first) then G_1..G_k
+        """
+    @property
+    def planning_time_ms(self) -> float:
+        """
+        whole call (ms)
+        """
+    @property
+    def reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        the tip reference path tracked, shape (M, 3)
         """
     @property
     def reference_time_ms(self) -> float:
@@ -2108,6 +2260,16 @@ def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str
 def plan_frames(path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.0, cable_lengths: bool = False) -> typing.Any:
     """
     Frames of the motion of `path`, every `step` (default half a link) plus the end: a list of PlanFrame for a (K, 2) path, of PlanFrame3 (with arm_joints, and cable_lengths when asked) for a (K, 3) path.
+    """
+@typing.overload
+def plan_local(scene: Scene, reference: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> PlannerResult:
+    """
+    Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip reference, shape (M, 2): what bench_planner times as local planning. Returns the PlannerResult(3); never raises for a plan that cannot be found. The GIL is released. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
+    """
+@typing.overload
+def plan_local(scene: Scene3, reference: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> PlannerResult3:
+    """
+    Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) (planning/dse_planner3.hpp: candidates turned in a cone, the base-plane rule, all 2 links arm joints). Returns the PlannerResult(3); never raises for a plan that cannot be found. The GIL is released. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
     """
 def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """

@@ -1,4 +1,5 @@
 // Dynamic safety envelopes, link sweeps and planar clearance queries.
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 #include "hrmplan/collision/planar_clearance.hpp"
@@ -16,17 +17,7 @@
 namespace hrmplan::python {
 namespace {
 
-using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
 constexpr double kHalfPi = 1.5707963267948966;
-
-std::string shape_of(const py::array& a) {
-  std::ostringstream os;
-  os << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) os << (i ? ", " : "") << a.shape(i);
-  if (a.ndim() == 1) os << ",";
-  os << ")";
-  return os.str();
-}
 
 /// Checks an (N, cols) array and returns it as row-major points.
 PointsX2<double> points2(const Arr& a, const char* name, py::ssize_t min_rows) {

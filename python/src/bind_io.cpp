@@ -1,4 +1,5 @@
 // Scene and plan value types, their files, and the follow-the-leader motion.
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 #include "hrmplan/core/error.hpp"
@@ -21,50 +22,6 @@ namespace hrmplan::python {
 namespace {
 
 using namespace pybind11::literals;
-using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string shape_of(const py::array& a) {
-  std::ostringstream os;
-  os << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) os << (i ? ", " : "") << a.shape(i) << (a.ndim() == 1 ? "," : "");
-  os << ")";
-  return os.str();
-}
-
-/// An (N, dim) float array as a row-major point list; "name: expected an (N, 2) array, got shape (3,)".
-template <int Dim>
-Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor> to_points(const py::handle& obj, const char* name,
-                                                                     py::ssize_t min_rows = 0) {
-  Arr a = Arr::ensure(obj);
-  if (!a) detail::raise<InvalidArgument>(name, ": expected an (N, ", Dim, ") array of numbers");
-  if (a.ndim() != 2 || a.shape(1) != Dim)
-    detail::raise<InvalidArgument>(name, ": expected an (N, ", Dim, ") array, got shape ", shape_of(a));
-  if (a.shape(0) < min_rows)
-    detail::raise<InvalidArgument>(name, ": expected at least ", min_rows, " points, got ", a.shape(0));
-  Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor> out(a.shape(0), Dim);
-  std::copy(a.data(), a.data() + a.size(), out.data());
-  return out;
-}
-
-template <int Dim>
-Eigen::Matrix<double, Dim, 1> to_vector(const py::handle& obj, const char* name) {
-  Arr a = Arr::ensure(obj);
-  if (!a || a.ndim() != 1 || a.shape(0) != Dim)
-    detail::raise<InvalidArgument>(name, ": expected a (", Dim, ",) array, got ",
-                                   a ? "shape " + shape_of(a) : std::string("a non-numeric value"));
-  Eigen::Matrix<double, Dim, 1> v;
-  std::copy(a.data(), a.data() + Dim, v.data());
-  return v;
-}
-
-Eigen::VectorXd to_vectorx(const py::handle& obj, const char* name) {
-  Arr a = Arr::ensure(obj);
-  if (!a || a.ndim() != 1)
-    detail::raise<InvalidArgument>(name, ": expected a 1-D array, got ", a ? "shape " + shape_of(a) : std::string("a non-numeric value"));
-  Eigen::VectorXd v(a.shape(0));
-  std::copy(a.data(), a.data() + a.size(), v.data());
-  return v;
-}
 
 std::string fmt_points(Eigen::Index rows, int cols) {
   return "array(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";

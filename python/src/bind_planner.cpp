@@ -1,10 +1,12 @@
 // The DSE planner: hrmplan.plan(), hrmplan.plan_file(), hrmplan.plan_dse() and their value types.
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/dse_planner.hpp"
+#include "hrmplan/planning/dse_planner3.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 namespace hrmplan::python {
 
@@ -95,60 +98,123 @@ const char* kOptionsDoc =
 
 }  // namespace
 
-void bind_planner(py::module_& m) {
-  py::class_<PlannerResult>(m, "PlannerResult",
-                            "Outcome of plan_dse(): node chain, status, message and diagnostics. "
-                            "to_plan() makes the Plan file value.")
-      .def_property_readonly("status", [](const PlannerResult& r) { return r.status; }, "PlanStatus")
-      .def_readonly("message", &PlannerResult::message, "why and where it failed ('' when reached)")
-      .def_property_readonly("method", [](const PlannerResult& r) { return std::string(to_string(r.method)); },
+/// The result class of either dimension (PlannerResult, PlannerResult3): the same fields; `D`
+/// is the path's column count.
+template <class R>
+py::class_<R> bind_planner_result(py::module_& m, const char* name, const char* doc, int D) {
+  const std::string shape = D == 2 ? "2)" : "3)";
+  py::class_<R> cls(m, name, doc);
+  cls
+      .def_property_readonly("status", [](const R& r) { return r.status; }, "PlanStatus")
+      .def_readonly("message", &R::message, "why and where it failed ('' when reached)")
+      .def_property_readonly("method", [](const R& r) { return std::string(to_string(r.method)); },
                              "'dse' or 'expanded'")
-      .def_readonly("robot", &PlannerResult::robot, "the scene's robot (PlanarRobot)")
-      .def_readonly("units", &PlannerResult::units, "the scene's length unit")
-      .def_readonly("path", &PlannerResult::path,
-                    "node chain, shape (K, 2): start backbone (links+1 points, base first) then G_1..G_k")
-      .def_readonly("reference", &PlannerResult::reference, "the tip reference path tracked, shape (M, 2)")
-      .def_readonly("planning_time_ms", &PlannerResult::planning_time_ms, "whole call (ms)")
-      .def_readonly("reference_time_ms", &PlannerResult::reference_time_ms, "reference planner (ms)")
-      .def_readonly("local_time_ms", &PlannerResult::local_time_ms, "prediction + update, Algorithm 1 (ms)")
-      .def_readonly("verify_time_ms", &PlannerResult::verify_time_ms, "final verification (ms)")
-      .def_readonly("min_clearance", &PlannerResult::min_clearance,
+      .def_readonly("robot", &R::robot, "the scene's robot (PlanarRobot)")
+      .def_readonly("units", &R::units, "the scene's length unit")
+      .def_readonly("path", &R::path,
+                    ("node chain, shape (K, " + shape + ": start backbone (links+1 points, base first) then G_1..G_k").c_str())
+      .def_readonly("reference", &R::reference, ("the tip reference path tracked, shape (M, " + shape).c_str())
+      .def_readonly("planning_time_ms", &R::planning_time_ms, "whole call (ms)")
+      .def_readonly("reference_time_ms", &R::reference_time_ms, "reference planner (ms)")
+      .def_readonly("local_time_ms", &R::local_time_ms, "prediction + update, Algorithm 1 (ms)")
+      .def_readonly("verify_time_ms", &R::verify_time_ms, "final verification (ms)")
+      .def_readonly("min_clearance", &R::min_clearance,
                     "smallest clearance of the whole motion (conservative; NaN when not verified)")
-      .def_readonly("min_self_clearance", &PlannerResult::min_self_clearance,
+      .def_readonly("min_self_clearance", &R::min_self_clearance,
                     "smallest distance between non-neighbour link capsules (sampled)")
-      .def_readonly("max_joint_angle", &PlannerResult::max_joint_angle, "largest |joint angle| over the motion (rad)")
-      .def_readonly("expanded_size", &PlannerResult::expanded_size, "(L/2) tan(alpha_max/2) + d_w")
-      .def_readonly("iterations", &PlannerResult::iterations, "candidate node evaluations")
-      .def_readonly("backtracks", &PlannerResult::backtracks, "nodes removed again")
-      .def_readonly("rotations", &PlannerResult::rotations, "accepted nodes rotated away from the prediction")
-      .def_readonly("second_choices", &PlannerResult::second_choices, "accepted nodes whose look-ahead failed")
-      .def_readonly("tip_error", &PlannerResult::tip_error, "distance from the last node to the target")
-      .def_readonly("joint_limit_margin", &PlannerResult::joint_limit_margin,
+      .def_readonly("max_joint_angle", &R::max_joint_angle,
+                    D == 2 ? "largest |joint angle| over the motion (rad)"
+                           : "largest |arm joint angle| (any of the 2 links angles) over the motion (rad)")
+      .def_readonly("expanded_size", &R::expanded_size, "(L/2) tan(alpha_max/2) + d_w")
+      .def_readonly("iterations", &R::iterations, "candidate node evaluations")
+      .def_readonly("backtracks", &R::backtracks, "nodes removed again")
+      .def_readonly("rotations", &R::rotations, "accepted nodes rotated away from the prediction")
+      .def_readonly("second_choices", &R::second_choices, "accepted nodes whose look-ahead failed")
+      .def_readonly("tip_error", &R::tip_error, "distance from the last node to the target")
+      .def_readonly("joint_limit_margin", &R::joint_limit_margin,
                     "joint_limit - max_joint_angle (rad; NaN when not verified)")
-      .def_readonly("max_speed_gain", &PlannerResult::max_speed_gain,
+      .def_readonly("max_speed_gain", &R::max_speed_gain,
                     "largest ratio of a backbone point's speed to the tip's along the motion")
-      .def_readonly("max_speed_gain_s", &PlannerResult::max_speed_gain_s, "tip arc s where the largest speed gain occurs")
-      .def_readonly("max_speed_gain_point", &PlannerResult::max_speed_gain_point,
+      .def_readonly("max_speed_gain_s", &R::max_speed_gain_s, "tip arc s where the largest speed gain occurs")
+      .def_readonly("max_speed_gain_point", &R::max_speed_gain_point,
                     "backbone point (0 = base) that moves fastest there")
-      .def_readonly("objective", &PlannerResult::objective, "the objective's penalty J of the returned chain")
-      .def_readonly("objective_first", &PlannerResult::objective_first,
+      .def_readonly("objective", &R::objective, "the objective's penalty J of the returned chain")
+      .def_readonly("objective_first", &R::objective_first,
                     "J of the first chain reached (before post-optimisation)")
-      .def_readonly("optimized_moves", &PlannerResult::optimized_moves, "post-optimisation moves kept")
-      .def_readonly("reference_tip_margin", &PlannerResult::reference_tip_margin,
+      .def_readonly("optimized_moves", &R::optimized_moves, "post-optimisation moves kept")
+      .def_readonly("reference_tip_margin", &R::reference_tip_margin,
                     "tip margin of the reference tip disc used (r_tip - half_width)")
-      .def("__bool__", [](const PlannerResult& r) { return bool(r); })
+      .def("__bool__", [](const R& r) { return bool(r); })
+      .def("__repr__", [name](const R& r) {
+        std::ostringstream os;
+        os << name << "(status=" << r.status.str() << ", method=" << to_string(r.method) << ", nodes="
+           << r.path.rows() << ", iterations=" << r.iterations << ", planning_time_ms=" << r.planning_time_ms << ")";
+        return os.str();
+      });
+  return cls;
+}
+
+void bind_planner(py::module_& m) {
+  bind_planner_result<PlannerResult>(m, "PlannerResult",
+                                     "Outcome of plan_dse() on a planar scene: node chain, status, message and "
+                                     "diagnostics. to_plan() makes the Plan file value.", 2)
       .def("to_plan",
            [](const PlannerResult& r, double frame_step, bool frames, bool arm_joints) {
              return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
            },
            "frame_step"_a = 0.0, "frames"_a = true, "arm_joints"_a = true,
-           "The Plan: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link).")
-      .def("__repr__", [](const PlannerResult& r) {
-        std::ostringstream os;
-        os << "PlannerResult(status=" << r.status.str() << ", method=" << to_string(r.method) << ", nodes="
-           << r.path.rows() << ", iterations=" << r.iterations << ", planning_time_ms=" << r.planning_time_ms << ")";
-        return os.str();
-      });
+           "The Plan: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link).");
+  bind_planner_result<PlannerResult3>(m, "PlannerResult3",
+                                      "Outcome of plan_dse() on a 3-D scene: node chain (K, 3), status, message and "
+                                      "diagnostics (the arm's 2 links joints). to_plan() makes the Plan3 file value.", 3)
+      .def("to_plan",
+           [](const PlannerResult3& r, double frame_step, bool frames, bool cable_lengths) {
+             PlanOutputOptions3 o;
+             o.frame_step = frame_step;
+             o.frames = frames;
+             o.cable_lengths = cable_lengths;
+             py::gil_scoped_release release;
+             return to_plan(r, o);
+           },
+           "frame_step"_a = 0.0, "frames"_a = true, "cable_lengths"_a = true,
+           "The Plan3: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link) and, "
+           "with cable_lengths, the robot model's cable lengths.");
+
+  // Algorithm 1 alone on a given reference, in the plane and in space (the overload is chosen by
+  // the scene's type).
+  auto local = [&m](auto tag) {
+    using SceneT = decltype(tag);
+    constexpr int D = std::is_same_v<SceneT, Scene3> ? 3 : 2;
+    m.def(
+        "plan_local",
+        [](const SceneT& scene, const py::object& reference, const std::string& method, std::uint64_t seed,
+           double time_limit, long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
+           double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
+           bool verify, double desired_clearance, double max_speed_gain, int rank_candidates, int optimize_moves) {
+          const auto ref = to_points<D>(reference, "reference");
+          const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
+                                                delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
+                                                look_ahead, look_ahead_tries, verify, -1.0, desired_clearance,
+                                                max_speed_gain, rank_candidates, optimize_moves);
+          py::gil_scoped_release release;
+          return plan_local(scene, ref, o);
+        },
+        "scene"_a, "reference"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
+        "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
+        "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
+        "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
+        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
+        (std::string(D == 2 ? "Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip "
+                              "reference, shape (M, 2): what bench_planner times as local planning. "
+                            : "Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) "
+                              "(planning/dse_planner3.hpp: candidates turned in a cone, the base-plane rule, all 2 "
+                              "links arm joints). ") +
+         "Returns the PlannerResult(3); never raises for a plan that cannot be found. The GIL is released. " +
+         kOptionsDoc)
+            .c_str());
+  };
+  local(Scene{});
+  local(Scene3{});
 
   m.def("max_expanded_size", &max_expanded_size, "robot"_a,
         "The maximum expanded size (L/2) tan(alpha_max/2) + d_w, alpha_max = min(joint_limit, pi/2): 89.25 for the "

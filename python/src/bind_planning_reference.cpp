@@ -1,6 +1,7 @@
 // The tip reference path (plan_reference) and the configuration prediction of eq. (15)
 // (predict_nodes). The scene pieces come in as numpy arrays and are turned into a Scene here;
 // the C++ API itself takes `const Scene&`.
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 #include "hrmplan/core/error.hpp"
@@ -20,12 +21,6 @@ namespace hrmplan::python {
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string shape_of(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
 
 /// A (N, cols) float array as an N x cols row-major matrix; checks ndim, shape and finiteness.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> as_matrix(const py::handle& obj, const char* name,

@@ -292,6 +292,26 @@ MotionSweep3::MotionSweep3(const FollowTheLeader<double, 3>& m, double half_widt
   s.error = std::max(s.error, s.error + 1.5707963267948966 * L * snapped);
 }
 
+MotionSweep3::MotionSweep3(const Eigen::Ref<const Points3>& polyline, double half_width, double link_length,
+                           const SweptVolumeOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  if (!std::isfinite(half_width) || !(half_width >= 0)) raise("half_width = ", half_width, ": expected a finite length >= 0");
+  if (!std::isfinite(link_length) || !(link_length > 0)) raise("link_length = ", link_length, ": expected a finite length > 0");
+  if (!std::isfinite(options.tolerance)) raise("options.tolerance = ", options.tolerance, ": expected a finite value");
+  if (!std::isfinite(options.gjk_tolerance) || !(options.gjk_tolerance > 0))
+    raise("options.gjk_tolerance = ", options.gjk_tolerance, ": expected a finite value > 0");
+  if (polyline.rows() < 2) raise("polyline: expected at least 2 points, got ", polyline.rows());
+  if (!polyline.allFinite()) raise("polyline: expected finite points");
+  s.L = link_length;
+  s.d = half_width;
+  s.opt = options;
+  if (!(s.opt.tolerance > 0)) s.opt.tolerance = 1e-4 * link_length;
+  s.guard = 1e-7 * link_length + 100 * s.opt.gjk_tolerance;
+  for (Eigen::Index k = 0; k + 1 < polyline.rows(); ++k)
+    s.add_segment(polyline.row(k).transpose(), polyline.row(k + 1).transpose());
+}
+
 MotionSweep3::MotionSweep3(MotionSweep3&&) noexcept = default;
 MotionSweep3& MotionSweep3::operator=(MotionSweep3&&) noexcept = default;
 MotionSweep3::~MotionSweep3() = default;
@@ -345,9 +365,10 @@ MotionClearance3 MotionSweep3::distance(const Shape3& obstacle) const {
   return best;
 }
 
-MotionClearance3 motion_clearance(const MotionSweep3& sweep, const CollisionWorld3& world) {
+MotionClearance3 motion_clearance(const MotionSweep3& sweep, const CollisionWorld3& world, double cutoff) {
   const auto& s = sweep.impl();
   MotionClearance3 best;
+  if (cutoff < best.distance) best.distance = cutoff;  // NaN keeps +inf
   for (size_t i = 0; i < s.pieces.size(); ++i) {
     // A GJK answer is lowered by the guard: only raw distances below best + guard can win.
     const Distance3 r = detail::nearest(world, *s.pieces[i], best.distance + s.guard);
@@ -356,6 +377,7 @@ MotionClearance3 motion_clearance(const MotionSweep3& sweep, const CollisionWorl
     if (c.distance < best.distance) best = c;
     if (best.distance <= 0) break;
   }
+  if (best.obstacle < 0) best.distance = std::numeric_limits<double>::infinity();  // nothing nearer than the cutoff
   return best;
 }
 

@@ -34,5 +34,12 @@ template PolylineProjection<double> project_onto_polyline<double>(const Eigen::R
 template NodePrediction<double> predict_nodes<double>(const Eigen::Ref<const PointsN2<double>>&, const Vec2<double>&,
                                                       const Vec2<double>&, double, int, std::optional<double>,
                                                       PredictionRule);
+template double polyline_length<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&);
+template VecN<double, 3> polyline_point_at<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&, double);
+template PolylineProjection<double, 3> project_onto_polyline<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&,
+                                                                        const VecN<double, 3>&);
+template NodePrediction<double, 3> predict_nodes<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&,
+                                                            const VecN<double, 3>&, const VecN<double, 3>&, double, int,
+                                                            std::optional<double>, PredictionRule);
 
 }  // namespace hrmplan

@@ -3,6 +3,7 @@
 #include "hrmplan/planning/detail/motion_checks.hpp"
 
 #include "hrmplan/geometry/distance2d.hpp"
+#include "hrmplan/geometry/distance3d.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -87,20 +88,29 @@ namespace {
 /// Smallest distance minus 2 half_width between non-neighbour links of backbone points bb. When
 /// `pairs` is given it receives, for every non-neighbour pair (a, b > a + 1) in order, a lower
 /// bound of that pair's value (exact, or from the links' midpoints where the pair was skipped).
-double pair_clearance(const V2* bb, int links, double link_length, double half_width, double* pairs = nullptr) {
+inline double link_link_distance(const V2& a0, const V2& a1, const V2& b0, const V2& b1) {
+  return segment_segment<double>(a0, a1, b0, b1).distance;
+}
+inline double link_link_distance(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
+                                 const Eigen::Vector3d& b1) {
+  return segment_segment3<double>(a0, a1, b0, b1).distance;
+}
+
+template <class V>
+double pair_clearance(const V* bb, int links, double link_length, double half_width, double* pairs = nullptr) {
   double best = std::numeric_limits<double>::infinity();
   const double reach = link_length + 2 * half_width;  // two links farther apart than this cannot meet
   size_t p = 0;
   for (int a = 0; a < links; ++a) {
-    const V2 ma = 0.5 * (bb[size_t(a)] + bb[size_t(a) + 1]);
+    const V ma = 0.5 * (bb[size_t(a)] + bb[size_t(a) + 1]);
     for (int b = a + 2; b < links; ++b) {
-      const V2 mb = 0.5 * (bb[size_t(b)] + bb[size_t(b) + 1]);
+      const V mb = 0.5 * (bb[size_t(b)] + bb[size_t(b) + 1]);
       const double far = (ma - mb).norm() - reach;  // a lower bound of the pair's value
       if (far >= best) {
         if (pairs) pairs[p++] = far;
         continue;
       }
-      const double d = segment_segment<double>(bb[size_t(a)], bb[size_t(a) + 1], bb[size_t(b)], bb[size_t(b) + 1]).distance -
+      const double d = link_link_distance(bb[size_t(a)], bb[size_t(a) + 1], bb[size_t(b)], bb[size_t(b) + 1]) -
                        2 * half_width;
       if (pairs) pairs[p++] = d;
       best = std::min(best, d);
@@ -112,11 +122,14 @@ double pair_clearance(const V2* bb, int links, double link_length, double half_w
 /// The samples of one certified_self_clearance() call in flat arrays (sample k: arcs at
 /// k (links+1), pair bounds at k pairs), reused between calls of a thread so that a sample
 /// allocates nothing once the arrays have grown.
+template <int Dim>
 struct SelfSamples {
+  using Motion = FollowTheLeader<double, Dim>;
+  using V = typename Motion::Point;
   int links = 0;
   size_t pairs = 0;
   std::vector<double> x, value, arcs, bounds;
-  std::vector<V2> bb;  // scratch backbone points
+  std::vector<V> bb;  // scratch backbone points
 
   void reset(int n_links) {
     links = n_links;
@@ -132,7 +145,7 @@ struct SelfSamples {
 
   /// Adds the sample at tip arc t: its backbone arcs (bitwise FollowTheLeader::backbone_arcs)
   /// and self clearance (NaN when undefined there); returns its index.
-  size_t add(const FollowTheLeaderd& m, double t, double half_width) {
+  size_t add(const Motion& m, double t, double half_width) {
     const size_t k = x.size();
     x.push_back(t);
     value.push_back(std::numeric_limits<double>::quiet_NaN());
@@ -151,26 +164,31 @@ struct SelfSamples {
 
 }  // namespace
 
-double self_clearance(const FollowTheLeaderd& m, double x, double half_width) {
+namespace {
+
+template <int Dim>
+double self_clearance_impl(const FollowTheLeader<double, Dim>& m, double x, double half_width) {
+  using Motion = FollowTheLeader<double, Dim>;
   const int links = m.links();
   // backbone() walks back segment by segment from the tip: no arc lookups per point.
   const double s = std::clamp(x - m.start_arc(), 0.0, m.length());
-  FollowTheLeaderd::Points pts;
+  typename Motion::Points pts;
   try {
     pts = m.backbone(s);
   } catch (const InvalidArgument&) {
     return std::numeric_limits<double>::quiet_NaN();
   }
-  std::vector<V2> bb(size_t(links) + 1);
+  std::vector<typename Motion::Point> bb(size_t(links) + 1);
   for (int k = 0; k <= links; ++k) bb[size_t(k)] = pts.row(k).transpose();
   return pair_clearance(bb.data(), links, m.link_length(), half_width);
 }
 
-double certified_self_clearance(const FollowTheLeaderd& m, double x0, double x1, double half_width, double threshold,
-                                int samples, int max_depth) {
+template <int Dim>
+double certified_self_clearance_impl(const FollowTheLeader<double, Dim>& m, double x0, double x1, double half_width,
+                                     double threshold, int samples, int max_depth) {
   samples = std::max(samples, 1);
   double best = std::numeric_limits<double>::infinity();
-  thread_local SelfSamples pts;
+  thread_local SelfSamples<Dim> pts;
   pts.reset(m.links());
   for (int k = 0; k <= samples; ++k) {
     const size_t idx = pts.add(m, x0 + (x1 - x0) * k / samples, half_width);
@@ -223,31 +241,30 @@ double certified_self_clearance(const FollowTheLeaderd& m, double x0, double x1,
   return best;
 }
 
-namespace {
-
 /// Unit tangent at arc a approached from below: a point within 1e-9 L after a node (or on it)
 /// takes the segment that arrives there.
-V2 left_tangent(const FollowTheLeaderd& m, double a) {
+template <int Dim>
+typename FollowTheLeader<double, Dim>::Point left_tangent(const FollowTheLeader<double, Dim>& m, double a) {
   int seg = m.segment_at(a);
   if (seg > 0 && a - m.node_arc(seg) <= 1e-9 * m.link_length()) --seg;
   return m.direction(seg);
 }
 
-}  // namespace
-
-double speed_gain(const FollowTheLeaderd& m, double x, int* point) {
+template <int Dim>
+double speed_gain_impl(const FollowTheLeader<double, Dim>& m, double x, int* point) {
+  using V = typename FollowTheLeader<double, Dim>::Point;
   const int links = m.links();
   double a_next = x;
-  V2 p_next = m.point_at(x);
-  V2 t_next = left_tangent(m, x);
+  V p_next = m.point_at(x);
+  V t_next = left_tangent(m, x);
   double gain = 1.0, best = 1.0;
   int best_j = links;
   for (int j = links - 1; j >= 0; --j) {
     double a = 0;
-    V2 p;
+    V p;
     if (!m.chord_behind_point(a_next, a, p)) return std::numeric_limits<double>::quiet_NaN();
-    const V2 t = left_tangent(m, a);
-    const V2 c = p_next - p;
+    const V t = left_tangent(m, a);
+    const V c = p_next - p;
     const double den = c.dot(t), num = c.dot(t_next);
     if (!(den > 0)) {
       gain = std::numeric_limits<double>::infinity();
@@ -266,13 +283,15 @@ double speed_gain(const FollowTheLeaderd& m, double x, int* point) {
   return best;
 }
 
-double max_speed_gain(const FollowTheLeaderd& m, double x0, double x1, int samples, double* at_x, int* at_point) {
+template <int Dim>
+double max_speed_gain_impl(const FollowTheLeader<double, Dim>& m, double x0, double x1, int samples, double* at_x,
+                           int* at_point) {
   samples = std::max(samples, 2);
   double best = 1.0, best_x = x1;
   int best_j = m.links();
   auto consider = [&](double x) {
     int j = 0;
-    const double g = speed_gain(m, x, &j);
+    const double g = speed_gain_impl(m, x, &j);
     if (g > best) {  // NaN never wins
       best = g;
       best_x = x;
@@ -296,6 +315,30 @@ double max_speed_gain(const FollowTheLeaderd& m, double x0, double x1, int sampl
   if (at_x) *at_x = best_x;
   if (at_point) *at_point = best_j;
   return best;
+}
+
+}  // namespace
+
+double self_clearance(const FollowTheLeaderd& m, double x, double half_width) { return self_clearance_impl(m, x, half_width); }
+double self_clearance(const FollowTheLeader3d& m, double x, double half_width) { return self_clearance_impl(m, x, half_width); }
+
+double certified_self_clearance(const FollowTheLeaderd& m, double x0, double x1, double half_width, double threshold,
+                                int samples, int max_depth) {
+  return certified_self_clearance_impl(m, x0, x1, half_width, threshold, samples, max_depth);
+}
+double certified_self_clearance(const FollowTheLeader3d& m, double x0, double x1, double half_width, double threshold,
+                                int samples, int max_depth) {
+  return certified_self_clearance_impl(m, x0, x1, half_width, threshold, samples, max_depth);
+}
+
+double speed_gain(const FollowTheLeaderd& m, double x, int* point) { return speed_gain_impl(m, x, point); }
+double speed_gain(const FollowTheLeader3d& m, double x, int* point) { return speed_gain_impl(m, x, point); }
+
+double max_speed_gain(const FollowTheLeaderd& m, double x0, double x1, int samples, double* at_x, int* at_point) {
+  return max_speed_gain_impl(m, x0, x1, samples, at_x, at_point);
+}
+double max_speed_gain(const FollowTheLeader3d& m, double x0, double x1, int samples, double* at_x, int* at_point) {
+  return max_speed_gain_impl(m, x0, x1, samples, at_x, at_point);
 }
 
 }  // namespace hrmplan::detail

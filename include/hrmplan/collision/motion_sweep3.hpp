@@ -79,6 +79,12 @@ public:
   MotionSweep3(const FollowTheLeader<double, 3>& motion, double half_width, const SweptVolumeOptions& options = {},
                double tip_from = std::numeric_limits<double>::quiet_NaN(),
                double tip_to = std::numeric_limits<double>::quiet_NaN());
+  /// The capsules of a polyline at rest (no motion): one Segment piece per segment, radius
+  /// `half_width` (the start backbone, or the expanded baseline's centreline grown by e).
+  /// \param link_length L (> 0), the scale of the default tolerance and of the guard
+  /// \throws InvalidArgument for fewer than 2 points, non-finite points or bad numbers
+  MotionSweep3(const Eigen::Ref<const Points3>& polyline, double half_width, double link_length,
+               const SweptVolumeOptions& options = {});
   MotionSweep3(MotionSweep3&&) noexcept;
   MotionSweep3& operator=(MotionSweep3&&) noexcept;
   ~MotionSweep3();
@@ -109,8 +115,11 @@ private:
 
 /// Nearest obstacle of `world` to the swept body, through the broad phase (FCL's dynamic AABB
 /// tree; every piece starts with the best distance so far as its bound). Stops at the first
-/// contact found (distance <= 0).
-MotionClearance3 motion_clearance(const MotionSweep3& sweep, const CollisionWorld3& world);
+/// contact found (distance <= 0). With a finite `cutoff`, clearances above it need not be
+/// exact: when nothing is nearer than the cutoff the result is +inf with obstacle -1 (a
+/// decision against a margin needs no more, and the broad phase skips far obstacles sooner).
+MotionClearance3 motion_clearance(const MotionSweep3& sweep, const CollisionWorld3& world,
+                                  double cutoff = std::numeric_limits<double>::infinity());
 /// The same by the naive loop over every piece and obstacle (reference for tests and timing).
 MotionClearance3 motion_clearance_naive(const MotionSweep3& sweep, const CollisionWorld3& world);
 

@@ -45,13 +45,24 @@
 #include <Eigen/Core>
 
 #include <optional>
+#include <type_traits>
 #include <string>
 
 namespace hrmplan {
 
+/// N x Dim row-major point list of a given scalar type.
+template <class Scalar, int Dim>
+using PointsN = Eigen::Matrix<Scalar, Eigen::Dynamic, Dim, Eigen::RowMajor>;
 /// N x 2 row-major point list of a given scalar type.
 template <class Scalar>
-using PointsN2 = Eigen::Matrix<Scalar, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using PointsN2 = PointsN<Scalar, 2>;
+/// A read-only view of an M x Dim polyline. Dim is not deduced from it (a Points2 argument is not
+/// a Ref): it defaults to 2, or comes from the point arguments, or is given (`<double, 3>`).
+template <class Scalar, int Dim>
+using PolylineRef = typename std::enable_if<true, Eigen::Ref<const PointsN<Scalar, Dim>>>::type;
+/// A point of dimension Dim.
+template <class Scalar, int Dim>
+using VecN = Eigen::Matrix<Scalar, Dim, 1>;
 
 /// Which intersection of the curve with the circle about the previous node becomes the next node.
 enum class PredictionRule {
@@ -75,18 +86,18 @@ const char* to_string(PredictionRule rule);
 PredictionRule prediction_rule_from_string(const std::string& name);
 
 /// The closest point of a polyline to a query point.
-template <class Scalar>
+template <class Scalar, int Dim = 2>
 struct PolylineProjection {
   Scalar s = 0;                            ///< arc length of the closest point from the first vertex
-  Vec2<Scalar> point = Vec2<Scalar>::Zero();  ///< the closest point
+  VecN<Scalar, Dim> point = VecN<Scalar, Dim>::Zero();  ///< the closest point
   Scalar distance = 0;                     ///< its distance to the query point
   Eigen::Index segment = 0;                ///< index of the segment it lies on (rows segment, segment+1)
 };
 
 /// Result of predict_nodes().
-template <class Scalar>
+template <class Scalar, int Dim = 2>
 struct NodePrediction {
-  PointsN2<Scalar> nodes;                         ///< predicted nodes G_i, G_{i+1}, ... (k x 2, k <= count)
+  PointsN<Scalar, Dim> nodes;                     ///< predicted nodes G_i, G_{i+1}, ... (k x Dim, k <= count)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> s;     ///< their arc-length positions on the reference (k)
   PredictionStatus status = PredictionStatus::ok; ///< why the prediction stopped
   std::string message;                            ///< empty on `ok`; otherwise what happened, where
@@ -96,22 +107,25 @@ struct NodePrediction {
   }
 };
 
-/// Total arc length of a polyline (M x 2, M >= 1).
-template <class Scalar>
-Scalar polyline_length(const Eigen::Ref<const PointsN2<Scalar>>& polyline);
+// The polyline functions and the prediction work in the plane (Dim = 2, the default) and in
+// space (Dim = 3: circles become spheres of radius L_d about the previous node).
 
-/// The point at arc length s (clamped to [0, length]) of a polyline (M x 2, M >= 1).
-template <class Scalar>
-Vec2<Scalar> polyline_point_at(const Eigen::Ref<const PointsN2<Scalar>>& polyline, Scalar s);
+/// Total arc length of a polyline (M x Dim, M >= 1).
+template <class Scalar, int Dim = 2>
+Scalar polyline_length(const PolylineRef<Scalar, Dim>& polyline);
 
-/// Closest point of a polyline (M x 2, M >= 1) to p; on ties the one with the smallest s.
-template <class Scalar>
-PolylineProjection<Scalar> project_onto_polyline(const Eigen::Ref<const PointsN2<Scalar>>& polyline,
-                                                 const Vec2<Scalar>& p);
+/// The point at arc length s (clamped to [0, length]) of a polyline (M x Dim, M >= 1).
+template <class Scalar, int Dim = 2>
+VecN<Scalar, Dim> polyline_point_at(const PolylineRef<Scalar, Dim>& polyline, Scalar s);
+
+/// Closest point of a polyline (M x Dim, M >= 1) to p; on ties the one with the smallest s.
+template <class Scalar, int Dim = 2>
+PolylineProjection<Scalar, Dim> project_onto_polyline(const PolylineRef<Scalar, Dim>& polyline,
+                                                      const VecN<Scalar, Dim>& p);
 
 /// Predicts up to `count` follow-the-leader nodes on `reference` after `previous`, eq. (15).
 ///
-/// \param reference   the reference curve C_ref, M x 2 (M >= 2), start first; finite
+/// \param reference   the reference curve C_ref, M x Dim (M >= 2), start first; finite
 /// \param previous    the previous node G_{i-1} (G_0 = the tip P_E on the first call)
 /// \param target      the target P_t (used by `PredictionRule::nearest_target`; must be finite)
 /// \param link_length L_d > 0, the node spacing (the robot's link length), same unit as the points
@@ -120,12 +134,12 @@ PolylineProjection<Scalar> project_onto_polyline(const Eigen::Ref<const PointsN2
 ///                    that of its closest point on the curve
 /// \param rule        which intersection to take (see the file comment)
 /// \throws InvalidArgument on a bad argument (named, with its value)
-template <class Scalar>
-NodePrediction<Scalar> predict_nodes(const Eigen::Ref<const PointsN2<Scalar>>& reference,
-                                     const Vec2<Scalar>& previous, const Vec2<Scalar>& target,
-                                     Scalar link_length, int count,
-                                     std::optional<Scalar> s_previous = std::nullopt,
-                                     PredictionRule rule = PredictionRule::first_beyond);
+template <class Scalar, int Dim = 2>
+NodePrediction<Scalar, Dim> predict_nodes(const PolylineRef<Scalar, Dim>& reference,
+                                          const VecN<Scalar, Dim>& previous, const VecN<Scalar, Dim>& target,
+                                          Scalar link_length, int count,
+                                          std::optional<Scalar> s_previous = std::nullopt,
+                                          PredictionRule rule = PredictionRule::first_beyond);
 
 using NodePredictiond = NodePrediction<double>;
 using NodePredictionf = NodePrediction<float>;
@@ -142,4 +156,11 @@ extern template PolylineProjection<double> project_onto_polyline<double>(const E
 extern template NodePrediction<double> predict_nodes<double>(const Eigen::Ref<const PointsN2<double>>&,
                                                              const Vec2<double>&, const Vec2<double>&, double, int,
                                                              std::optional<double>, PredictionRule);
+extern template double polyline_length<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&);
+extern template VecN<double, 3> polyline_point_at<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&, double);
+extern template PolylineProjection<double, 3> project_onto_polyline<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&,
+                                                                               const VecN<double, 3>&);
+extern template NodePrediction<double, 3> predict_nodes<double, 3>(const Eigen::Ref<const PointsN<double, 3>>&,
+                                                                   const VecN<double, 3>&, const VecN<double, 3>&, double,
+                                                                   int, std::optional<double>, PredictionRule);
 }  // namespace hrmplan

@@ -193,17 +193,20 @@ constexpr double kMinJointMargin = 1e-4;
 void validate_planner_options(const PlannerOptions& options);
 
 /// The outcome of plan_dse(): a node chain plus diagnostics. to_plan() makes the file value.
-struct PlannerResult {
+/// PathPoints is Points2 for a planar scene (PlannerResult) and Points3 in space
+/// (PlannerResult3, planning/dse_planner3.hpp).
+template <class PathPoints>
+struct BasicPlannerResult {
   PlanStatus status = PlanStatus::failed;  ///< reached or failed
   std::string message;     ///< "" when reached; otherwise why and where it failed
   PlannerMethod method = PlannerMethod::dse;  ///< the method used
   PlanarRobot robot;       ///< the scene's robot
   std::string units;       ///< the scene's unit
-  /// K x 2 follow-the-leader node chain: the start backbone (links+1 points, base first), then
-  /// G_1 .. G_k (link_length apart, the last segment possibly shorter). On failure: the chain as
-  /// far as it got (still a valid chain; it may be just the start backbone).
-  Points2 path;
-  Points2 reference;       ///< the tip reference path tracked (M x 2; empty when none was found)
+  /// K x 2 (K x 3) follow-the-leader node chain: the start backbone (links+1 points, base
+  /// first), then G_1 .. G_k (link_length apart, the last segment possibly shorter). On failure:
+  /// the chain as far as it got (still a valid chain; it may be just the start backbone).
+  PathPoints path;
+  PathPoints reference;    ///< the tip reference path tracked (M x 2 or M x 3; empty when none was found)
   double planning_time_ms = 0;   ///< wall-clock time of the whole call
   double reference_time_ms = 0;  ///< of which the reference planner
   double local_time_ms = 0;      ///< of which prediction + update (Algorithm 1)
@@ -234,6 +237,9 @@ struct PlannerResult {
   /// True when reached.
   explicit operator bool() const { return bool(status); }
 };
+
+/// The result of planning a planar scene.
+using PlannerResult = BasicPlannerResult<Points2>;
 
 /// Plans a scene (any robot block; with or without `reference`): the reference tip path (the
 /// scene's own, else plan_reference_path() with the obstacles at true size for `dse`, or grown for

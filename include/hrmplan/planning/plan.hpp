@@ -120,7 +120,7 @@ std::vector<PlanFrame> plan_frames(const Points2& path, int links, double link_l
 /// The 3-D frames of the motion of `path` (K x 3), sampled as the planar plan_frames(): s,
 /// backbone, base [x, y, heading] and arm_joints (planning/motion_joints.hpp, the arm model of
 /// the robot block: plan_arm()), with cable_lengths when `cable_lengths` is true.
-/// 	hrows InvalidArgument for a bad path, an undefined motion, or a base that leaves the base
+/// \throws InvalidArgument for a bad path, an undefined motion, or a base that leaves the base
 ///   plane z = path[0].z at a frame.
 std::vector<PlanFrame3> plan_frames(const Points3& path, int links, double link_length, double step = 0.0,
                                     bool cable_lengths = false);
@@ -128,7 +128,7 @@ std::vector<PlanFrame3> plan_frames(const Points3& path, int links, double link_
 /// The arm model a plan's robot block means (formats.md: "the robot model"): one universal joint
 /// per link, link_length apart, the tip one link beyond the last pair, Table II's alternating
 /// pair orders, the paper's cable layout with cables that would end beyond the last pair ending at
-/// it. 	hrows InvalidArgument for a robot block the model rejects.
+/// it. \throws InvalidArgument for a robot block the model rejects.
 HrmParameters plan_arm_parameters(const PlanarRobot& robot, const std::string& units = "mm");
 
 }  // namespace hrmplan

@@ -6,35 +6,51 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace hrmplan {
 namespace detail {
 
-template <class Scalar>
-void check_polyline(const Eigen::Ref<const PointsN2<Scalar>>& p, const char* name, Eigen::Index min_rows) {
+/// "(x, y)" or "(x, y, z)" of a point or row.
+template <class Derived>
+std::string coords_text(const Eigen::DenseBase<Derived>& p) {
+  std::string out = "(";
+  for (Eigen::Index k = 0; k < p.size(); ++k) out += concat(k ? ", " : "", p(k));
+  return out + ")";
+}
+
+template <class Derived>
+bool coords_in_range(const Eigen::DenseBase<Derived>& p) {
+  for (Eigen::Index k = 0; k < p.size(); ++k)
+    if (!in_planar_range(p(k))) return false;
+  return true;
+}
+
+template <class Scalar, int Dim>
+void check_polyline(const PolylineRef<Scalar, Dim>& p, const char* name, Eigen::Index min_rows) {
   if (p.rows() < min_rows)
-    raise<InvalidArgument>(name, ": expected at least ", min_rows, " points (", min_rows, " x 2), got ", p.rows());
+    raise<InvalidArgument>(name, ": expected at least ", min_rows, " points (", min_rows, " x ", Dim, "), got ", p.rows());
   for (Eigen::Index i = 0; i < p.rows(); ++i)
-    if (!std::isfinite(double(p(i, 0))) || !std::isfinite(double(p(i, 1))))
-      raise<InvalidArgument>(name, "[", i, "]: expected finite coordinates, got (", p(i, 0), ", ", p(i, 1), ")");
+    if (!p.row(i).allFinite())
+      raise<InvalidArgument>(name, "[", i, "]: expected finite coordinates, got ", coords_text(p.row(i)));
   for (Eigen::Index i = 0; i < p.rows(); ++i)
-    if (!in_planar_range(p(i, 0)) || !in_planar_range(p(i, 1)))
-      raise<InvalidArgument>(name, "[", i, "]: coordinates (", p(i, 0), ", ", p(i, 1), ") are outside the valid range |x| <= ",
+    if (!coords_in_range(p.row(i)))
+      raise<InvalidArgument>(name, "[", i, "]: coordinates ", coords_text(p.row(i)), " are outside the valid range |x| <= ",
                              max_planar_magnitude_text<Scalar>(), " (core/numeric_range.hpp)");
 }
 
-template <class Scalar>
-void check_planar_point(const Vec2<Scalar>& p, const char* name) {
-  if (!p.allFinite()) raise<InvalidArgument>(name, ": expected a finite point, got (", p.x(), ", ", p.y(), ")");
-  if (!in_planar_range(p.x()) || !in_planar_range(p.y()))
-    raise<InvalidArgument>(name, ": (", p.x(), ", ", p.y(), ") is outside the valid range |x| <= ",
+template <class Scalar, int Dim>
+void check_planar_point(const VecN<Scalar, Dim>& p, const char* name) {
+  if (!p.allFinite()) raise<InvalidArgument>(name, ": expected a finite point, got ", coords_text(p));
+  if (!coords_in_range(p))
+    raise<InvalidArgument>(name, ": ", coords_text(p), " is outside the valid range |x| <= ",
                            max_planar_magnitude_text<Scalar>(), " (core/numeric_range.hpp)");
 }
 
 /// Cumulative arc length at every vertex (size M, first 0).
-template <class Scalar>
-std::vector<Scalar> cumulative_length(const Eigen::Ref<const PointsN2<Scalar>>& p) {
+template <class Scalar, int Dim>
+std::vector<Scalar> cumulative_length(const PolylineRef<Scalar, Dim>& p) {
   std::vector<Scalar> cum(std::size_t(p.rows()), Scalar(0));
   for (Eigen::Index i = 1; i < p.rows(); ++i)
     cum[std::size_t(i)] = cum[std::size_t(i - 1)] + (p.row(i) - p.row(i - 1)).norm();
@@ -45,12 +61,13 @@ std::vector<Scalar> cumulative_length(const Eigen::Ref<const PointsN2<Scalar>>& 
 /// clamped, so that a crossing exactly at a vertex is not lost between two segments), smaller
 /// first. Roots about the foot of the perpendicular (no cancellation for long segments), then one
 /// Newton step on the squared distance.
-template <class Scalar>
-int circle_segment_roots(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const Vec2<Scalar>& c, Scalar r,
+template <class Scalar, int Dim>
+int circle_segment_roots(const VecN<Scalar, Dim>& a, const VecN<Scalar, Dim>& b, const VecN<Scalar, Dim>& c, Scalar r,
                          Scalar out[2]) {
   using std::abs;
   using std::sqrt;
-  const Vec2<Scalar> d = b - a, f = a - c;
+  using V = VecN<Scalar, Dim>;
+  const V d = b - a, f = a - c;
   const Scalar A = d.squaredNorm();
   if (!(A > Scalar(0))) return 0;
   // Roots about the foot of the perpendicular from c: t = tc +- sqrt(r^2 - h^2) / |d|, with h the
@@ -59,7 +76,7 @@ int circle_segment_roots(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const Vec
   // 1e10 r long reported a "crossing" of a circle 6 r away from it (found by fuzz_numeric).
   // Here h comes from the perpendicular vector itself, accurate to rounding of |f|.
   const Scalar tc = -f.dot(d) / A;
-  const Vec2<Scalar> foot = f + tc * d;
+  const V foot = f + tc * d;
   const Scalar h = foot.norm();
   if (h > r) return 0;
   const Scalar half = sqrt((r - h) * (r + h)) / sqrt(A);
@@ -69,7 +86,7 @@ int circle_segment_roots(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const Vec
   for (int k = 0; k < (half == Scalar(0) ? 1 : 2); ++k) {
     Scalar tk = t[k];
     // Newton on g(t) = |f + t d|^2 - r^2 (skipped at a tangency, where g' vanishes).
-    const Vec2<Scalar> e = f + tk * d;
+    const V e = f + tk * d;
     const Scalar g1 = Scalar(2) * e.dot(d);
     if (abs(g1) > Scalar(1e-3) * sqrt(A) * r) tk -= (e.squaredNorm() - r * r) / g1;
     if (tk < -slack || tk > Scalar(1) + slack) continue;
@@ -80,17 +97,17 @@ int circle_segment_roots(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const Vec
 
 }  // namespace detail
 
-template <class Scalar>
-Scalar polyline_length(const Eigen::Ref<const PointsN2<Scalar>>& polyline) {
-  detail::check_polyline<Scalar>(polyline, "polyline", 1);
-  return detail::cumulative_length<Scalar>(polyline).back();
+template <class Scalar, int Dim>
+Scalar polyline_length(const PolylineRef<Scalar, Dim>& polyline) {
+  detail::check_polyline<Scalar, Dim>(polyline, "polyline", 1);
+  return detail::cumulative_length<Scalar, Dim>(polyline).back();
 }
 
-template <class Scalar>
-Vec2<Scalar> polyline_point_at(const Eigen::Ref<const PointsN2<Scalar>>& polyline, Scalar s) {
-  detail::check_polyline<Scalar>(polyline, "polyline", 1);
+template <class Scalar, int Dim>
+VecN<Scalar, Dim> polyline_point_at(const PolylineRef<Scalar, Dim>& polyline, Scalar s) {
+  detail::check_polyline<Scalar, Dim>(polyline, "polyline", 1);
   if (!std::isfinite(double(s))) detail::raise<InvalidArgument>("s: expected a finite arc length, got ", s);
-  const std::vector<Scalar> cum = detail::cumulative_length<Scalar>(polyline);
+  const std::vector<Scalar> cum = detail::cumulative_length<Scalar, Dim>(polyline);
   const Eigen::Index m = polyline.rows();
   if (m == 1 || s <= Scalar(0)) return polyline.row(0).transpose();
   if (s >= cum.back()) return polyline.row(m - 1).transpose();
@@ -104,19 +121,23 @@ Vec2<Scalar> polyline_point_at(const Eigen::Ref<const PointsN2<Scalar>>& polylin
   return polyline.row(m - 1).transpose();
 }
 
-template <class Scalar>
-PolylineProjection<Scalar> project_onto_polyline(const Eigen::Ref<const PointsN2<Scalar>>& polyline,
-                                                 const Vec2<Scalar>& p) {
-  detail::check_polyline<Scalar>(polyline, "polyline", 1);
-  detail::check_planar_point<Scalar>(p, "p");
-  const std::vector<Scalar> cum = detail::cumulative_length<Scalar>(polyline);
-  PolylineProjection<Scalar> best;
+template <class Scalar, int Dim>
+PolylineProjection<Scalar, Dim> project_onto_polyline(const PolylineRef<Scalar, Dim>& polyline,
+                                                      const VecN<Scalar, Dim>& p) {
+  using V = VecN<Scalar, Dim>;
+  detail::check_polyline<Scalar, Dim>(polyline, "polyline", 1);
+  detail::check_planar_point<Scalar, Dim>(p, "p");
+  const std::vector<Scalar> cum = detail::cumulative_length<Scalar, Dim>(polyline);
+  PolylineProjection<Scalar, Dim> best;
   best.point = polyline.row(0).transpose();
   best.distance = (p - best.point).norm();
   for (Eigen::Index j = 0; j + 1 < polyline.rows(); ++j) {
-    const Vec2<Scalar> a = polyline.row(j).transpose(), b = polyline.row(j + 1).transpose();
-    const Scalar t = closest_segment_parameter(p, a, b);
-    const Vec2<Scalar> q = a + t * (b - a);
+    const V a = polyline.row(j).transpose(), b = polyline.row(j + 1).transpose();
+    const V ab = b - a;
+    const Scalar dd = ab.squaredNorm();
+    // closest_segment_parameter(p, a, b) of distance2d.hpp, in any dimension
+    const Scalar t = dd > Scalar(0) ? std::clamp((p - a).dot(ab) / dd, Scalar(0), Scalar(1)) : Scalar(0);
+    const V q = a + t * ab;
     const Scalar d = (p - q).norm();
     if (d < best.distance) {
       best.distance = d;
@@ -128,15 +149,16 @@ PolylineProjection<Scalar> project_onto_polyline(const Eigen::Ref<const PointsN2
   return best;
 }
 
-template <class Scalar>
-NodePrediction<Scalar> predict_nodes(const Eigen::Ref<const PointsN2<Scalar>>& reference,
-                                     const Vec2<Scalar>& previous, const Vec2<Scalar>& target,
-                                     Scalar link_length, int count, std::optional<Scalar> s_previous,
-                                     PredictionRule rule) {
+template <class Scalar, int Dim>
+NodePrediction<Scalar, Dim> predict_nodes(const PolylineRef<Scalar, Dim>& reference,
+                                          const VecN<Scalar, Dim>& previous, const VecN<Scalar, Dim>& target,
+                                          Scalar link_length, int count, std::optional<Scalar> s_previous,
+                                          PredictionRule rule) {
   using detail::raise;
-  detail::check_polyline<Scalar>(reference, "reference", 2);
-  detail::check_planar_point<Scalar>(previous, "previous");
-  detail::check_planar_point<Scalar>(target, "target");
+  using V = VecN<Scalar, Dim>;
+  detail::check_polyline<Scalar, Dim>(reference, "reference", 2);
+  detail::check_planar_point<Scalar, Dim>(previous, "previous");
+  detail::check_planar_point<Scalar, Dim>(target, "target");
   if (!(link_length > Scalar(0)) || !in_planar_range(link_length))
     raise<InvalidArgument>("link_length: expected a finite value in (0, ", max_planar_magnitude_text<Scalar>(), "], got ",
                            link_length);
@@ -144,7 +166,7 @@ NodePrediction<Scalar> predict_nodes(const Eigen::Ref<const PointsN2<Scalar>>& r
   if (rule != PredictionRule::first_beyond && rule != PredictionRule::nearest_target)
     raise<InvalidArgument>("rule: expected first_beyond or nearest_target, got ", int(rule));
 
-  const std::vector<Scalar> cum = detail::cumulative_length<Scalar>(reference);
+  const std::vector<Scalar> cum = detail::cumulative_length<Scalar, Dim>(reference);
   const Scalar total = cum.back();
   const Eigen::Index m = reference.rows();
   if (s_previous) {
@@ -152,35 +174,35 @@ NodePrediction<Scalar> predict_nodes(const Eigen::Ref<const PointsN2<Scalar>>& r
     if (!std::isfinite(double(sp)) || sp < Scalar(0) || sp > total * (Scalar(1) + Scalar(1e-12)))
       raise<InvalidArgument>("s_previous: expected an arc length in [0, ", total, "], got ", sp);
   }
-  Scalar s0 = s_previous ? std::min(*s_previous, total) : project_onto_polyline<Scalar>(reference, previous).s;
-  Vec2<Scalar> g = previous;
+  Scalar s0 = s_previous ? std::min(*s_previous, total) : project_onto_polyline<Scalar, Dim>(reference, previous).s;
+  V g = previous;
 
-  const Vec2<Scalar> end = reference.row(m - 1).transpose();
+  const V end = reference.row(m - 1).transpose();
   // "At the end": within a tiny fraction of a link of the end point (the format forbids a
   // zero-length last segment, so such a node has nothing after it).
   const Scalar at_end_tol = Scalar(1e-9) * link_length;
 
-  std::vector<Vec2<Scalar>> nodes;
+  std::vector<V> nodes;
   std::vector<Scalar> svals;
-  NodePrediction<Scalar> out;
+  NodePrediction<Scalar, Dim> out;
   out.status = PredictionStatus::ok;
   for (int k = 0; k < count; ++k) {
     // Segment holding s0: the last vertex at or before it.
     Eigen::Index j0 = 0;
     while (j0 + 2 < m && cum[std::size_t(j0 + 1)] <= s0) ++j0;
     bool found = false;
-    Vec2<Scalar> best_x = Vec2<Scalar>::Zero();
+    V best_x = V::Zero();
     Scalar best_s = 0, best_key = std::numeric_limits<Scalar>::infinity();
     for (Eigen::Index j = j0; j + 1 < m; ++j) {
       const Scalar len = cum[std::size_t(j + 1)] - cum[std::size_t(j)];
       if (!(len > Scalar(0))) continue;
-      const Vec2<Scalar> a = reference.row(j).transpose(), b = reference.row(j + 1).transpose();
+      const V a = reference.row(j).transpose(), b = reference.row(j + 1).transpose();
       Scalar roots[2];
-      const int n = detail::circle_segment_roots<Scalar>(a, b, g, link_length, roots);
+      const int n = detail::circle_segment_roots<Scalar, Dim>(a, b, g, link_length, roots);
       for (int r = 0; r < n; ++r) {
         const Scalar s = cum[std::size_t(j)] + roots[r] * len;
         if (!(s > s0)) continue;  // only ahead of the previous node
-        const Vec2<Scalar> x = a + roots[r] * (b - a);
+        const V x = a + roots[r] * (b - a);
         const Scalar key = rule == PredictionRule::first_beyond ? s : (x - target).norm();
         if (key < best_key || (key == best_key && s < best_s)) {
           best_key = key;
@@ -211,12 +233,12 @@ NodePrediction<Scalar> predict_nodes(const Eigen::Ref<const PointsN2<Scalar>>& r
     } else {
       out.status = PredictionStatus::no_intersection;
       out.message = detail::concat("node ", k, ": no point of the reference beyond arc length ", s0, " (of ", total,
-                                   ") lies at ", link_length, " from (", g.x(), ", ", g.y(),
-                                   ") and its end is ", d_end, " away");
+                                   ") lies at ", link_length, " from ", detail::coords_text(g),
+                                   " and its end is ", d_end, " away");
     }
     break;
   }
-  out.nodes.resize(Eigen::Index(nodes.size()), 2);
+  out.nodes.resize(Eigen::Index(nodes.size()), Dim);
   out.s.resize(Eigen::Index(nodes.size()));
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     out.nodes.row(Eigen::Index(i)) = nodes[i].transpose();

@@ -25,6 +25,8 @@ double max_trailing_joint(const FollowTheLeaderd& motion, double x0, double x1, 
 /// at arc x (from path[0]; the FollowTheLeader::backbone at s = x - start_arc); +inf when
 /// there are no such pairs, NaN when the backbone would start before path[0].
 double self_clearance(const FollowTheLeaderd& motion, double x, double half_width);
+/// The same in space (3-D segment distances).
+double self_clearance(const FollowTheLeader3d& motion, double x, double half_width);
 
 /// Self clearance over the whole stretch of tip arcs [x0, x1], certified between samples: a
 /// backbone point slides along the path, so between two tip positions no point of a link moves
@@ -38,6 +40,9 @@ double self_clearance(const FollowTheLeaderd& motion, double x, double half_widt
 /// when there are no non-neighbour pairs.
 double certified_self_clearance(const FollowTheLeaderd& motion, double x0, double x1, double half_width,
                                 double threshold, int samples, int max_depth = 16);
+/// The same in space (the bound holds in any dimension: points slide along the path).
+double certified_self_clearance(const FollowTheLeader3d& motion, double x0, double x1, double half_width,
+                                double threshold, int samples, int max_depth = 16);
 
 /// The speed gain of the motion with the tip at arc x (from path[0]): the largest ratio, over
 /// the backbone points (base included), of a point's speed to the tip's speed. Every point slides
@@ -50,11 +55,16 @@ double certified_self_clearance(const FollowTheLeaderd& motion, double x0, doubl
 /// the motion is undefined (a point before path[0]). `point` receives the index (0 = base) of
 /// the fastest point.
 double speed_gain(const FollowTheLeaderd& motion, double x, int* point = nullptr);
+/// The same in space (the derivation above is dimension-free).
+double speed_gain(const FollowTheLeader3d& motion, double x, int* point = nullptr);
 
 /// Largest speed_gain() over tip arcs x in [x0, x1]: `samples` uniform samples plus every tip arc
 /// in the stretch at which a backbone point arrives at a node (where the one-sided gain peaks).
 /// `at_x` / `at_point` receive where. Returns 1 when no sample is defined (the tip alone moves).
 double max_speed_gain(const FollowTheLeaderd& motion, double x0, double x1, int samples, double* at_x = nullptr,
+                      int* at_point = nullptr);
+/// The same in space.
+double max_speed_gain(const FollowTheLeader3d& motion, double x0, double x1, int samples, double* at_x = nullptr,
                       int* at_point = nullptr);
 
 }  // namespace hrmplan::detail
