@@ -123,11 +123,12 @@ struct Space3 : SpaceValues {
     }
   }
 
-  /// Largest arm joint angle over the step (every one of the 2 x links angles); +inf where the
-  /// motion or the base frame is undefined (never admissible).
+  /// Largest arm joint angle over the step (every one of the 2 x links angles): 16 samples per
+  /// link plus the node passes, refined only near the limit (as the planar planner); +inf where
+  /// the motion or the base frame is undefined (never admissible).
   double step_joint(const Path& path, double x0, double x1) const {
     try {
-      return max_arm_joint(arm, path, x0 - path.start_arc(), x1 - path.start_arc(), 16).angle;
+      return max_arm_joint(arm, path, x0 - path.start_arc(), x1 - path.start_arc(), 16, limit - 0.25).angle;
     } catch (const InvalidArgument&) {
       return kInf;
     }

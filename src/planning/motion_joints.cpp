@@ -73,7 +73,7 @@ MotionRows arm_joints_at(const Hrmd& model, const FollowTheLeader3d& motion, con
 }
 
 ArmJointPeak max_arm_joint(const Hrmd& model, const FollowTheLeader3d& motion, double s0, double s1,
-                           int samples_per_link) {
+                           int samples_per_link, double refine_above) {
   check_arm_fits_motion(model, motion.links(), motion.link_length());
   if (!(std::isfinite(s0) && std::isfinite(s1) && s0 <= s1))
     detail::raise<InvalidArgument>("max_arm_joint: expected finite s0 <= s1, got [", s0, ", ", s1, "]");
@@ -108,7 +108,7 @@ ArmJointPeak max_arm_joint(const Hrmd& model, const FollowTheLeader3d& motion, d
   const double g = 0.6180339887498949;
   for (size_t i = 0; i < ss.size(); ++i) {
     const bool left = i == 0 || f[i] >= f[i - 1], right = i + 1 == ss.size() || f[i] >= f[i + 1];
-    if (!(left && right) || ss.size() < 2) continue;
+    if (!(left && right) || ss.size() < 2 || f[i] < refine_above) continue;
     double a = ss[i == 0 ? 0 : i - 1], b = ss[i + 1 == ss.size() ? i : i + 1];
     int jc = 0, jd = 0;
     double c = b - g * (b - a), d = a + g * (b - a);

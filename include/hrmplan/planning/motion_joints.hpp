@@ -67,11 +67,14 @@ struct ArmJointPeak {
 /// tip travel (at least 2 samples), then refines every local maximum of the samples by a
 /// golden-section search between its neighbours (to ~1e-9 link of tip travel). The value is
 /// never above the true maximum (it is attained at `s`) and is within the refinement's
-/// resolution of it when the maximum is a local one of a sampled bracket.
+/// resolution of it when the maximum is a local one of a sampled bracket. With `refine_above`,
+/// only local maxima of at least that value are refined (a planner that decides against a
+/// limit needs the exact peak only near it: between samples 1/16 link of tip travel apart a joint
+/// moves by far less than 0.25 rad); the others keep their sampled value.
 /// \throws InvalidArgument where the motion is undefined on the stretch, or the base leaves the
 ///   base plane, or the model does not fit, or s0 > s1, or samples_per_link < 1.
 ArmJointPeak max_arm_joint(const Hrmd& model, const FollowTheLeader3d& motion, double s0, double s1,
-                           int samples_per_link = 16);
+                           int samples_per_link = 16, double refine_above = 0.0);
 
 /// The cable lengths (the model's cable layout, CableKinematics) at the arm joints of the motion
 /// at each s: N x cables.
