@@ -48,28 +48,6 @@ fcl::Transform3d frame_transform(const CornerFrame3& f) {
   return tf;
 }
 
-// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
-Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double den = 1 / (va + vb + vc);
-  return a + ab * (vb * den) + ac * (vc * den);
-}
-
 // Ear-clipping triangulation of a simple polygon (either orientation; collinear and repeated
 // vertices allowed). Falls back to clipping the most convex vertex when no clean ear is left
 // (rounding-level slivers), so it always returns n - 2 triangles.
@@ -122,12 +100,76 @@ std::vector<std::array<int, 3>> triangulate(const Points2& P) {
 
 namespace detail {
 
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  return a + ab * (vb * den) + ac * (vc * den);
+}
+
 namespace {
 void check_positive(double v, const std::string& what, const std::string& where) {
   if (!std::isfinite(v) || !(v > 0)) raise(where, what, " = ", v, ": expected a finite value > 0");
 }
 
 }  // namespace
+
+// Fills the mesh's distance tree (see Prepared::dist_tree).
+void split_for_distances(Prepared& p) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& v : p.tv) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const double lmax = (hi - lo).maxCoeff() / 16.0;
+  std::vector<Eigen::Vector3d> dv = p.tv;
+  std::vector<std::array<int, 3>> dt;
+  struct Job {
+    std::array<int, 3> t;
+    int depth;
+  };
+  std::vector<Job> stack;
+  for (const auto& t : p.tt) {
+    stack.push_back({t, 0});
+    while (!stack.empty()) {
+      const Job j = stack.back();
+      stack.pop_back();
+      int e = 0;  // longest edge (j.t[e], j.t[e + 1])
+      double best = -1;
+      for (int k = 0; k < 3; ++k) {
+        const double l = (dv[size_t(j.t[size_t(k)])] - dv[size_t(j.t[size_t((k + 1) % 3)])]).norm();
+        if (l > best) best = l, e = k;
+      }
+      if (!(best > lmax) || j.depth >= 12) {
+        dt.push_back(j.t);
+        continue;
+      }
+      const int a = j.t[size_t(e)], b = j.t[size_t((e + 1) % 3)], c = j.t[size_t((e + 2) % 3)];
+      dv.push_back(0.5 * (dv[size_t(a)] + dv[size_t(b)]));
+      const int m = int(dv.size()) - 1;
+      stack.push_back({{a, m, c}, j.depth + 1});
+      stack.push_back({{m, b, c}, j.depth + 1});
+    }
+  }
+  p.dist_tree.build(dv, dt);
+  p.dtri.clear();
+  for (const int k : p.dist_tree.order) p.dtri.push_back({dv[size_t(dt[size_t(k)][0])], dv[size_t(dt[size_t(k)][1])], dv[size_t(dt[size_t(k)][2])]});
+}
 
 Prepared prepare(Shape3 shape, const std::string& where) {
   Prepared p;
@@ -201,6 +243,7 @@ Prepared prepare(Shape3 shape, const std::string& where) {
     bvh->endModel();
     p.closed = std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
     if (p.closed) p.rays.build(p.tv, p.tt);
+    split_for_distances(p);
     p.geom = bvh;
   }
   p.geom->computeLocalAABB();
@@ -774,6 +817,8 @@ void CollisionWorld3::Impl::build(std::vector<Shape3> in) {
     prepared.push_back(detail::prepare(shapes[i], detail::concat("obstacles[", i, "]: ")));
     auto o = std::make_unique<fcl::CollisionObjectd>(prepared.back().geom, prepared.back().tf);
     o->computeAABB();
+    prepared.back().lo = o->getAABB().min_;
+    prepared.back().hi = o->getAABB().max_;
     o->setUserData(reinterpret_cast<void*>(i));
     objects.push_back(std::move(o));
   }

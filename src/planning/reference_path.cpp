@@ -6,6 +6,8 @@
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/geometry/indexed_polygon.hpp"
 
+#include "detail/reference_common.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,11 +40,11 @@ ReferenceMethod reference_method_from_string(const std::string& name) {
 namespace {
 
 using V = Vec2<double>;
-using Clock = std::chrono::steady_clock;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using detail::ref::Clock;
+using detail::ref::kInf;
+using detail::ref::kPi;
+using detail::ref::seconds_since;
+using CostParams = detail::ref::CostParams<2>;
 
 struct Aabb {
   V lo{kInf, kInf}, hi{-kInf, -kInf};
@@ -193,15 +195,6 @@ public:
   Aabb bounds;
 };
 
-/// Resolved numeric parameters of the cost.
-struct CostParams {
-  double r_tip = 0, band = 0, w_clear = 0, w_turn = 0, w_excess = 0;
-  double allow = 0;        // turning allowed per link length (rad)
-  double link_length = 0;
-  double step = 0;         // sampling step of the clearance integral
-  V heading = V(1, 0);     // start heading (the last link's direction)
-};
-
 /// Exact feasibility and the cost J of a polyline (see the header).
 class Evaluator {
 public:
@@ -251,46 +244,13 @@ public:
     }
     c.min_distance = min_d;  // exact only below r_tip + band (callers needing it exactly use World)
     c.clearance = p_.w_clear * clear_int;
-    turning_terms(pts, c);
+    detail::ref::turning_terms<2>(p_, pts, c);
     c.violation = violation;
     c.feasible = violation == 0.0;
     c.total = c.length + c.clearance + c.turning + c.excess;
     // Infeasible paths rank below every feasible one, and among themselves by violation.
     if (!c.feasible) c.total += 1e9 + 1e3 * violation;
     return c;
-  }
-
-  /// Turning angles (the start heading counts at vertex 0) and the turning per link length.
-  void turning_terms(const std::vector<V>& pts, ReferenceCost& c) const {
-    std::vector<double> theta, s;
-    V prev_dir = p_.heading;
-    double arc = 0.0, sum_sq = 0.0;
-    for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-      const V d = pts[k + 1] - pts[k];
-      const double len = d.norm();
-      if (!(len > 1e-12 * p_.link_length)) continue;  // a repeated point turns nothing
-      const V dir = d / len;
-      const double th = std::atan2(prev_dir.x() * dir.y() - prev_dir.y() * dir.x(), prev_dir.dot(dir));
-      theta.push_back(th);
-      s.push_back(arc);
-      sum_sq += th * th;
-      prev_dir = dir;
-      arc += len;
-    }
-    double excess = 0.0, max_t = 0.0;
-    for (std::size_t i = 0; i < theta.size(); ++i) {
-      double sum = 0.0, t = 0.0;
-      for (std::size_t j = i; j < theta.size() && s[j] - s[i] < p_.link_length; ++j) {
-        sum += theta[j];
-        t = std::max(t, std::abs(sum));
-      }
-      max_t = std::max(max_t, t);
-      const double e = std::max(0.0, t - p_.allow) / p_.allow;
-      excess += e * e;
-    }
-    c.turning = p_.w_turn * p_.link_length * sum_sq;
-    c.excess = p_.w_excess * p_.link_length * excess;
-    c.max_turn_per_link = max_t;
   }
 
 private:
@@ -515,350 +475,6 @@ double grid_cell_size(const V& ext, double h, int max_cells) {
   return h;
 }
 
-/// Greedy shortcutting: from each kept vertex, extend to the farthest vertex that a straight
-/// segment reaches with at least the clearance of the stretch it replaces (capped at r_tip + band)
-/// less `slack` (one grid cell: a straight chord cannot keep the clearance of cell centres that
-/// follow a curved wall), and never less than r_tip.
-std::vector<V> shortcut(const World& world, const std::vector<V>& in, double r, double band, double slack,
-                        Clock::time_point deadline) {
-  if (in.size() <= 2 || Clock::now() > deadline) return in;
-  std::vector<double> cl(in.size());
-  for (std::size_t k = 0; k < in.size(); ++k) cl[k] = world.point_distance(in[k]);
-  std::vector<V> out{in.front()};
-  std::size_t i = 0;
-  while (i + 1 < in.size()) {
-    std::size_t j = i + 1;
-    double stretch = std::min(cl[i], cl[j]);
-    // Past the deadline, stop extending: every kept edge is already free (grid edges are).
-    while (j + 1 < in.size() && ((j & 63) != 0 || Clock::now() <= deadline)) {
-      const double need = std::max(r, std::min(r + band, std::min(stretch, cl[j + 1])) - slack);
-      if (!(world.segment_distance(in[i], in[j + 1], need) >= need)) break;
-      stretch = std::min(stretch, cl[j + 1]);
-      ++j;
-    }
-    out.push_back(in[j]);
-    i = j;
-  }
-  return out;
-}
-
-/// Removes interior vertices (never the tip, the first-segment end or the end) while that does
-/// not raise the cost J: it takes out the cell-centre wiggles that shortcutting must keep where
-/// the path follows a curved wall.
-std::vector<V> prune(const Evaluator& eval, std::vector<V> p, Clock::time_point deadline) {
-  if (Clock::now() > deadline) return p;
-  double cost = eval(p).total;
-  for (std::size_t i = 2; i + 1 < p.size() && Clock::now() <= deadline;) {
-    std::vector<V> q = p;
-    q.erase(q.begin() + std::ptrdiff_t(i));
-    const double c = eval(q).total;
-    if (c <= cost) {
-      p = std::move(q);
-      cost = c;
-    } else {
-      ++i;
-    }
-  }
-  return p;
-}
-
-/// Rounds corners with chord-discretised circular fillets of radius link_length / allowance
-/// (halved up to twice when the fillet is not free), so that the turn spreads over more than a
-/// link. The first vertex (the start tip) stays; a fillet at the second keeps its first point on
-/// the first segment, so the path still leaves along the last link.
-std::vector<V> fillet(const World& world, const std::vector<V>& in, double r, double allow, double link_length,
-                      Clock::time_point deadline) {
-  if (in.size() <= 2 || Clock::now() > deadline) return in;
-  std::vector<V> out{in[0]};
-  const double r0 = 1.1 * link_length / allow;
-  for (std::size_t k = 1; k + 1 < in.size(); ++k) {
-    const V p = out.back(), q = in[k], n = in[k + 1];
-    const V u1 = q - p, u2 = n - q;
-    const double l1 = u1.norm(), l2 = u2.norm();
-    const double th = (l1 > 0 && l2 > 0) ? std::atan2(u1.x() * u2.y() - u1.y() * u2.x(), u1.dot(u2)) : 0.0;
-    if (std::abs(th) < 0.05 || Clock::now() > deadline) {  // past the deadline: keep the corner as is
-      out.push_back(q);
-      continue;
-    }
-    // The tangent lengths may use the whole previous segment (it is already final) and half the next.
-    const double tmax = std::min(0.95 * l1, l2 * (k + 2 == in.size() ? 0.95 : 0.5));
-    bool done = false;
-    double last_t = -1.0;
-    for (double rad = r0; rad >= r0 / 4.01 && !done; rad *= 0.5) {
-      // Tangent length of this radius, shortened to what the segments allow.
-      const double t = std::min(rad * std::tan(std::abs(th) / 2), tmax);
-      if (t == last_t) continue;
-      last_t = t;
-      const double rr = t / std::tan(std::abs(th) / 2);
-      const V a = q - t * (u1 / l1), b = q + t * (u2 / l2);
-      const int m = std::max(2, int(std::ceil(std::abs(th) / 0.2)));
-      // Arc from a to b, centre on the inner side.
-      const V nrm = th > 0 ? V(-u1.y(), u1.x()) / l1 : V(u1.y(), -u1.x()) / l1;
-      const V c = a + rr * nrm;
-      const double a0 = std::atan2(a.y() - c.y(), a.x() - c.x());
-      std::vector<V> arc{a};
-      for (int i = 1; i < m; ++i) arc.push_back(c + rr * V(std::cos(a0 + th * i / m), std::sin(a0 + th * i / m)));
-      arc.push_back(b);
-      bool ok = true;
-      for (std::size_t i = 0; i + 1 < arc.size() && ok; ++i) ok = world.segment_distance(arc[i], arc[i + 1], r) >= r;
-      if (ok) {
-        out.insert(out.end(), arc.begin(), arc.end());
-        done = true;
-      }
-    }
-    if (!done) out.push_back(q);
-  }
-  out.push_back(in.back());
-  return out;
-}
-
-// ------------------------------------------------------------------------------------------
-// PS-ABC
-
-struct PsabcOutcome {
-  std::vector<V> best;
-  ReferenceCost cost;
-  int iterations = 0, evaluations = 0;
-};
-
-class Psabc {
-public:
-  Psabc(const Evaluator& eval, const ReferenceOptions& opt, const V& tip, const V& heading, const Aabb& box,
-        double link_length)
-      : eval_(eval), opt_(opt), tip_(tip), u_(heading), box_(box), L_(link_length) {}
-
-  PsabcOutcome run(const std::vector<double>& seed, Clock::time_point deadline) {
-    const std::size_t D = seed.size();
-    const int N = opt_.population;
-    std::mt19937_64 rng(opt_.seed);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
-    lo_.assign(D, 0.0);
-    hi_.assign(D, 0.0);
-    vmax_.assign(D, 0.5 * L_);
-    lo_[0] = 0.05 * L_;
-    hi_[0] = 2.0 * L_;
-    vmax_[0] = 0.25 * L_;
-    for (std::size_t d = 1; d < D; ++d) {
-      lo_[d] = (d % 2 == 1) ? box_.lo.x() : box_.lo.y();
-      hi_[d] = (d % 2 == 1) ? box_.hi.x() : box_.hi.y();
-    }
-    const double sigma0 = 0.25 * L_;
-
-    const std::size_t NN = std::size_t(N);
-    std::vector<std::vector<double>> x(NN, seed), v(NN, std::vector<double>(D, 0.0));
-    std::vector<std::vector<double>> pb(NN);
-    std::vector<double> pcost(NN, kInf);
-    std::vector<int> age(NN, 0);
-    PsabcOutcome out;
-    // Initial colony: the seed itself, then perturbations of growing spread around it.
-    for (int i = 0; i < N; ++i) {
-      auto& xi = x[std::size_t(i)];
-      if (i > 0 && Clock::now() > deadline) {  // no time: the colony is what was evaluated so far
-        for (int k = i; k < N; ++k) pb[std::size_t(k)] = x[std::size_t(k)];
-        break;
-      }
-      if (i > 0) {
-        const double s = sigma0 * double(i) / double(std::max(1, N - 1));
-        xi[0] += 0.5 * s * gauss(rng);
-        for (std::size_t d = 1; d < D; ++d) xi[d] += s * gauss(rng);
-        clamp(xi);
-      }
-      pb[std::size_t(i)] = xi;
-      pcost[std::size_t(i)] = evaluate(xi, out);
-    }
-    std::size_t gi = std::size_t(std::min_element(pcost.begin(), pcost.end()) - pcost.begin());
-    std::vector<double> gbest = pb[gi];
-    double gcost = pcost[gi];
-
-    const int T = opt_.max_iterations;
-    std::vector<std::size_t> order(NN);
-    std::vector<double> cum_rank(NN);
-    int t = 0;
-    for (; t < T; ++t) {
-      if (Clock::now() > deadline) break;
-      const double w = T > 1 ? 0.9 - 0.5 * double(t) / double(T - 1) : 0.9;
-      // Linear-ranking roulette over the food sources (pbests): the costs of feasible paths
-      // differ by percents, so ABC's 1 / (1 + f) would make the choice almost uniform.
-      std::iota(order.begin(), order.end(), std::size_t(0));
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pcost[a] < pcost[b]; });
-      double acc = 0.0;
-      for (int r = 0; r < N; ++r) cum_rank[std::size_t(r)] = (acc += double(N - r));
-      bool late = false;
-      for (int i = 0; i < N; ++i) {
-        if (i > 0 && Clock::now() > deadline) {
-          late = true;  // the iteration is not complete; it is not counted
-          break;
-        }
-        const std::size_t ii = std::size_t(i);
-        auto& xi = x[ii];
-        auto& vi = v[ii];
-        if (age[ii] < opt_.pso_age_limit) {
-          // PSO phase (local search; the employed bees' role).
-          for (std::size_t d = 0; d < D; ++d) {
-            const double r1 = uni(rng), r2 = uni(rng);
-            vi[d] = w * vi[d] + 1.5 * r1 * (pb[ii][d] - xi[d]) + 1.5 * r2 * (gbest[d] - xi[d]);
-            vi[d] = std::clamp(vi[d], -vmax_[d], vmax_[d]);
-            xi[d] += vi[d];
-          }
-          clamp(xi, &vi);
-          const double c = evaluate(xi, out);
-          if (c < pcost[ii]) {
-            pb[ii] = xi;
-            pcost[ii] = c;
-            age[ii] = 0;
-          } else {
-            ++age[ii];
-          }
-        } else if (age[ii] < opt_.scout_age_limit) {
-          // Onlooker-bee phase (global search around a food source chosen by rank).
-          const double pick = uni(rng) * cum_rank.back();
-          const std::size_t s =
-              order[std::size_t(std::lower_bound(cum_rank.begin(), cum_rank.end(), pick) - cum_rank.begin())];
-          std::size_t k = std::size_t(std::uniform_int_distribution<int>(0, N - 2)(rng));
-          if (k >= s) ++k;
-          std::vector<double> cand = pb[s];
-          const std::size_t nw = (D - 1) / 2;
-          const std::size_t j = std::size_t(std::uniform_int_distribution<std::size_t>(0, nw)(rng));
-          const std::size_t d0 = j == 0 ? 0 : 2 * j - 1, d1 = j == 0 ? 1 : 2 * j + 1;
-          for (std::size_t d = d0; d < d1; ++d) cand[d] += (2.0 * uni(rng) - 1.0) * (cand[d] - pb[k][d]);
-          clamp(cand);
-          const double c = evaluate(cand, out);
-          bool improved = false;
-          if (c < pcost[s]) {  // ABC's greedy selection on the visited source
-            pb[s] = cand;
-            pcost[s] = c;
-            age[s] = 0;
-            improved = s == ii;
-          }
-          if (s != ii && c < pcost[ii]) {  // the stagnant individual joins the richer source
-            pb[ii] = cand;
-            pcost[ii] = c;
-            improved = true;
-          }
-          if (improved) {
-            xi = cand;
-            std::fill(vi.begin(), vi.end(), 0.0);
-            age[ii] = 0;
-          } else {
-            ++age[ii];
-          }
-        } else {
-          // Modified scout-bee phase: abandon the pbest, restart around gbest.
-          const double s = sigma0 * (1.0 - double(t) / double(std::max(1, T))) + 0.05 * L_;
-          xi = gbest;
-          xi[0] += 0.5 * s * gauss(rng);
-          for (std::size_t d = 1; d < D; ++d) xi[d] += s * gauss(rng);
-          clamp(xi);
-          std::fill(vi.begin(), vi.end(), 0.0);
-          pb[ii] = xi;
-          pcost[ii] = evaluate(xi, out);
-          age[ii] = 0;
-        }
-        if (pcost[ii] < gcost) {
-          gcost = pcost[ii];
-          gbest = pb[ii];
-        }
-        for (std::size_t q = 0; q < std::size_t(N); ++q)
-          if (pcost[q] < gcost) {
-            gcost = pcost[q];
-            gbest = pb[q];
-          }
-      }
-      if (late) break;
-    }
-    out.iterations = t;
-    out.best = decode(gbest);
-    out.cost = eval_(out.best);
-    return out;
-  }
-
-  std::vector<V> decode(const std::vector<double>& xv) const {
-    std::vector<V> pts;
-    pts.reserve(xv.size() / 2 + 2);
-    pts.push_back(tip_);
-    pts.push_back(tip_ + xv[0] * u_);
-    for (std::size_t d = 1; d + 1 < xv.size(); d += 2) pts.emplace_back(xv[d], xv[d + 1]);
-    pts.push_back(end_);
-    return pts;
-  }
-  void set_end(const V& e) { end_ = e; }
-
-private:
-  double evaluate(const std::vector<double>& xv, PsabcOutcome& out) const {
-    ++out.evaluations;
-    return eval_(decode(xv)).total;
-  }
-  void clamp(std::vector<double>& xv, std::vector<double>* vel = nullptr) const {
-    for (std::size_t d = 0; d < xv.size(); ++d) {
-      if (xv[d] < lo_[d] || xv[d] > hi_[d]) {
-        xv[d] = std::clamp(xv[d], lo_[d], hi_[d]);
-        if (vel) (*vel)[d] = 0.0;
-      }
-    }
-  }
-
-  const Evaluator& eval_;
-  const ReferenceOptions& opt_;
-  V tip_, u_, end_ = V::Zero();
-  Aabb box_;
-  double L_;
-  std::vector<double> lo_, hi_, vmax_;
-};
-
-/// Encodes a path [tip, W1, q_1..q_m, end] as the optimiser's vector [lead, K waypoints]:
-/// exact (extra points on the longest segments) when m <= K, arc-length resampled otherwise.
-std::vector<double> encode_seed(const std::vector<V>& path, const V& tip, int K) {
-  std::vector<double> x{(path[1] - tip).norm()};
-  const std::vector<V> free_part(path.begin() + 1, path.end());  // W1 .. end
-  const int m = int(free_part.size()) - 2;
-  std::vector<V> pts;
-  if (m <= K) {
-    // Distribute K - m extra points over the segments by length (largest remainder).
-    const std::size_t nseg = free_part.size() - 1;
-    std::vector<double> len(nseg);
-    double total = 0.0;
-    for (std::size_t k = 0; k < nseg; ++k) total += (len[k] = (free_part[k + 1] - free_part[k]).norm());
-    std::vector<int> extra(nseg, 0);
-    const int spare = K - m;
-    for (int e = 0; e < spare; ++e) {
-      // Give the next point to the segment whose pieces are currently longest.
-      std::size_t best = 0;
-      for (std::size_t k = 1; k < nseg; ++k)
-        if (len[k] / (extra[k] + 1) > len[best] / (extra[best] + 1)) best = k;
-      ++extra[best];
-    }
-    for (std::size_t k = 0; k < nseg; ++k) {
-      if (k > 0) pts.push_back(free_part[k]);
-      for (int e = 1; e <= extra[k]; ++e)
-        pts.push_back(free_part[k] + (double(e) / (extra[k] + 1)) * (free_part[k + 1] - free_part[k]));
-    }
-  } else {
-    std::vector<double> cum{0.0};
-    for (std::size_t k = 0; k + 1 < free_part.size(); ++k)
-      cum.push_back(cum.back() + (free_part[k + 1] - free_part[k]).norm());
-    for (int e = 1; e <= K; ++e) {
-      const double s = cum.back() * e / (K + 1);
-      std::size_t k = std::size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin()) - 1;
-      k = std::min(k, free_part.size() - 2);
-      const double seg = cum[k + 1] - cum[k];
-      const double t = seg > 0 ? (s - cum[k]) / seg : 0.0;
-      pts.push_back(free_part[k] + t * (free_part[k + 1] - free_part[k]));
-    }
-  }
-  for (const V& p : pts) {
-    x.push_back(p.x());
-    x.push_back(p.y());
-  }
-  return x;
-}
-
-Points2 to_points(const std::vector<V>& pts) {
-  Points2 out(Eigen::Index(pts.size()), 2);
-  for (std::size_t k = 0; k < pts.size(); ++k) out.row(Eigen::Index(k)) = pts[k].transpose();
-  return out;
-}
-
 double exact_min_distance(const World& world, const std::vector<V>& pts, int* which = nullptr) {
   double best = kInf;
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
@@ -882,7 +498,9 @@ void check_points(const Points2& pts, const std::string& name, Eigen::Index min_
   for (Eigen::Index k = 0; k < pts.rows(); ++k) check_finite(pts.row(k).transpose(), detail::concat(name, "[", k, "]"));
 }
 
-void validate_options(const ReferenceOptions& o) {
+}  // namespace
+
+void detail::ref::validate_options(const ReferenceOptions& o) {
   using detail::raise;
   if (o.method != ReferenceMethod::automatic && o.method != ReferenceMethod::psabc && o.method != ReferenceMethod::grid)
     raise<InvalidArgument>("options.method: expected auto, psabc or grid, got ", int(o.method));
@@ -910,22 +528,14 @@ void validate_options(const ReferenceOptions& o) {
   if (o.max_grid_cells < 100) raise<InvalidArgument>("options.max_grid_cells: expected >= 100, got ", o.max_grid_cells);
 }
 
+namespace {
+
+using detail::ref::validate_options;
+
 CostParams cost_params(const Scene& scene, const ReferenceOptions& o) {
-  const PlanarRobot& rb = scene.robot;
-  CostParams p;
-  const double margin = o.tip_margin >= 0 ? o.tip_margin : 0.02 * rb.link_length;
-  p.r_tip = rb.half_width + margin;
-  p.band = o.clearance_band > 0 ? o.clearance_band : (rb.half_width > 0 ? rb.half_width : 0.2 * rb.link_length);
-  p.w_clear = o.w_clearance;
-  p.w_turn = o.w_turn;
-  p.w_excess = o.w_excess;
-  p.allow = o.turn_allowance * rb.joint_limit;
-  p.link_length = rb.link_length;
-  p.step = std::max(p.r_tip, 0.05 * rb.link_length) / 2;
   const Eigen::Index n = scene.start_backbone.rows();
   const V d = (scene.start_backbone.row(n - 1) - scene.start_backbone.row(n - 2)).transpose();
-  p.heading = d / d.norm();
-  return p;
+  return detail::ref::cost_params<2>(scene.robot, o, V(d / d.norm()));
 }
 
 }  // namespace
@@ -1096,12 +706,12 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
       GridOutcome go = gp.search(w1, end, deadline);
       if (go.found) {
         // Post-processing stops improving at the deadline; the path it returns is free either way.
-        std::vector<V> p = shortcut(world, go.path, r, cp.band, 0.0, deadline);
-        p = shortcut(world, p, r, cp.band, 0.0, deadline);
+        std::vector<V> p = detail::ref::shortcut<2>(world, go.path, r, cp.band, 0.0, deadline);
+        p = detail::ref::shortcut<2>(world, p, r, cp.band, 0.0, deadline);
         p.insert(p.begin(), tip);
-        p = prune(eval, p, deadline);
-        p = fillet(world, p, r, cp.allow, L, deadline);
-        p = prune(eval, p, deadline);
+        p = detail::ref::prune<2>(eval, p, deadline);
+        p = detail::ref::fillet<2>(world, p, r, cp.allow, L, deadline);
+        p = detail::ref::prune<2>(eval, p, deadline);
         grid_path = std::move(p);
         break;
       }
@@ -1147,14 +757,16 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
   if (run_psabc) {
     std::vector<V> seed_path = grid_path;
     if (seed_path.empty()) seed_path = {tip, w1, end};
-    const int corners = int(seed_path.size()) - 3;
-    double len = 0.0;
-    for (std::size_t k = 0; k + 1 < seed_path.size(); ++k) len += (seed_path[k + 1] - seed_path[k]).norm();
-    const int K = options.waypoints > 0 ? options.waypoints
-                                        : std::clamp(std::max(corners, int(std::ceil(len / (1.5 * L)))), 3, 32);
-    Psabc opt(eval, options, tip, u, region, L);
+    const int K = detail::ref::waypoint_count<2>(options, seed_path, L);
+    detail::ref::Psabc<2, Evaluator> opt(eval, options, tip, u, L);
+    std::vector<double> lo, hi;  // every waypoint within the region
+    for (int k = 0; k < K; ++k)
+      for (int c = 0; c < 2; ++c) {
+        lo.push_back(region.lo[c]);
+        hi.push_back(region.hi[c]);
+      }
     opt.set_end(end);
-    const PsabcOutcome po = opt.run(encode_seed(seed_path, tip, K), deadline);
+    const detail::ref::PsabcOutcome<2> po = opt.run(detail::ref::encode_seed<2>(seed_path, tip, K), lo, hi, deadline);
     res.iterations = po.iterations;
     res.evaluations = po.evaluations;
     if (po.cost.feasible && (best_path.empty() || po.cost.total < best_cost.total)) {
@@ -1176,7 +788,7 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
   }
   res.found = true;
   res.method = method;
-  res.waypoints = to_points(best_path);
+  res.waypoints = detail::ref::to_points<2>(best_path);
   res.length = best_cost.length;
   res.min_distance = exact_min_distance(world, best_path);
   res.min_clearance = res.min_distance - rb.half_width;

@@ -232,6 +232,25 @@ public:
   /// True when the body touches or overlaps any obstacle; first such index in `hit` (optional).
   bool collides(const CornerVolume3& corner, int* hit = nullptr) const;
 
+  /// The nearest obstacle to the point `p`, exactly: `distance` is signed for solids (minus the
+  /// distance to the surface inside a sphere, cylinder, box, convex mesh or closed triangle
+  /// mesh) and unsigned for open meshes (walls); `on_obstacle` is the nearest point of the
+  /// obstacle's surface, `on_body` = p, `exact` = true. Only obstacles nearer than `cutoff`
+  /// count (their bounding boxes prune the loop, and a mesh's AABB tree prunes its triangles):
+  /// when none is, distance +inf and index -1, so the answer is exact wherever it is < cutoff.
+  /// Closed forms for spheres, cylinders and boxes; a convex mesh by its face planes (inside)
+  /// and its faces' closest points (outside), so its faces must triangulate its hull; triangle
+  /// meshes by the exact closest point of their triangles (the ray-parity inside test of the
+  /// corner queries decides the sign of a closed one). No FCL call: cheap enough for grids.
+  /// \throws InvalidArgument for a non-finite point
+  Distance3 nearest_point(const Eigen::Vector3d& p, double cutoff = std::numeric_limits<double>::infinity()) const;
+  /// The same signed distance from `p` to obstacle i alone (no cutoff).
+  /// \throws InvalidArgument for i out of range
+  Distance3 point_distance(const Eigen::Vector3d& p, int i) const;
+  /// Axis-aligned bounds of obstacle i (conservative: FCL's box of the shape; exact for meshes).
+  /// \throws InvalidArgument for i out of range
+  void obstacle_bounds(int i, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
+
   struct Impl;  ///< private (FCL objects); public only so that the library's sources can reach it
   const Impl& impl() const { return *impl_; }
 

@@ -48,8 +48,27 @@ struct Prepared {
   bool closed = false;
   std::vector<Eigen::Vector3d> tv;     // mesh vertices (world)
   std::vector<std::array<int, 3>> tt;  // mesh triangles
-  RayTree rays;                        // closed meshes only
+  RayTree rays;                        // closed meshes only: inside tests
+  // Point distances: the triangles cut (longest-edge bisection) until no edge is longer than
+  // 1/16 of the mesh's extent, in a box tree. The same surface, but tight boxes: long thin
+  // triangles (a casing's slivers) would give boxes that overlap almost everywhere. `dtri`
+  // holds their corners in the tree's leaf order (contiguous: the queries are memory-bound).
+  std::vector<std::array<Eigen::Vector3d, 3>> dtri;
+  RayTree dist_tree;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // bounds (conservative)
 };
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c);
+
+// Distance from p to the box [lo, hi] (0 inside).
+double box_gap(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& p);
+
+// Signed distance from p to one prepared obstacle (see CollisionWorld3::nearest_point): exact
+// when below `cutoff`, otherwise +inf (nothing of the obstacle is nearer than cutoff); the
+// nearest surface point goes to `on`.
+double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on);
 
 // Validates and prepares one shape; `where` prefixes error messages (e.g. "obstacles[3]: ").
 Prepared prepare(Shape3 shape, const std::string& where);

@@ -1,0 +1,115 @@
+#pragma once
+/// \file
+/// The tip's reference path in 3-D (`dimension: 3` scenes): a polyline from the start tip to the
+/// target, planned on the obstacles at their TRUE size for the tip's own ball of radius
+/// r_tip = half_width + tip_margin, as in the plane (planning/reference_path.hpp: the same
+/// options, the same cost J with 3-D distances and turning angles, the same PS-ABC optimiser,
+/// templated on the dimension).
+///
+/// **The base-plane rule** (formats.md, "3-D scenes and plans"). The wheeled base drives in the
+/// plane z = z0 (the z of start_backbone row 0) and every path segment the base point travels
+/// lies in it. The base point trails the tip by at least links * link_length of arc (chords of
+/// L between consecutive backbone points are never longer than the arc between them), so a
+/// reference whose part after it first leaves the plane is at most links * L long keeps the
+/// base on the plane. The planner allows `kOffPlaneReachFraction` (0.9) of that: the local
+/// planner's nodes deviate from the reference (eq. 15 and Algorithm 1's updates), and the
+/// margin keeps their off-plane part within the reach too. So:
+///   * `floor_arc` is the arc length (from waypoints[0]) where the path first leaves z = z0;
+///     every waypoint before it has z = z0 exactly (the start tip may differ by the format's
+///     1e-6 L), and length - floor_arc <= off_plane_budget;
+///   * a start backbone that itself leaves the plane (only its first segment must lie in it)
+///     has already spent part of the reach: its arc from the first point off the plane to the
+///     tip counts, the whole reference counts as off the plane (floor_arc = 0) and must fit in
+///     what is left; when nothing is left the result says so.
+///
+/// **Grid search** (deterministic; finds a path whenever one exists at its resolution): A* over
+/// a lazy 26-connected grid of cell size `grid_resolution` (default r_tip / 2), one layer of
+/// cells exactly on z = z0. Only the cells the search touches are evaluated, by exact point
+/// distances (CollisionWorld3::nearest_point), and a cell whose clearance is implied by a
+/// neighbour's exact value (Lipschitz: clearance(q) >= clearance(p) - |p - q|) far from any
+/// obstacle is not evaluated at all. Edges are proven free as in the plane (both end clearances
+/// > r_tip + half the edge, or, near obstacles, a segment proof by bisection with point
+/// distances). The search runs backwards from the target on two layers of states: "off the
+/// plane" (26 neighbours, the arc from the target bounded by the budget) and "on the plane"
+/// (8 neighbours in z = z0, unbounded), entered at any cell of the plane's layer; the start is
+/// reached on the plane (or off it, for a start backbone that leaves the plane). The search
+/// cost prefers the middle of corridors (as in the plane); when the budget cut a branch and no
+/// path came out, the off-plane layer is searched again by pure length (so the budget test is
+/// exact), and once more without the budget to tell "the base-plane rule makes the target
+/// unreachable" from "no corridor". `max_grid_cells` bounds the number of cells the search may
+/// touch (the region's own cell count is not bounded: cells are stored in a hash map).
+/// The grid path is shortcut (in its on-plane and off-plane parts separately, so the departure
+/// point stays), pruned, filleted, and PS-ABC refines it (automatic method; the waypoints on
+/// the plane keep z = z0 exactly, infeasibility includes breaking the rule), the lower cost wins.
+///
+/// Messages: "no corridor ..." when no corridor admits the ball (plan_dse retries smaller tip
+/// margins on that prefix), "time limit ..." when the time limit stopped the search, "the
+/// base-plane rule ..." when only the rule stands in the way.
+///
+/// Reproducibility: a run is a pure function of the scene, the options and `seed` as long as the
+/// iteration limit, not the time limit, stops it.
+
+#include "hrmplan/collision/swept_volume3.hpp"
+#include "hrmplan/planning/reference_path.hpp"
+#include "hrmplan/scene/scene.hpp"
+
+#include <string>
+
+namespace hrmplan {
+
+/// Fraction of the arm's reach (links * link_length) that the off-plane end of a 3-D reference
+/// may use (see the file comment).
+inline constexpr double kOffPlaneReachFraction = 0.9;
+
+/// A planned (or given) 3-D tip reference path (the fields of ReferenceResult, with Points3).
+struct ReferenceResult3 {
+  bool found = false;          ///< a collision-free path for the tip ball obeying the base-plane rule was found
+  Points3 waypoints;           ///< M x 3: the start tip first, the target (or a free point within tolerance) last
+  double length = 0.0;         ///< path length
+  double min_distance = 0.0;   ///< smallest distance from the path to any obstacle: a distance a path point has,
+                               ///< proven within 1e-3 link_length of the minimum, refined locally
+  double min_clearance = 0.0;  ///< min_distance - half_width
+  double tip_radius = 0.0;     ///< r_tip used (half_width + tip_margin)
+  double max_turn_per_link = 0.0;  ///< largest turning within one link length (rad)
+  double cost = 0.0;           ///< J of the returned path
+  double grid_cost = 0.0;      ///< J of the grid path (0 when the grid planner did not run or failed)
+  int iterations = 0;          ///< PS-ABC iterations run
+  int evaluations = 0;         ///< PS-ABC cost evaluations
+  double time_ms = 0.0;        ///< wall-clock time of the call
+  std::string method;          ///< "grid", "psabc", "scene" or "" (none)
+  std::string message;         ///< why nothing was found, or notes
+  /// Arc length (from waypoints[0]) where the path first leaves the base plane (length when it never does).
+  double floor_arc = 0;
+  double z0 = 0;               ///< the base plane's height (start_backbone row 0)
+  double off_plane_budget = 0; ///< the longest off-plane end allowed (see the file comment)
+  int grid_cells = 0;          ///< grid cells the search touched
+  int grid_evaluations = 0;    ///< exact clearance evaluations of grid cells
+  /// True when found.
+  explicit operator bool() const { return found; }
+};
+
+/// Plans the 3-D tip reference path of `scene` (start tip = last row of start_backbone, leaving
+/// along the last link; end = scene.target) among `world`, the scene's obstacles already
+/// prepared (CollisionWorld3(scene)). Ignores scene.reference (see reference_for_scene()).
+/// "No path" is a result (found = false with a message), never an exception.
+/// \throws InvalidArgument on an invalid scene (robot block, start shape, first segment off the
+///         base plane, non-finite target) or options, naming the bad value
+ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3& world,
+                                     const ReferenceOptions& options = {});
+
+/// The scene's own `reference` when it has one (used as given, evaluated, method = "scene",
+/// found = true; its floor_arc measured, a note when it breaks the base-plane rule or comes
+/// too close), else plan_reference_path(scene, world, options).
+ReferenceResult3 reference_for_scene(const Scene3& scene, const CollisionWorld3& world,
+                                     const ReferenceOptions& options = {});
+
+/// The cost J of an arbitrary 3-D path (M x 3, M >= 2) as the planner sees it (infeasible also
+/// when it breaks the base-plane rule).
+ReferenceCost evaluate_reference_path(const Scene3& scene, const CollisionWorld3& world, const Points3& path,
+                                      const ReferenceOptions& options = {});
+
+/// Arc length along `path` where it first leaves the plane z = z0 (|z - z0| > tol): the start
+/// of the first segment with an end off the plane; the path's length when none has.
+double floor_arc(const Points3& path, double z0, double tol);
+
+}  // namespace hrmplan

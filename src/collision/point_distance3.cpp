@@ -1,0 +1,236 @@
+// Exact point-to-obstacle distances in 3-D (CollisionWorld3::nearest_point): closed forms for
+// spheres, cylinders and boxes, face planes for convex meshes, exact closest points on the
+// triangles of a mesh's AABB tree (the ray tree of the inside tests). No FCL query is made.
+#include "hrmplan/collision/swept_volume3.hpp"
+#include "hrmplan/core/error.hpp"
+
+#include "detail/collision3.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace hrmplan {
+namespace detail {
+
+// Distance from p to the box [lo, hi] (0 inside): a lower bound of the distance to anything in it.
+double box_gap(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
+  const double dx = std::max({0.0, lo.x() - p.x(), p.x() - hi.x()});
+  const double dy = std::max({0.0, lo.y() - p.y(), p.y() - hi.y()});
+  const double dz = std::max({0.0, lo.z() - p.z(), p.z() - hi.z()});
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Any unit vector normal to u (unit).
+Eigen::Vector3d some_normal(const Eigen::Vector3d& u) {
+  const Eigen::Vector3d t = std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return u.cross(t).normalized();
+}
+
+double sphere(const Sphere& s, const Eigen::Vector3d& p, Eigen::Vector3d& on) {
+  const Eigen::Vector3d d = p - s.center;
+  const double n = d.norm();
+  on = s.center + s.radius * (n > 0 ? Eigen::Vector3d(d / n) : Eigen::Vector3d::UnitX());
+  return n - s.radius;
+}
+
+// Solid finite cylinder: radial excess dr and axial excess dz; inside (both <= 0) the depth is
+// the smaller of the two (the nearer of the side and the caps).
+double cylinder(const Cylinder& c, const Eigen::Vector3d& p, Eigen::Vector3d& on) {
+  const Eigen::Vector3d a = c.axis.normalized();
+  const double h = 0.5 * c.length;
+  const Eigen::Vector3d d = p - c.center;
+  const double t = d.dot(a);
+  const Eigen::Vector3d w = d - t * a;
+  const double rho = w.norm();
+  const Eigen::Vector3d e = rho > 0 ? Eigen::Vector3d(w / rho) : some_normal(a);
+  const double dr = rho - c.radius, dz = std::abs(t) - h;
+  if (dr <= 0 && dz <= 0) {
+    if (dr >= dz) {
+      on = c.center + t * a + c.radius * e;
+      return dr;
+    }
+    on = c.center + std::copysign(h, t) * a + rho * e;
+    return dz;
+  }
+  on = c.center + std::clamp(t, -h, h) * a + std::min(rho, c.radius) * e;
+  const double er = std::max(dr, 0.0), ez = std::max(dz, 0.0);
+  return std::sqrt(er * er + ez * ez);
+}
+
+double box(const Box& b, const Eigen::Vector3d& p, Eigen::Vector3d& on) {
+  const Eigen::Matrix3d R = b.rotation;
+  const Eigen::Vector3d q = R.transpose() * (p - b.center), e = 0.5 * b.size;
+  const Eigen::Vector3d ex = q.cwiseAbs() - e;
+  if (ex.maxCoeff() <= 0) {
+    int k = 0;
+    const double depth = ex.maxCoeff(&k);  // the nearest face
+    Eigen::Vector3d f = q;
+    f[k] = std::copysign(e[k], q[k]);
+    on = b.center + R * f;
+    return depth;
+  }
+  const Eigen::Vector3d f = q.cwiseMax(-e).cwiseMin(e);
+  on = b.center + R * f;
+  return ex.cwiseMax(0.0).norm();
+}
+
+// Convex hull given by its triangulated faces: inside, minus the distance to the nearest face
+// plane (for a convex solid that is the distance to its boundary); outside, the nearest point
+// of the faces. Faces are oriented outwards with the vertices' centroid (inside the hull).
+double convex(const ConvexMesh& m, const Eigen::Vector3d& p, Eigen::Vector3d& on) {
+  const Eigen::Vector3d g = m.vertices.colwise().mean().transpose();
+  double best = kInf, plane = -kInf;
+  Eigen::Vector3d plane_on = p;
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+    const Eigen::Vector3d a = m.vertices.row(m.faces(f, 0)).transpose(), b = m.vertices.row(m.faces(f, 1)).transpose(),
+                          c = m.vertices.row(m.faces(f, 2)).transpose();
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double nn = n.norm();
+    if (nn > 0) {
+      n /= nn;
+      if (n.dot(a - g) < 0) n = -n;
+      const double s = n.dot(p - a);
+      if (s > plane) {
+        plane = s;
+        plane_on = p - s * n;
+      }
+    }
+    const Eigen::Vector3d q = closest_on_triangle(p, a, b, c);
+    const double dq = (q - p).norm();
+    if (dq < best) {
+      best = dq;
+      on = q;
+    }
+  }
+  if (plane <= 0) {
+    on = plane_on;
+    return plane;
+  }
+  return best;
+}
+
+// Squared distance from p to the box [lo, hi] (0 inside).
+double box_gap2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
+  const double dx = std::max({0.0, lo.x() - p.x(), p.x() - hi.x()});
+  const double dy = std::max({0.0, lo.y() - p.y(), p.y() - hi.y()});
+  const double dz = std::max({0.0, lo.z() - p.z(), p.z() - hi.z()});
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// Nearest triangle of a mesh through its distance tree, nearer child first; boxes no nearer
+// than `best` are skipped (squared distances throughout). +inf when nothing is nearer than best.
+double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Eigen::Vector3d& on) {
+  const RayTree& tree = m.dist_tree;
+  if (tree.nodes.empty()) return kInf;
+  double best2 = best * best;
+  bool found = false;
+  auto leaf = [&](const RayTree::Node& nd) {
+    for (int k = nd.begin; k < nd.end; ++k) {
+      const auto& t = m.dtri[size_t(k)];
+      const Eigen::Vector3d q = closest_on_triangle(p, t[0], t[1], t[2]);
+      const double dq2 = (q - p).squaredNorm();
+      if (dq2 < best2) {
+        best2 = dq2;
+        found = true;
+        on = q;
+      }
+    }
+  };
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const RayTree::Node& nd = tree.nodes[size_t(stack[--top])];
+    if (box_gap2(nd.lo, nd.hi, p) >= best2) continue;
+    if (nd.left < 0 || top + 2 > 128) {  // a leaf (or, beyond any balanced depth, the whole range)
+      leaf(nd);
+      continue;
+    }
+    const RayTree::Node& l = tree.nodes[size_t(nd.left)];
+    const RayTree::Node& r = tree.nodes[size_t(nd.right)];
+    const bool left_first = box_gap2(l.lo, l.hi, p) <= box_gap2(r.lo, r.hi, p);
+    stack[top++] = left_first ? nd.right : nd.left;
+    stack[top++] = left_first ? nd.left : nd.right;
+  }
+  return found ? std::sqrt(best2) : kInf;
+}
+
+}  // namespace
+
+double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on) {
+  // Outside the box the point is outside the shape too, at least `gap` from it.
+  const double gap = box_gap(ob.lo, ob.hi, p);
+  if (gap > 0 && gap >= cutoff) return kInf;
+  double d = kInf;
+  if (const auto* s = std::get_if<Sphere>(&ob.shape)) {
+    d = sphere(*s, p, on);
+  } else if (const auto* c = std::get_if<Cylinder>(&ob.shape)) {
+    d = cylinder(*c, p, on);
+  } else if (const auto* b = std::get_if<Box>(&ob.shape)) {
+    d = box(*b, p, on);
+  } else if (const auto* m = std::get_if<ConvexMesh>(&ob.shape)) {
+    d = convex(*m, p, on);
+  } else {
+    // A point inside a closed mesh's solid: minus the exact distance to the surface, whatever the cutoff.
+    const bool inside = ob.closed && gap == 0 && inside_closed_mesh(ob, p);
+    d = mesh_surface(ob, p, inside ? kInf : cutoff, on);
+    if (inside) d = -d;
+  }
+  return d < cutoff ? d : kInf;
+}
+
+}  // namespace detail
+
+Distance3 CollisionWorld3::nearest_point(const Eigen::Vector3d& p, double cutoff) const {
+  if (!p.allFinite()) detail::raise<InvalidArgument>("nearest_point: expected a finite point, got (", p.x(), ", ", p.y(), ", ", p.z(), ")");
+  Distance3 best;
+  best.on_body = p;
+  best.exact = true;
+  double bound = cutoff;
+  Eigen::Vector3d on;
+  const auto& prep = impl_->prepared;
+  // Nearest boxes first, so that the bound shrinks before the costly (mesh) queries.
+  std::vector<std::pair<double, std::size_t>> order;
+  order.reserve(prep.size());
+  for (size_t i = 0; i < prep.size(); ++i) {
+    const double g = detail::box_gap(prep[i].lo, prep[i].hi, p);
+    if (!(g > 0 && g >= cutoff)) order.emplace_back(g, i);
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [g, i] : order) {
+    if (g > 0 && g >= bound) break;  // every later box is at least as far
+    const double d = detail::point_distance(prep[i], p, bound, on);
+    if (d < bound) {
+      bound = d;
+      best.distance = d;
+      best.on_obstacle = on;
+      best.index = int(i);
+    }
+  }
+  return best;
+}
+
+Distance3 CollisionWorld3::point_distance(const Eigen::Vector3d& p, int i) const {
+  if (i < 0 || i >= size()) detail::raise<InvalidArgument>("point_distance: obstacle index ", i, " out of range 0..", size() - 1);
+  Distance3 r;
+  r.on_body = p;
+  r.exact = true;
+  r.index = i;
+  r.distance = detail::point_distance(impl_->prepared[size_t(i)], p, std::numeric_limits<double>::infinity(), r.on_obstacle);
+  return r;
+}
+
+void CollisionWorld3::obstacle_bounds(int i, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
+  if (i < 0 || i >= size()) detail::raise<InvalidArgument>("obstacle_bounds: obstacle index ", i, " out of range 0..", size() - 1);
+  lo = impl_->prepared[size_t(i)].lo;
+  hi = impl_->prepared[size_t(i)].hi;
+}
+
+}  // namespace hrmplan

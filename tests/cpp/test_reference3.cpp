@@ -1,0 +1,333 @@
+// The 3-D tip reference path (planning/reference_path3.hpp): every returned path checked
+// independently (tip ball clear by dense samples against brute-force distances, start, end, the
+// base-plane rule), the extruded planar cavity, the strut-gate example, a closed corridor,
+// targets the base-plane rule makes unreachable, reproducibility.
+#include "hrmplan/collision/swept_volume3.hpp"
+#include "hrmplan/core/error.hpp"
+#include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/planning/reference_path3.hpp"
+
+#include "support/brute3.hpp"
+#include "support/reference_scenes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace hrmplan;
+using V3 = Eigen::Vector3d;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Brute-force signed distance from p to the obstacles (closed forms of brute3.hpp; meshes by
+// every triangle's closest point, unsigned: the test scenes' meshes are open walls).
+double brute_distance(const std::vector<Shape3>& shapes, const V3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Shape3& s : shapes) {
+    double d = best;
+    if (const auto* sp = std::get_if<Sphere>(&s)) d = test3::point_sphere(p, *sp);
+    else if (const auto* c = std::get_if<Cylinder>(&s)) d = test3::point_cylinder(p, *c);
+    else if (const auto* b = std::get_if<Box>(&s)) d = test3::point_box(p, *b);
+    else if (const auto* m = std::get_if<TriangleMesh>(&s)) {
+      for (Eigen::Index f = 0; f < m->triangles.rows(); ++f) {
+        const V3 a = m->vertices.row(m->triangles(f, 0)).transpose(), bb = m->vertices.row(m->triangles(f, 1)).transpose(),
+                 cc = m->vertices.row(m->triangles(f, 2)).transpose();
+        d = std::min(d, (test3::closest_on_triangle(p, a, bb, cc) - p).norm());
+      }
+    }
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+// Every property a returned path must have, checked without the planner's own code.
+void check_path(const Scene3& scene, const CollisionWorld3& world, const ReferenceResult3& r) {
+  REQUIRE(r.found);
+  const double L = scene.robot.link_length, z0 = scene.start_backbone(0, 2);
+  const Points3& W = r.waypoints;
+  REQUIRE(W.rows() >= 2);
+  CHECK((W.row(0) - scene.start_backbone.row(scene.robot.links)).norm() == 0.0);
+  CHECK((W.row(W.rows() - 1).transpose() - scene.target).norm() <= scene.tolerance);
+  // Tip ball clear along the whole path: dense samples (step r_tip / 8) against brute force.
+  const double rt = r.tip_radius;
+  double len = 0, min_d = std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k + 1 < W.rows(); ++k) {
+    const V3 a = W.row(k).transpose(), b = W.row(k + 1).transpose();
+    const double l = (b - a).norm();
+    len += l;
+    const int n = std::max(1, int(std::ceil(l / (rt / 8))));
+    // The first segment may start closer than r_tip (where the robot already is).
+    for (int i = (k == 0 ? 1 : 0); i <= n; ++i) min_d = std::min(min_d, brute_distance(world.obstacles(), V3(a + (double(i) / n) * (b - a))));
+  }
+  CHECK(min_d >= rt - 1e-9 * L);
+  CHECK(r.min_distance <= min_d + 1e-6 * L);  // the reported minimum is no larger than what samples see
+  CHECK(r.length == Approx(len).epsilon(1e-12));
+  // The base-plane rule: every point before floor_arc on the plane, the rest within the budget.
+  double s = 0;
+  for (Eigen::Index k = 0; k < W.rows(); ++k) {
+    if (k > 0) s += (W.row(k) - W.row(k - 1)).norm();
+    if (s <= r.floor_arc * (1 - 1e-12)) CHECK(std::abs(W(k, 2) - z0) <= 1e-6 * L);
+  }
+  CHECK(len - r.floor_arc <= kOffPlaneReachFraction * scene.robot.links * L + 1e-9 * L);
+  CHECK(r.floor_arc == Approx(floor_arc(W, z0, 1e-6 * L)).margin(1e-9 * L));
+}
+
+// A vertical band of the arc (open mesh), chords of at most 1 degree.
+TriangleMesh arc_band(const Arc& a, double z_lo, double z_hi) {
+  double span = a.end - a.start;
+  while (span <= 0) span += 2 * kPi;
+  const int n = std::max(2, int(std::ceil(span / (kPi / 180))));
+  TriangleMesh m;
+  m.vertices.resize(2 * (n + 1), 3);
+  for (int i = 0; i <= n; ++i) {
+    const double t = a.start + span * i / n;
+    m.vertices.row(i) << a.center.x() + a.radius * std::cos(t), a.center.y() + a.radius * std::sin(t), z_lo;
+    m.vertices.row(n + 1 + i) << a.center.x() + a.radius * std::cos(t), a.center.y() + a.radius * std::sin(t), z_hi;
+  }
+  m.triangles.resize(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    m.triangles.row(2 * i) << i, i + 1, n + 2 + i;
+    m.triangles.row(2 * i + 1) << i, n + 2 + i, n + 1 + i;
+  }
+  return m;
+}
+
+TriangleMesh strip(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double z_lo, double z_hi) {
+  TriangleMesh m;
+  m.vertices.resize(4, 3);
+  m.vertices << p.x(), p.y(), z_lo, q.x(), q.y(), z_lo, q.x(), q.y(), z_hi, p.x(), p.y(), z_hi;
+  m.triangles.resize(2, 3);
+  m.triangles << 0, 1, 2, 0, 2, 3;
+  return m;
+}
+
+// The planar cavity extruded over z in [-H, H]: circles as vertical cylinders, arc walls as open
+// cylindrical bands, polyline walls as vertical strips; the robot in the plane z = 0.
+std::pair<Scene3, std::vector<Shape3>> extruded(const Scene& s2, double H) {
+  Scene3 s;
+  s.robot = s2.robot;
+  s.start_backbone = Points3::Zero(s2.start_backbone.rows(), 3);
+  s.start_backbone.leftCols(2) = s2.start_backbone;
+  s.target = V3(s2.target.x(), s2.target.y(), 0);
+  s.tolerance = s2.tolerance;
+  std::vector<Shape3> shapes;
+  for (const auto& o : s2.obstacles) {
+    const Circle& c = std::get<Circle>(o);
+    shapes.push_back(Cylinder{V3(c.center.x(), c.center.y(), 0), V3::UnitZ(), c.radius, 2 * H});
+  }
+  for (const auto& w : s2.walls) {
+    if (const auto* a = std::get_if<Arc>(&w)) {
+      shapes.push_back(arc_band(*a, -H, H));
+    } else {
+      const auto& pl = std::get<Polyline>(w);
+      for (Eigen::Index k = 0; k + 1 < pl.points.rows(); ++k)
+        shapes.push_back(strip(pl.points.row(k).transpose(), pl.points.row(k + 1).transpose(), -H, H));
+    }
+  }
+  return {s, shapes};
+}
+
+Scene3 open_scene(const V3& tip, const V3& target) {
+  Scene3 s;
+  s.robot = PlanarRobot{8, 128.5, 25.0, 1.5707963267948966};
+  s.start_backbone.resize(9, 3);
+  for (int k = 0; k <= 8; ++k) s.start_backbone.row(k) = (tip - (8 - k) * 128.5 * V3::UnitX()).transpose();
+  s.target = target;
+  return s;
+}
+
+std::string dir() { return HRMPLAN_TEST_DATA_DIR; }
+
+}  // namespace
+
+TEST_CASE("the extruded planar cavity: a path is found and stays on the base plane", "[reference3]") {
+  const auto [scene, shapes] = extruded(test::cavity_scene(), 600.0);
+  const CollisionWorld3 world(shapes);
+  ReferenceOptions o;
+  o.seed = 3;
+  const ReferenceResult3 r = plan_reference_path(scene, world, o);
+  INFO(r.message);
+  check_path(scene, world, r);
+  for (Eigen::Index k = 0; k < r.waypoints.rows(); ++k) CHECK(std::abs(r.waypoints(k, 2)) <= 1e-6 * 128.5);
+  CHECK(r.floor_arc == Approx(r.length).epsilon(1e-12));
+  // The grid alone also finds it, and PS-ABC never returns a costlier path than the grid's.
+  o.method = ReferenceMethod::grid;
+  const ReferenceResult3 g = plan_reference_path(scene, world, o);
+  check_path(scene, world, g);
+  CHECK(r.cost <= g.cost + 1e-9);
+}
+
+TEST_CASE("strut-gate: the path leaves the base plane only within the reach of its end", "[reference3]") {
+  const Scene3 scene = read_scene3(dir() + "/strut-gate.scene.json");
+  const CollisionWorld3 world(scene);
+  for (auto method : {ReferenceMethod::grid, ReferenceMethod::automatic}) {
+    ReferenceOptions o;
+    o.method = method;
+    o.seed = 1;
+    const ReferenceResult3 r = plan_reference_path(scene, world, o);
+    INFO(r.message);
+    check_path(scene, world, r);
+    CHECK(r.floor_arc > 0);                 // it drives on the plane first ...
+    CHECK(r.floor_arc < r.length - 100.0);  // ... and climbs to the target (416 above the plane's -181)
+  }
+}
+
+TEST_CASE("same seed, same path (bitwise) when the iteration limit ends the run", "[reference3]") {
+  const Scene3 scene = read_scene3(dir() + "/strut-gate.scene.json");
+  const CollisionWorld3 world(scene);
+  ReferenceOptions o;
+  o.seed = 7;
+  o.max_iterations = 15;
+  o.method = ReferenceMethod::psabc;
+  const ReferenceResult3 a = plan_reference_path(scene, world, o), b = plan_reference_path(scene, world, o);
+  REQUIRE(a.found);
+  CHECK(a.iterations == 15);
+  CHECK(a.waypoints.rows() == b.waypoints.rows());
+  CHECK(a.waypoints == b.waypoints);
+  CHECK(a.cost == b.cost);
+  CHECK(a.evaluations == b.evaluations);
+}
+
+TEST_CASE("a closed corridor: found = false, 'no corridor', without the time limit", "[reference3]") {
+  // The target on the plane inside a hollow box of six solid walls.
+  Scene3 scene = open_scene(V3(0, 0, 0), V3(600, 0, 0));
+  std::vector<Shape3> shapes;
+  const V3 c(600, 0, 0);
+  for (int k = 0; k < 3; ++k)
+    for (int sgn : {-1, 1}) {
+      Box b;
+      b.size = V3::Constant(320);
+      b.size[k] = 20;
+      b.center = c;
+      b.center[k] += sgn * 150;
+      shapes.push_back(b);
+    }
+  const CollisionWorld3 world(shapes);
+  ReferenceOptions o;
+  o.time_limit = 30;
+  const ReferenceResult3 r = plan_reference_path(scene, world, o);
+  CHECK_FALSE(r.found);
+  INFO(r.message);
+  CHECK(r.message.rfind("no corridor", 0) == 0);
+  CHECK(r.grid_cells > 0);
+}
+
+TEST_CASE("targets the base-plane rule makes unreachable", "[reference3]") {
+  ReferenceOptions o;
+  o.time_limit = 30;
+  SECTION("high above the plane, in free space") {
+    const Scene3 scene = open_scene(V3(0, 0, 0), V3(800, 0, 1200));
+    const CollisionWorld3 world(std::vector<Shape3>{Sphere{V3(2000, 2000, 0), 10}});
+    const ReferenceResult3 r = plan_reference_path(scene, world, o);
+    CHECK_FALSE(r.found);
+    INFO(r.message);
+    CHECK(r.message.rfind("the base-plane rule makes the target unreachable", 0) == 0);
+  }
+  SECTION("within reach of the plane, but only by a long way round") {
+    // The target 500 above the plane in a vertical pipe open only at its top (1400 above the
+    // plane): the way in is at least 900 + 900 off the plane, beyond 0.9 x 8 x 128.5 = 925.
+    const V3 t(800, 0, 500);
+    Scene3 scene = open_scene(V3(0, 0, 0), t);
+    std::vector<Shape3> shapes;
+    shapes.push_back(arc_band(Arc{Eigen::Vector2d(800, 0), 120.0, 0.0, 2 * kPi}, -100, 1400));
+    shapes.push_back(Cylinder{V3(800, 0, 0), V3::UnitZ(), 150.0, 100.0});  // the pipe's bottom plug
+    const CollisionWorld3 world(shapes);
+    const ReferenceResult3 r = plan_reference_path(scene, world, o);
+    CHECK_FALSE(r.found);
+    INFO(r.message);
+    CHECK(r.message.rfind("the base-plane rule makes the target unreachable: a tip path exists", 0) == 0);
+    // The target at 250 in a pipe whose top is at 400: up about 430, over 150, down 180: found.
+    shapes[0] = arc_band(Arc{Eigen::Vector2d(800, 0), 120.0, 0.0, 2 * kPi}, -100, 400);
+    const CollisionWorld3 world2(shapes);
+    scene.target = V3(800, 0, 250);
+    const ReferenceResult3 r2 = plan_reference_path(scene, world2, o);
+    INFO(r2.message);
+    check_path(scene, world2, r2);
+  }
+}
+
+TEST_CASE("a start backbone that leaves the plane spends reach: the whole reference counts off it", "[reference3]") {
+  // Two links on the plane, then the arm rises at 20 degrees: 6 links off the plane already.
+  Scene3 scene;
+  scene.robot = PlanarRobot{8, 128.5, 25.0, 1.5707963267948966};
+  scene.start_backbone.resize(9, 3);
+  const V3 up(std::cos(20 * kPi / 180), 0, std::sin(20 * kPi / 180));
+  for (int k = 0; k <= 8; ++k)
+    scene.start_backbone.row(k) = (k <= 2 ? V3(128.5 * k, 0, 0) : V3(257.0 * V3::UnitX() + 128.5 * (k - 2) * up)).transpose();
+  const V3 tip = scene.start_backbone.row(8).transpose();
+  const CollisionWorld3 world(std::vector<Shape3>{Sphere{V3(0, 2000, 0), 10}});
+  ReferenceOptions o;
+  scene.target = tip + V3(120, 60, 0);  // 0.9 x 8 L - 6 L = 154.2 left
+  const ReferenceResult3 r = plan_reference_path(scene, world, o);
+  INFO(r.message);
+  REQUIRE(r.found);
+  CHECK(r.floor_arc == 0.0);
+  CHECK(r.length <= 0.9 * 8 * 128.5 - 6 * 128.5 + 1e-9);
+  scene.target = tip + V3(300, 0, 0);
+  const ReferenceResult3 far = plan_reference_path(scene, world, o);
+  CHECK_FALSE(far.found);
+  CHECK(far.message.rfind("the base-plane rule", 0) == 0);
+}
+
+TEST_CASE("a large tip ball (the expanded baseline's size) is planned clear of everything", "[reference3]") {
+  // Struts 300 apart across the way: a ball of radius 89.25 + 2.57 passes between them.
+  Scene3 scene = open_scene(V3(0, 0, 0), V3(1200, 0, 0));
+  scene.robot.half_width = 89.25;
+  std::vector<Shape3> shapes;
+  for (double y : {-300.0, 0.0, 300.0}) shapes.push_back(Cylinder{V3(600, y, 0), V3::UnitZ(), 40.0, 400.0});
+  const CollisionWorld3 world(shapes);
+  const ReferenceResult3 r = plan_reference_path(scene, world, {});
+  INFO(r.message);
+  check_path(scene, world, r);
+  CHECK(r.tip_radius == Approx(89.25 + 0.02 * 128.5));
+  // In a closed room, a plate across it with a window of struts 200 apart: the window admits
+  // the default tip ball (27.6) but not the large one (91.8).
+  std::vector<Shape3> tight;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  auto wall = [&](const V3& lo, const V3& hi) { tight.push_back(Box{0.5 * (lo + hi), hi - lo, I}); };
+  wall(V3(-1340, -640, -340), V3(-1320, 640, 340));  // the room: x in [-1320, 1520], |y| < 620, |z| < 320
+  wall(V3(1520, -640, -340), V3(1540, 640, 340));
+  wall(V3(-1340, -640, -340), V3(1540, -620, 340));
+  wall(V3(-1340, 620, -340), V3(1540, 640, 340));
+  wall(V3(-1340, -640, -340), V3(1540, 640, -320));
+  wall(V3(-1340, -640, 320), V3(1540, 640, 340));
+  wall(V3(590, -640, 190), V3(610, 640, 340));  // the plate, around a window |y| < 490, |z| < 190
+  wall(V3(590, -640, -340), V3(610, 640, -190));
+  wall(V3(590, -640, -340), V3(610, -490, 340));
+  wall(V3(590, 490, -340), V3(610, 640, 340));
+  for (double y : {-400.0, -200.0, 0.0, 200.0, 400.0}) tight.push_back(Cylinder{V3(600, y, 0), V3::UnitZ(), 40.0, 400.0});
+  const CollisionWorld3 tight_world(tight);
+  Scene3 small = scene;
+  small.robot.half_width = 25.0;
+  const ReferenceResult3 ok = plan_reference_path(small, tight_world, {});
+  INFO(ok.message);
+  check_path(small, tight_world, ok);
+  ReferenceOptions o;
+  o.time_limit = 60;
+  const ReferenceResult3 t = plan_reference_path(scene, tight_world, o);
+  INFO(t.message);
+  CHECK_FALSE(t.found);
+  CHECK(t.message.rfind("no corridor", 0) == 0);
+}
+
+TEST_CASE("3-D reference: bad input is rejected with named values", "[reference3]") {
+  Scene3 scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
+  const CollisionWorld3 world(std::vector<Shape3>{});
+  scene.start_backbone(1, 2) = 1.0;  // first segment off the plane (and not L long)
+  CHECK_THROWS_AS(plan_reference_path(scene, world, {}), InvalidArgument);
+  scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
+  scene.target.x() = std::nan("");
+  CHECK_THROWS_WITH(plan_reference_path(scene, world, {}), Catch::Contains("target"));
+  scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
+  ReferenceOptions o;
+  o.population = 1;
+  CHECK_THROWS_WITH(plan_reference_path(scene, world, o), Catch::Contains("options.population"));
+  // An empty world: the straight way, on the plane.
+  const ReferenceResult3 r = plan_reference_path(scene, world, {});
+  check_path(scene, world, r);
+  CHECK(r.floor_arc == Approx(r.length));
+}
