@@ -127,9 +127,10 @@ def _check(sub) -> None:
 def _plan(sub) -> None:
     p = sub.add_parser(
         "plan", help="plan a scene with the DSE local planner (or the expanded-obstacle baseline)",
-        description="Plans the tip reference path and the follow-the-leader node chain of a planar scene "
-                    "(Algorithm 1 of the paper with dynamic safety envelopes) and writes the plan file "
-                    "(hrmplan-plan/1) with frames and arm joints. Exit 0 when the target is reached, 1 when the "
+        description="Plans the tip reference path and the follow-the-leader node chain of a scene, planar or "
+                    "3-D (Algorithm 1 of the paper with dynamic safety envelopes; in 3-D with all 2 x links arm "
+                    "joints, the base on its plane) and writes the plan file (hrmplan-plan/1) with frames and "
+                    "arm joints (3-D: and cable lengths). Exit 0 when the target is reached, 1 when the "
                     "plan failed (the plan file is still written, with status failed and why), 2 for bad input "
                     "(nothing is written).")
     p.add_argument("scene", metavar="SCENE.json")
@@ -263,7 +264,8 @@ def _demo(sub) -> None:
         from .demo import run_demo
 
         summary = run_demo(args.out, animate=not args.no_animation, seed=args.seed)
-        return EXIT_OK if summary["dse"]["check_ok"] else EXIT_INVALID
+        ok = summary["dse"]["check_ok"] and summary["3d"]["dse"]["check_ok"]
+        return EXIT_OK if ok else EXIT_INVALID
 
     p.set_defaults(run=run)
 

@@ -13,7 +13,11 @@ writes to the output folder:
   (``hrmplan retime``), joint angles, rates and cable lengths against time with the limits drawn;
 - ``cavity-dse.gif``: the animation of the DSE motion;
 - ``cavity-dse.view.html``: the interactive 3-D view of the DSE plan (``hrmplan view``);
-- ``kinematics.png``: the paper's arm in 3-D and its 24 cable lengths along a joint-space wave.
+- ``kinematics.png``: the paper's arm in 3-D and its 24 cable lengths along a joint-space wave;
+- in 3-D (``run_demo3``): the bundled 3-D cavity (``cavity3d``) planned with both methods and
+  checked by the independent 3-D referee: ``cavity3d-dse.plan.json``,
+  ``cavity3d-expanded.plan.json``, ``fig-cavity3d.png``, ``cavity3d-dse.view.html`` and
+  ``cavity3d-dse.gif``.
 """
 
 from __future__ import annotations
@@ -138,6 +142,71 @@ def run_demo(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> 
     kin = run_kinematics_demo(out_dir, stream=_Quiet())
     written.append(kin["figure"])
     print(f"  wrote {', '.join(written)} and the two plans", file=stream)
+    summary["3d"] = run_demo3(out_dir, stream=stream, animate=animate, seed=seed)
+    written += summary["3d"]["figures"]
+    summary["figures"] = written
+    return summary
+
+
+def run_demo3(out_dir: str, stream=None, animate: bool = True, seed: int = 1) -> dict:
+    """The 3-D part of the demo: plans the bundled 3-D aircraft-engine cavity (``cavity3d``)
+    with both methods, checks both plans with the independent 3-D referee (``check3``), and
+    writes ``cavity3d-dse.plan.json``, ``cavity3d-expanded.plan.json``, ``fig-cavity3d.png``
+    (perspective, top and side views of the DSE motion), ``cavity3d-dse.view.html`` and, with
+    ``animate``, ``cavity3d-dse.gif``. Returns a summary dict per method plus ``figures``."""
+    import sys
+
+    from .check3 import check_plan3, read_plan3, read_scene3
+    from .plot3 import save_animation3, save_plot3
+    from .scenes import bundled_scene_path
+
+    stream = stream or sys.stdout
+    scene_path = bundled_scene_path("cavity3d")
+    scene = _core.read_scene(scene_path)
+    print(f"hrmplan demo, 3-D: the aircraft-engine cavity in space ({len(scene.obstacles)} obstacles: casings "
+          f"as open meshes, struts as cylinders), the base on the plane z = {scene.start_backbone[0][2]:.1f} mm",
+          file=stream)
+    summary: dict = {}
+    written: list[str] = []
+    for method in ("expanded", "dse"):
+        r = _core.plan_dse(scene, method=method, seed=seed)
+        plan = r.to_plan()
+        out = os.path.join(out_dir, f"cavity3d-{method}.plan.json")
+        _core.write_plan(out, plan)
+        check = check_plan3(scene_path, out)
+        summary[method] = {
+            "status": str(plan.status), "message": plan.message, "planning_time_ms": r.planning_time_ms,
+            "reference_time_ms": r.reference_time_ms, "local_time_ms": r.local_time_ms,
+            "planner_min_clearance": r.min_clearance, "checked_min_clearance": check.min_clearance,
+            "check_ok": bool(check.ok), "plan": out, "max_joint_angle": check.max_joint_angle,
+            "iterations": r.iterations,
+        }
+        line = f"  {method:8s}: {plan.status} in {r.planning_time_ms:.1f} ms"
+        if str(plan.status) == "reached":
+            nodes = len(np.asarray(plan.path)) - scene.robot.links - 1
+            lifted = float(np.abs(np.asarray(plan.path)[:, 2] - np.asarray(plan.path)[0, 2]).max())
+            line += (f", {nodes} nodes, the tip {lifted:.0f} mm off the base plane at most, min clearance "
+                     f"{check.min_clearance:.2f} mm (certified >= {check.extra['clearance_lower_bound']:.2f} mm; "
+                     f"independent check: {'pass' if check.ok else 'FAIL'}), largest arm joint "
+                     f"{math.degrees(check.max_joint_angle):.1f} deg")
+        else:
+            line += f" ({plan.message})"
+        print(line, file=stream)
+    dse_plan = summary["dse"]["plan"]
+    if summary["dse"]["status"] == "reached":
+        sc3, pl3 = read_scene3(scene_path), read_plan3(dse_plan)
+        fig = os.path.join(out_dir, "fig-cavity3d.png")
+        save_plot3(fig, sc3, pl3)
+        written.append(fig)
+        written += write_demo_views(out_dir, scene_path, [dse_plan])
+        if animate:
+            gif = os.path.join(out_dir, "cavity3d-dse.gif")
+            stream.flush()
+            save_animation3(gif, sc3, pl3, fps=15, step=scene.robot.link_length / 4, dpi=60,
+                            progress=stream is sys.stdout)
+            written.append(gif)
+    print(f"  wrote {', '.join(written) if written else 'no 3-D figures (the DSE plan failed)'} and the two 3-D plans",
+          file=stream)
     summary["figures"] = written
     return summary
 

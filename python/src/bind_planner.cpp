@@ -24,24 +24,17 @@ namespace {
 
 using namespace pybind11::literals;
 
-/// The planar scene of a scene file; a 3-D scene is refused with the planner's message. Pure C++
-/// (call without the GIL).
-Scene planar_scene_file(const std::string& path) {
-  AnyScene any = read_any_scene(path);
-  if (auto* s = std::get_if<Scene>(&any)) return std::move(*s);
-  detail::raise<FormatError>(path, ": dimension: only planar (dimension 2) scenes can be planned (3-D scenes can be "
-                             "checked, plotted and animated)");
-}
-
-/// A planar Scene from a Scene object or a scene file path.
-Scene scene_of(const py::object& obj) {
+/// A Scene or Scene3 from a Scene / Scene3 object or a scene file path (the file's `dimension`
+/// decides). Reading is pure C++ (without the GIL).
+AnyScene scene_of(const py::object& obj) {
   if (py::isinstance<Scene>(obj)) return obj.cast<Scene>();
+  if (py::isinstance<Scene3>(obj)) return obj.cast<Scene3>();
   if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
     const std::string path = py::str(py::module_::import("os").attr("fspath")(obj));
     py::gil_scoped_release release;  // file reading and parsing are pure C++
-    return planar_scene_file(path);
+    return read_any_scene(path);
   }
-  detail::raise<InvalidArgument>("scene: expected an hrmplan.Scene or a scene file path, got ",
+  detail::raise<InvalidArgument>("scene: expected an hrmplan.Scene, an hrmplan.Scene3 or a scene file path, got ",
                                  std::string(py::str(py::type::of(obj).attr("__name__"))));
 }
 
@@ -77,9 +70,45 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   return o;
 }
 
-PlannerResult run_planner(const Scene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started) {
-  py::gil_scoped_release release;  // planning is pure C++: let other Python threads run
-  return plan_dse(scene, o, started);
+/// plan_dse() of either dimension, without the GIL: a PlannerResult or a PlannerResult3.
+py::object run_planner(const AnyScene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started) {
+  return std::visit(
+      [&](const auto& sc) -> py::object {
+        auto r = [&] {
+          py::gil_scoped_release release;  // planning is pure C++: let other Python threads run
+          return plan_dse(sc, o, started);
+        }();
+        return py::cast(std::move(r));
+      },
+      scene);
+}
+
+/// The plan file value of a scene of either dimension (planar: arm_joints optional; 3-D: always
+/// arm_joints, cable_lengths with `arm_joints` too), without the GIL.
+py::object run_plan(const AnyScene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started,
+                    double frame_step, bool frames, bool arm_joints, const std::string* out_path = nullptr) {
+  return std::visit(
+      [&](const auto& sc) -> py::object {
+        using S = std::decay_t<decltype(sc)>;
+        auto p = [&] {
+          py::gil_scoped_release release;  // planning, frames and writing are pure C++
+          if constexpr (std::is_same_v<S, Scene>) {
+            Plan plan = to_plan(plan_dse(sc, o, started), PlanOutputOptions{frame_step, frames, arm_joints});
+            if (out_path) write_plan(*out_path, plan);  // atomic: a temporary file, then a rename
+            return plan;
+          } else {
+            PlanOutputOptions3 out;
+            out.frame_step = frame_step;
+            out.frames = frames;
+            out.cable_lengths = arm_joints;
+            Plan3 plan = to_plan(plan_dse(sc, o, started), out);
+            if (out_path) write_plan(*out_path, plan);
+            return plan;
+          }
+        }();
+        return py::cast(std::move(p));
+      },
+      scene);
 }
 
 const char* kOptionsDoc =
@@ -228,7 +257,7 @@ void bind_planner(py::module_& m) {
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
-        const Scene s = scene_of(scene);
+        const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
@@ -240,8 +269,8 @@ void bind_planner(py::module_& m) {
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
-      (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
-                   "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
+      (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or "
+                   "the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
                    "released while planning. ") + kOptionsDoc).c_str());
 
@@ -253,14 +282,12 @@ void bind_planner(py::module_& m) {
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves, double frame_step, bool frames, bool arm_joints) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
-        const Scene s = scene_of(scene);
+        const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves);
-        py::gil_scoped_release release;  // planning and the frames are pure C++
-        const PlannerResult r = plan_dse(s, o, started);
-        return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
+        return run_plan(s, o, started, frame_step, frames, arm_joints);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
@@ -268,9 +295,10 @@ void bind_planner(py::module_& m) {
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
-      (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
-                   "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
-                   "per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. "
+      (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), "
+                   "or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: "
+                   "half a link) with per-frame arm_joints (2 per link; planar scenes: the planar angles on the "
+                   "arm's pitch joints; 3-D: also the cable lengths, both turned off by arm_joints=False) and stats. "
                    "Never raises for a plan that cannot be found; the GIL is released while planning. ") +
        kOptionsDoc)
           .c_str());
@@ -287,13 +315,13 @@ void bind_planner(py::module_& m) {
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves);
-        py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
-        const Scene s = planar_scene_file(scene_path.string());
-        const PlannerResult r = plan_dse(s, o, started);
-        Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
-        write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename
-        return p;
+        const AnyScene s = [&] {
+          py::gil_scoped_release release;  // reading is pure C++
+          return read_any_scene(scene_path.string());
+        }();
+        const std::string out = out_path.string();
+        return run_plan(s, o, started, frame_step, frames, arm_joints, &out);
       },
       "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
@@ -302,7 +330,7 @@ void bind_planner(py::module_& m) {
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
-      "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "
+      "Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: "
       "status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises "
       "FormatError / InvalidArgument before anything is written.");
 }
