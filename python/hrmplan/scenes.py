@@ -38,9 +38,12 @@ import os
 import sys
 from typing import Callable
 
-__all__ = ["SCENE_BUILDERS", "bundled_scene", "bundled_scene_dict", "bundled_scene_path", "bundled_scenes",
-           "build_cavity", "build_l_corner", "build_s_bend", "build_zigzag", "build_impossible_gap",
-           "write_bundled_scenes", "scenes_directory"]
+import numpy as np
+
+__all__ = ["SCENE_BUILDERS", "SCENE3_BUILDERS", "bundled_scene", "bundled_scene_dict", "bundled_scene_path",
+           "bundled_scenes", "build_cavity", "build_l_corner", "build_s_bend", "build_zigzag", "build_impossible_gap",
+           "build_cavity3d", "build_pipe3d", "build_cavity_extruded", "build_impossible3d", "scene_json",
+           "write_scene_dict", "write_bundled_scenes", "scenes_directory"]
 
 LINK = 128.5
 HALF_WIDTH = 25.0
@@ -183,7 +186,288 @@ def build_impossible_gap() -> dict:
                   (0.0, 0.0), (1200.0, 0.0), obstacles, walls)
 
 
-#: name -> builder, in the order bundled_scenes() lists them.
+# ---------------------------------------------------------------------------------------------
+# 3-D scenes (dimension 3). A builder's dict carries its meshes under "_meshes" (file name
+# relative to the scene file -> (vertices, triangles)); write_scene_dict writes them as binary
+# STL beside the JSON and leaves the key out of the file.
+
+#: The expanded-obstacle method grows every obstacle by this much for the paper's robot (mm):
+#: hrmplan.max_expanded_size(128.5, 25.0); a way narrower than twice it is closed for that method.
+EXPANDED_SIZE = 89.25
+
+
+def _straight_backbone3(tip, heading: float = 0.0, links: int = LINKS, link: float = LINK) -> list:
+    ux, uy = math.cos(heading), math.sin(heading)
+    return [[round(tip[0] - (links - k) * link * ux, 9), round(tip[1] - (links - k) * link * uy, 9), float(tip[2])]
+            for k in range(links + 1)]
+
+
+def _r6(p) -> list:
+    return [round(float(x), 6) for x in p]
+
+
+def _cylinder(center, axis, radius: float, length: float, tag: str) -> dict:
+    return {"type": "cylinder", "center": _r6(center), "axis": _r6(axis), "radius": float(radius),
+            "length": round(float(length), 6), "tag": tag}
+
+
+class _Scene3Builder:
+    """Collects the obstacles and meshes of one 3-D scene."""
+
+    def __init__(self, name: str):
+        self.name = name
+        self.obstacles: list = []
+        self.meshes: dict = {}
+
+    def mesh(self, part: str, mesh, tag: str) -> None:
+        from .meshes import join
+
+        file = f"meshes/{self.name}_{part}.stl"
+        self.meshes[file] = join(mesh[:2])  # merged as the readers merge them (float32 coordinates)
+        self.obstacles.append({"type": "mesh", "file": file, "tag": tag})
+
+    def scene(self, description: str, start_tip, target, heading: float = 0.0) -> dict:
+        return {
+            "format": "hrmplan-scene/1",
+            "name": self.name,
+            "description": description,
+            "units": "mm",
+            "dimension": 3,
+            "robot": _robot(),
+            "start": {"backbone": _straight_backbone3(start_tip, heading)},
+            "target": _r6(target),
+            "tolerance": 5.0,
+            "obstacles": self.obstacles,
+            "_meshes": self.meshes,
+        }
+
+
+def _duct(b: _Scene3Builder, inner: float, outer: float, lo: float, hi: float, z_floor: float, z_ceiling: float,
+          wall_margin: float = 0.0) -> None:
+    """The casings of an annular duct about the z axis, open at angle ``hi``: inner and outer
+    casing (open cylindrical shells from z_floor to z_ceiling; the outer one circumscribed, so
+    that its facets lie outside r = outer), a floor and a ceiling (annulus sectors whose edges
+    are the casings' edges) and the end wall at angle ``lo`` (a rectangle from ``wall_margin``
+    inside the inner casing to ``wall_margin`` outside the outer one)."""
+    from .meshes import annulus_sector, cylindrical_shell, quad
+
+    step = math.radians(0.5)
+    n = max(1, math.ceil((hi - lo) / step - 1e-12))
+    out_scale = 1.0 / math.cos(0.5 * (hi - lo) / n)
+    b.mesh("inner_casing", cylindrical_shell(inner, lo, hi, z_floor, z_ceiling, max_step=step), "inner casing")
+    b.mesh("outer_casing", cylindrical_shell(outer, lo, hi, z_floor, z_ceiling, max_step=step, circumscribed=True),
+           "outer casing")
+    for part, z in (("floor", z_floor), ("ceiling", z_ceiling)):
+        b.mesh(part, annulus_sector(inner, outer, lo, hi, z, max_step=step, r_out_scale=out_scale), part)
+    u = (math.cos(lo), math.sin(lo))
+    r0, r1 = inner - wall_margin, outer * out_scale + wall_margin
+    b.mesh("end_wall", quad((r0 * u[0], r0 * u[1], z_floor), ((r1 - r0) * u[0], (r1 - r0) * u[1], 0.0),
+                            (0.0, 0.0, z_ceiling - z_floor)), "end wall")
+
+
+#: cavity3d: the in-plane gates (as CAVITY_GATES: angle in degrees, gap position, gap width in mm),
+#: the angle of the vane gate (degrees), the duct's floor and ceiling heights (mm), the vanes'
+#: radius and the slot between them (z from, z to), and the target (angle in degrees, z).
+CAVITY3D_GATES = [(82.0, 1, 115.0), (70.0, 2, 112.0), (58.0, 1, 115.0), (46.0, 0, 110.0)]
+CAVITY3D_VANE_DEG = 28.0
+CAVITY3D_FLOOR, CAVITY3D_CEILING = -60.0, 313.0
+CAVITY3D_VANE_RADIUS = 60.0
+CAVITY3D_SLOT = (65.0, 185.0)
+CAVITY3D_TARGET = (18.0, 125.0)
+
+
+def build_cavity3d() -> dict:
+    """``cavity3d``: the paper's aircraft-engine annular cavity (Sec. 5.1, Fig. 11) made 3-D.
+
+    The engine axis is the z axis; the base drives in the plane z = 0 (the start backbone's),
+    across the annulus as in the planar scene. The cavity is a duct, closed except its mouth at
+    90 degrees: inner and outer casing (open cylindrical meshes, r = 1000 and 1500 mm, from -10 to
+    90 degrees), a floor (z = -60) and a ceiling (z = 313) as open annulus-sector meshes with the
+    casings' edges, and an end wall at -10 degrees. Inside:
+
+    - four radial gates of vertical struts (cylinders of radius 60 mm from 10 mm below the floor
+      to 10 mm above the ceiling) at 82, 70, 58 and 46 degrees, laid out as the planar cavity's
+      first four gates (``build_cavity(CAVITY3D_GATES)``, with its fillers): along each gate's
+      radial line the struts are 8-10 mm from each other and from the casings except for one gap
+      of 110-115 mm, the same at every height;
+    - a vane gate at 28 degrees: two radial cylinders (radius 60 mm, from r = 990 to 1510 mm,
+      into both casings) at z = 5 and z = 245, so that the floor level is closed (the lower
+      vane is 5 mm above the floor) and the only way on is a slot 120 mm high, z = 65 to 185,
+      above the base plane, 8 mm between the upper vane and the ceiling;
+    - the target at 18 degrees, mid radius (1250 mm), z = 125: 10 degrees (218 mm) behind the
+      vanes, in the slot's height band.
+
+    Facts (asserted by tests/python/test_scenes3.py):
+
+    - Expanded method, no path: every way past every gate is at most 120 mm wide (the in-plane
+      gates at most 115 mm at every height, the vane gate's slot 120 mm over the whole radial
+      width), less than 2 x 89.25 = 178.5 mm: grown by 89.25 mm, every gate closes the duct, and
+      the duct has no other opening than its mouth.
+    - DSE method, a way: the gates' gaps (110-115 mm) are those the planar DSE planner passes in
+      the planar cavity; the slot (120 mm) passes a 50 mm link crossing it at up to 45 degrees
+      (its centre line keeps 25 mm from both vanes); the way needs out-of-plane motion (the floor
+      level is closed at the vanes), and only near its end: from the last in-plane gate (46
+      degrees) to the target the tip travels about 0.6 m, within the 8 x 128.5 = 1028 mm that
+      formats.md lets a path leave the base plane from its end.
+    """
+    b = _Scene3Builder("cavity3d")
+    inner, outer = 1000.0, 1500.0
+    lo, hi = math.radians(-10.0), math.radians(90.0)
+    zf, zc = CAVITY3D_FLOOR, CAVITY3D_CEILING
+    _duct(b, inner, outer, lo, hi, zf, zc)
+    planar = build_cavity(CAVITY3D_GATES, inner=inner, outer=outer)
+    for o in planar["obstacles"]:
+        x, y = o["center"]
+        b.obstacles.append(_cylinder((x, y, 0.5 * (zf + zc)), (0.0, 0.0, 1.0), o["radius"], zc - zf + 20.0, "strut"))
+    a = math.radians(CAVITY3D_VANE_DEG)
+    u = (math.cos(a), math.sin(a), 0.0)
+    rv = CAVITY3D_VANE_RADIUS
+    mid = 0.5 * (inner + outer)
+    for z, tag in ((CAVITY3D_SLOT[0] - rv, "vane (lower)"), (CAVITY3D_SLOT[1] + rv, "vane (upper)")):
+        b.obstacles.append(_cylinder((mid * u[0], mid * u[1], z), u, rv, outer - inner + 20.0, tag))
+    t = math.radians(CAVITY3D_TARGET[0])
+    return b.scene("aircraft-engine annular cavity (paper Sec. 5.1) in 3-D: a duct 500 mm wide between open casing "
+                   "meshes, four gates of vertical struts with 110-115 mm gaps, then two radial vanes leaving a "
+                   "120 mm slot above the base plane; the target behind them",
+                   (-20.0, mid, 0.0), (mid * math.cos(t), mid * math.sin(t), CAVITY3D_TARGET[1]))
+
+
+#: pipe3d: the pipe's radius (mm) and centre line: straight legs and elbows (bend radius, turn
+#: in degrees, the axis the elbow turns about: "z" in the base plane (+ = left), "y" up).
+PIPE3D_RADIUS = 140.0
+PIPE3D_LEGS = [("straight", 600.0), ("elbow", 450.0, 90.0, "z"), ("straight", 400.0), ("elbow", 450.0, -90.0, "z"),
+               ("straight", 300.0), ("elbow", 400.0, 60.0, "up"), ("straight", 400.0)]
+PIPE3D_TARGET_PAST_ELBOW = 200.0
+
+
+def _pipe_centerline(legs, start=(0.0, 0.0, 0.0), step_deg: float = 3.0, straight_step: float = 100.0):
+    """Points of a centre line of straight legs and circular elbows, from ``start`` heading +x;
+    "z" elbows turn in the horizontal plane (positive = left), "up" elbows pitch up (positive =
+    up) about the horizontal normal. Returns (points (k, 3), marks: dict leg index -> point index
+    where the leg ends)."""
+    p = np.asarray(start, float)
+    d = np.array([1.0, 0.0, 0.0])
+    pts = [p.copy()]
+    ends = {}
+    for i, leg in enumerate(legs):
+        if leg[0] == "straight":
+            n = max(1, math.ceil(leg[1] / straight_step))
+            for k in range(1, n + 1):
+                pts.append(p + d * leg[1] * k / n)
+            p = p + d * leg[1]
+        else:
+            _, radius, turn, kind = leg
+            if kind == "z":
+                axis = np.array([0.0, 0.0, 1.0])
+            else:
+                axis = np.cross(np.array([0.0, 0.0, 1.0]), d)  # left horizontal: + turns d up
+                axis = -axis / np.linalg.norm(axis)
+            ang = math.radians(turn)
+            sgn = 1.0 if ang > 0 else -1.0
+            center = p + radius * sgn * np.cross(axis, d)
+            n = max(1, math.ceil(abs(turn) / step_deg))
+            r0 = p - center
+            for k in range(1, n + 1):
+                th = ang * k / n
+                c, s = math.cos(th), math.sin(th)
+                pts.append(center + r0 * c + np.cross(axis, r0) * s + axis * np.dot(axis, r0) * (1 - c))
+            c, s = math.cos(ang), math.sin(ang)
+            d = d * c + np.cross(axis, d) * s + axis * np.dot(axis, d) * (1 - c)
+            p = pts[-1]
+        ends[i] = len(pts) - 1
+    return np.array(pts), ends
+
+
+def build_pipe3d() -> dict:
+    """``pipe3d``: a pipe of radius 140 mm (an open tube mesh, both ends open) with three elbows.
+
+    From its mouth at the origin the centre line (in the base plane z = 0) runs 600 mm along +x,
+    turns left by 90 degrees (bend radius 450 mm), runs 400 mm, turns right by 90 degrees (450
+    mm), runs 300 mm, then pitches up by 60 degrees (bend radius 400 mm: it leaves the base
+    plane) and runs 400 mm more. The robot starts straight on the centre line, its tip 30 mm
+    outside the mouth; the target is on the centre line 200 mm past the last elbow, about 620
+    mm of centre line past the point where the pipe leaves the floor: within the 1028 mm that
+    formats.md lets a path leave the base plane from its end. The pipe wall is 115 mm from a
+    link's centre line on the pipe's centre line (140 - 25); a 128.5 mm chord cuts a 450 mm bend
+    by 4.6 mm.
+    """
+    from .meshes import tube
+
+    b = _Scene3Builder("pipe3d")
+    pts, ends = _pipe_centerline(PIPE3D_LEGS)
+    v, t, _ = tube(pts, PIPE3D_RADIUS, 48)
+    b.mesh("pipe", (v, t), "pipe")
+    # the target on the last leg's centre line
+    last_start = pts[ends[len(PIPE3D_LEGS) - 2]]
+    d = pts[-1] - last_start
+    target = last_start + d / np.linalg.norm(d) * PIPE3D_TARGET_PAST_ELBOW
+    return b.scene("a pipe of radius 140 mm with two elbows in the base plane and one pitching up by 60 degrees "
+                   "near its end; the target inside, past the last elbow", (-30.0, 0.0, 0.0), target)
+
+
+#: cavity_extruded: the duct's floor and ceiling (mm).
+EXTRUDED_FLOOR, EXTRUDED_CEILING = -200.0, 200.0
+
+
+def build_cavity_extruded() -> dict:
+    """``cavity_extruded``: the planar ``cavity`` scene extruded in height, z = -200 to 200 mm.
+
+    Its 20 circles become vertical cylinders (from 10 mm below the floor to 10 mm above the
+    ceiling), its two arc walls open cylindrical shell meshes (the outer one circumscribed, so
+    no facet is closer to the channel than the true arc), its closing wall a rectangle mesh (as
+    the planar polyline, 10 mm beyond both arcs), with a floor and a ceiling (annulus sectors at
+    z = -200 and 200). The start and the target are the planar ones at z = 0, the base plane.
+    Every horizontal section of the duct is the planar scene, so the planar cavity's plan
+    lifted to z = 0 is a plan of this scene, with the same clearances (the floor and ceiling
+    are 175 mm from the lifted body): a 3-D scene whose answer is the planar one.
+    """
+    b = _Scene3Builder("cavity_extruded")
+    planar = build_cavity()
+    zf, zc = EXTRUDED_FLOOR, EXTRUDED_CEILING
+    arcs = [w for w in planar["walls"] if w["type"] == "arc"]
+    inner, outer = sorted(w["radius"] for w in arcs)
+    lo, hi = arcs[0]["start"], arcs[0]["end"]
+    _duct(b, inner, outer, lo, hi, zf, zc, wall_margin=10.0)
+    for o in planar["obstacles"]:
+        x, y = o["center"]
+        b.obstacles.append(_cylinder((x, y, 0.5 * (zf + zc)), (0.0, 0.0, 1.0), o["radius"], zc - zf + 20.0,
+                                     "strut"))
+    tip = planar["start"]["backbone"][-1]
+    return b.scene("the planar cavity extruded in height (z = -200 to 200 mm, floor and ceiling): every horizontal "
+                   "section is the planar scene", (tip[0], tip[1], 0.0), (*planar["target"], 0.0))
+
+
+#: impossible3d: the pipe's radius and length, where the plate with the hole is, the hole's
+#: diameter and the target (mm along the pipe).
+IMPOSSIBLE3D_RADIUS, IMPOSSIBLE3D_LENGTH = 130.0, 1300.0
+IMPOSSIBLE3D_PLATE_AT, IMPOSSIBLE3D_HOLE = 600.0, 40.0
+IMPOSSIBLE3D_TARGET_AT = 950.0
+
+
+def build_impossible3d() -> dict:
+    """``impossible3d``: a straight pipe (radius 130 mm, 1300 mm long, an open tube mesh capped
+    at its far end) closed 600 mm from its mouth by a plate whose only opening is a hole of 40 mm
+    diameter on the axis: narrower than the 50 mm link. The target is on the axis 950 mm in,
+    behind the plate, in the chamber that the plate, the pipe wall and the cap enclose (the
+    plate's rim is the pipe's ring there: no gap). No plan exists."""
+    from .meshes import ring_plate, tube
+
+    b = _Scene3Builder("impossible3d")
+    n_around = 48
+    xs = np.unique(np.r_[np.arange(0.0, IMPOSSIBLE3D_LENGTH + 1e-9, 100.0), IMPOSSIBLE3D_PLATE_AT])
+    pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
+    v, t, phase = tube(pts, IMPOSSIBLE3D_RADIUS, n_around, cap_end=True)
+    b.mesh("pipe", (v, t), "pipe (capped at its far end)")
+    k = int(np.searchsorted(xs, IMPOSSIBLE3D_PLATE_AT))
+    plate = ring_plate(pts[k], (1.0, 0.0, 0.0), 0.5 * IMPOSSIBLE3D_HOLE, IMPOSSIBLE3D_RADIUS, n_around,
+                       r_out_scale=1.0 / math.cos(math.pi / n_around), phase_vector=phase[k])
+    b.mesh("plate", plate, "plate with a 40 mm hole")
+    return b.scene("a capped pipe closed by a plate whose only opening is a 40 mm hole, narrower than the 50 mm "
+                   "link; the target behind it: no plan exists", (-30.0, 0.0, 0.0),
+                   (IMPOSSIBLE3D_TARGET_AT, 0.0, 0.0))
+
+
+#: name -> builder of the planar bundled scenes, in the order bundled_scenes() lists them.
 SCENE_BUILDERS: dict[str, Callable[[], dict]] = {
     "cavity": build_cavity,
     "l_corner": build_l_corner,
@@ -192,50 +476,89 @@ SCENE_BUILDERS: dict[str, Callable[[], dict]] = {
     "impossible_gap": build_impossible_gap,
 }
 
+#: name -> builder of the 3-D bundled scenes (dicts with their meshes under "_meshes"), listed
+#: after the planar ones.
+SCENE3_BUILDERS: dict[str, Callable[[], dict]] = {
+    "cavity3d": build_cavity3d,
+    "pipe3d": build_pipe3d,
+    "cavity_extruded": build_cavity_extruded,
+    "impossible3d": build_impossible3d,
+}
+
+
+def _all_builders() -> dict:
+    return {**SCENE_BUILDERS, **SCENE3_BUILDERS}
+
 
 def scenes_directory() -> str:
-    """The directory of the bundled scene files."""
+    """The directory of the bundled scene files (3-D scenes' meshes in its ``meshes/``)."""
     return os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "scenes")
 
 
-def bundled_scenes() -> list[str]:
-    """Names of the bundled scenes (``cavity``, ``l_corner``, ``s_bend``, ``zigzag``, ``impossible_gap``)."""
-    return list(SCENE_BUILDERS)
+def bundled_scenes(dimension: int | None = None) -> list[str]:
+    """Names of the bundled scenes: with ``dimension`` 2 the planar ones (``cavity``,
+    ``l_corner``, ``s_bend``, ``zigzag``, ``impossible_gap``), with 3 the 3-D ones (``cavity3d``,
+    ``pipe3d``, ``cavity_extruded``, ``impossible3d``), with None all of them, planar first."""
+    if dimension not in (None, 2, 3):
+        raise ValueError(f"[hrmplan] bundled_scenes: dimension must be 2, 3 or None, got {dimension!r}")
+    return [n for n, _ in _all_builders().items()
+            if dimension is None or (n in SCENE3_BUILDERS) == (dimension == 3)]
 
 
 def bundled_scene_path(name: str) -> str:
     """Path of a bundled scene file; ValueError naming the known scenes for an unknown name."""
-    if name not in SCENE_BUILDERS:
+    if name not in _all_builders():
         raise ValueError(f"[hrmplan] bundled scene: unknown name {name!r}, expected one of {bundled_scenes()}")
     return os.path.join(scenes_directory(), f"{name}.scene.json")
 
 
 def bundled_scene_dict(name: str) -> dict:
-    """The JSON content of a bundled scene, as a dict."""
+    """The JSON content of a bundled scene, as a dict (mesh obstacles name their files relative
+    to ``scenes_directory()``)."""
     with open(bundled_scene_path(name), encoding="utf-8") as f:
         return json.load(f)
 
 
 def bundled_scene(name: str):
-    """A bundled scene as an ``hrmplan.Scene`` (read with the C++ reader)."""
+    """A bundled scene as an ``hrmplan.Scene`` or ``hrmplan.Scene3`` (read with the C++ reader)."""
     from . import _core
 
     return _core.read_scene(bundled_scene_path(name))
 
 
-def write_bundled_scenes(directory: str | None = None) -> list[str]:
-    """Regenerates every bundled scene file in ``directory`` (default: the package data directory)."""
-    directory = directory or scenes_directory()
-    os.makedirs(directory, exist_ok=True)
+def scene_json(scene: dict) -> str:
+    """The file text of a scene dict (the ``_meshes`` key left out)."""
+    return json.dumps({k: v for k, v in scene.items() if k != "_meshes"}, indent=1) + "\n"
+
+
+def write_scene_dict(scene: dict, path: str) -> list[str]:
+    """Writes a scene dict to ``path`` and the meshes it carries (``_meshes``: file relative to
+    the scene file -> (vertices, triangles)) as binary STL beside it. Returns the paths written,
+    the scene file last."""
+    from .meshes import write_stl
+
+    directory = os.path.dirname(os.path.abspath(path))
     written = []
-    for name, build in SCENE_BUILDERS.items():
-        path = os.path.join(directory, f"{name}.scene.json")
-        text = json.dumps(build(), indent=1) + "\n"
-        tmp = path + ".tmp"
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-        written.append(path)
+    for rel, (v, t) in scene.get("_meshes", {}).items():
+        mesh_path = os.path.join(directory, rel)
+        write_stl(mesh_path, v, t, name=f"hrmplan {os.path.basename(rel)}")
+        written.append(mesh_path)
+    os.makedirs(directory, exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(scene_json(scene))
+    os.replace(tmp, path)
+    written.append(path)
+    return written
+
+
+def write_bundled_scenes(directory: str | None = None) -> list[str]:
+    """Regenerates every bundled scene file (and the 3-D scenes' meshes) in ``directory``
+    (default: the package data directory)."""
+    directory = directory or scenes_directory()
+    written = []
+    for name, build in _all_builders().items():
+        written += write_scene_dict(build(), os.path.join(directory, f"{name}.scene.json"))
     return written
 
 
