@@ -50,7 +50,8 @@ import numpy as np
 
 from .scenes import HALF_WIDTH, JOINT_LIMIT, LINK, LINKS, build_cavity
 
-__all__ = ["SCENE_FAMILIES", "random_cluttered_scene", "random_scenes", "start_clearance"]
+__all__ = ["SCENE_FAMILIES", "SCENE3_FAMILIES", "random_cluttered_scene", "random_cluttered_scene3", "random_scenes",
+           "random_scenes3", "start_clearance", "start_clearance3"]
 
 #: The scene families, in the order ``random_cluttered_scene(seed)`` cycles through by default.
 SCENE_FAMILIES = ("open_field", "corridor", "arc_corridor", "narrow_gap", "near_start", "sharp_turn", "cavity",
@@ -482,3 +483,326 @@ def random_scenes(count: int, first_seed: int = 0, families=None, **options) -> 
     (default ``SCENE_FAMILIES``)."""
     families = list(SCENE_FAMILIES if families is None else families)
     return [random_cluttered_scene(first_seed + i, families[i % len(families)], **options) for i in range(count)]
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-D scenes (dimension 3): the same idea, for the 3-D planner. Built in a local frame (start
+# tip at the origin heading +x, base plane z = 0), then moved by a random turn about +z and a
+# random shift (x, y within +-2 m, z within +-0.5 m), so that the base plane stays horizontal.
+
+#: The 3-D scene families, in the order ``random_cluttered_scene3(seed)`` cycles through.
+SCENE3_FAMILIES = ("open_field3", "casing3", "pipe3", "gate3", "impossible3")
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+def _random_rotation(rng) -> np.ndarray:
+    q = _unit(rng.normal(size=4))
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def _sphere3(c, r):
+    return {"type": "sphere", "center": [float(x) for x in c], "radius": float(r)}
+
+
+def _cylinder3(c, axis, r, length):
+    return {"type": "cylinder", "center": [float(x) for x in c], "axis": [float(x) for x in _unit(axis)],
+            "radius": float(r), "length": float(length)}
+
+
+def _box3(c, size, R):
+    return {"type": "box", "center": [float(x) for x in c], "size": [float(x) for x in size],
+            "rotation": [[float(x) for x in row] for row in np.asarray(R)]}
+
+
+def _convex3(rng, c, size):
+    """A random sphere, cylinder (any axis) or box (any rotation) of about ``size`` at c."""
+    k = int(rng.integers(0, 3))
+    if k == 0:
+        return _sphere3(c, size)
+    if k == 1:
+        return _cylinder3(c, rng.normal(size=3), size * rng.uniform(0.3, 0.7), size * rng.uniform(1.5, 5.0))
+    return _box3(c, size * rng.uniform(0.4, 1.6, 3), _random_rotation(rng))
+
+
+def _item3_segment_clearance(item, a, b, mesh=None) -> float:
+    """Signed distance from the segment [a, b] to an obstacle dict (a mesh's (vertices,
+    triangles) passed as ``mesh``), with the checker's exact (or within 1e-7 L) distances."""
+    from . import check3 as c3
+
+    a, b = np.asarray(a, float)[None], np.asarray(b, float)[None]
+    t = item["type"]
+    if t == "sphere":
+        return float(c3.segment_sphere_clearance(a, b, np.asarray(item["center"]), item["radius"])[0])
+    tol = 1e-7 * LINK
+    if t == "cylinder":
+        return float(c3.segment_cylinder_distance(a, b, np.asarray(item["center"]), _unit(item["axis"]),
+                                                  item["radius"], item["length"] / 2, tol)[0])
+    if t == "box":
+        return float(c3.segment_box_distance(a, b, np.asarray(item["center"]), np.asarray(item["rotation"]),
+                                             np.asarray(item["size"]) / 2, tol)[0])
+    from .meshes import closed_edges
+
+    v, tri = mesh
+    return float(c3.segment_mesh_distance(a, b, c3.Mesh(np.asarray(v), np.asarray(tri), closed_edges(tri)))[0])
+
+
+def start_clearance3(scene: dict) -> float:
+    """Smallest clearance of the start body (link capsules) of a 3-D scene dict to its obstacles
+    (meshes from the dict's ``_meshes``), with the checker's distances."""
+    bb = np.asarray(scene["start"]["backbone"], float)
+    hw = scene["robot"]["half_width"]
+    meshes = scene.get("_meshes", {})
+    best = math.inf
+    for o in scene["obstacles"]:
+        m = meshes.get(o.get("file")) if o["type"] == "mesh" else None
+        for k in range(len(bb) - 1):
+            best = min(best, _item3_segment_clearance(o, bb[k], bb[k + 1], m) - hw)
+    return best
+
+
+def _open_field3(rng, b):
+    dist, ang = rng.uniform(500, 1600), math.radians(rng.uniform(-70, 70))
+    target = np.array([dist * math.cos(ang), dist * math.sin(ang), rng.uniform(-250, 250)])
+    for _ in range(int(rng.integers(4, 13))):
+        c = np.array([rng.uniform(-150, 1800), rng.uniform(-900, 900), rng.uniform(-400, 400)])
+        b.obstacles.append(_convex3(rng, c, rng.uniform(20, 110)))
+    return target
+
+
+def _casing3(rng, b):
+    """A random cavity3d: a duct of mesh casings about a vertical axis, random gates of vertical
+    struts with one 95-130 mm gap each, sometimes a slot gate of two radial vanes (a 110-140 mm
+    slot above or below the base plane) after them; the target beyond a random gate."""
+    from .scenes import _duct, _gate
+
+    inner = float(rng.uniform(900, 1100))
+    width = float(rng.uniform(400, 500))
+    outer, mid = inner + width, inner + 0.5 * width
+    r = float(rng.uniform(45, 65))
+    zf, zc = -float(rng.uniform(60, 320)), float(rng.uniform(200, 450))
+    # the duct in a frame whose centre is at (0, -mid): the mouth at 90 degrees is just ahead of the tip
+    n = int(rng.integers(2, 5))
+    angles = 82.0 - np.cumsum(np.r_[0.0, rng.uniform(11, 15, n - 1)])
+    lo = math.radians(float(angles[-1]) - 30.0)
+    _duct(b, inner, outer, lo, math.radians(90.0), zf, zc)
+    for a in angles:
+        pos, gap = int(rng.integers(0, 4)), float(rng.uniform(95, 130))
+        free = width - 6 * r
+        if free - gap < 3 * 4.0:  # keep the other spacings >= 4 mm
+            gap = free - 12.0
+        for rad in _gate(inner, outer, r, pos, gap):
+            ar = math.radians(float(a))
+            b.obstacles.append(_cylinder3((rad * math.cos(ar), rad * math.sin(ar), 0.5 * (zf + zc)), (0, 0, 1), r,
+                                          zc - zf + 20.0))
+    a_t = float(angles[int(rng.integers(0, n))]) - rng.uniform(4, 8)
+    z_t = 0.0
+    slot, s0 = float(rng.uniform(110, 140)), float(rng.uniform(60, 90))
+    room_up, room_down = zc - (s0 + slot) >= 10.0, -(s0 + slot) - zf >= 10.0
+    if rng.random() < 0.6 and (room_up or room_down):
+        # a slot gate: two radial vanes (cylinders across the whole width, into both casings),
+        # 4 mm into the floor and the ceiling, leaving only the slot [z0, z1] off the base plane
+        up = room_up if not room_down else (room_up and rng.random() < 0.5)
+        z0, z1 = (s0, s0 + slot) if up else (-s0 - slot, -s0)
+        av = math.radians(float(angles[-1]) - 14.0)
+        u = (math.cos(av), math.sin(av), 0.0)
+        r1, r2 = 0.5 * (z0 - zf + 4.0), 0.5 * (zc + 4.0 - z1)
+        for zv, rv in ((z0 - r1, r1), (z1 + r2, r2)):
+            b.obstacles.append(_cylinder3((mid * u[0], mid * u[1], zv), u, rv, width + 20.0))
+        a_t = math.degrees(av) - rng.uniform(6, 10)
+        z_t = 0.5 * (z0 + z1)
+    t = math.radians(a_t)
+    target = np.array([mid * math.cos(t), mid * math.sin(t), z_t])
+    return target, np.array([20.0, -mid, 0.0])  # the duct's axis to (20, -mid): its mouth 20 mm ahead of the tip
+
+
+def _pipe3(rng, b):
+    """A random tube mesh (radius 110-180 mm) with 1-3 elbows in the base plane and, half the
+    time, a last one pitching up or down by 20-70 degrees; the target on the centre line past
+    the last elbow."""
+    from .meshes import tube
+    from .scenes import _pipe_centerline
+
+    radius = float(rng.uniform(110, 180))
+    legs = [("straight", float(rng.uniform(150, 600)))]
+    heading = 0.0
+    for _ in range(int(rng.integers(1, 4))):
+        turn = float(rng.uniform(30, 90) * rng.choice([-1, 1]))
+        if abs(heading + turn) > 120.0:  # never back towards the start
+            turn = -turn
+        heading += turn
+        legs += [("elbow", float(rng.uniform(350, 700)), turn, "z"), ("straight", float(rng.uniform(150, 500)))]
+    if rng.random() < 0.5:
+        legs += [("elbow", float(rng.uniform(300, 600)), float(rng.uniform(20, 70) * rng.choice([-1, 1])), "up"),
+                 ("straight", float(rng.uniform(300, 500)))]
+    pts, ends = _pipe_centerline(legs, start=(30.0, 0.0, 0.0))
+    v, t, _ = tube(pts, radius, 48)
+    b.mesh("pipe", (v, t), "pipe")
+    last = pts[ends[len(legs) - 2]]
+    return last + _unit(pts[-1] - last) * rng.uniform(100, 250)
+
+
+def _gate3(rng, b):
+    """A wall (two or four boxes) across the way with a gap 52-200 mm wide, a vertical slot, a
+    horizontal slot or a square hole, centred on the base plane or (a hole) up to 200 mm above
+    or below it; clutter behind it."""
+    x = rng.uniform(150, 700)
+    thick = rng.uniform(10, 60)
+    gap = rng.uniform(52, 200)
+    half = rng.uniform(500, 900)
+    kind = int(rng.integers(0, 3))
+    yc = rng.uniform(-150, 150)
+    zc = rng.uniform(-200, 200) if kind == 2 else 0.0
+    R = np.eye(3)
+
+    def slab(y0, y1, z0, z1):
+        b.obstacles.append(_box3(((x + thick / 2), (y0 + y1) / 2, (z0 + z1) / 2), (thick, y1 - y0, z1 - z0), R))
+
+    if kind == 0:      # vertical slot
+        slab(yc + gap / 2, half, -half, half)
+        slab(-half, yc - gap / 2, -half, half)
+    elif kind == 1:    # horizontal slot at the base plane
+        slab(-half, half, gap / 2, half)
+        slab(-half, half, -half, -gap / 2)
+    else:              # a square hole
+        slab(-half, half, zc + gap / 2, half)
+        slab(-half, half, -half, zc - gap / 2)
+        slab(yc + gap / 2, half, zc - gap / 2, zc + gap / 2)
+        slab(-half, yc - gap / 2, zc - gap / 2, zc + gap / 2)
+    far = x + rng.uniform(300, 700)
+    for _ in range(int(rng.integers(0, 4))):
+        c = np.array([rng.uniform(x + thick + 80, far + 300), rng.uniform(-half, half), rng.uniform(-300, 300)])
+        b.obstacles.append(_convex3(rng, c, rng.uniform(15, 50)))
+    return np.array([far, rng.uniform(-300, 300), zc if kind == 2 else rng.uniform(-100, 100)])
+
+
+def _impossible3(rng, b):
+    """No plan exists: the target inside a solid (a sphere, a box, a closed box mesh), or in a
+    capped pipe closed by a plate whose only opening is a hole narrower than the link."""
+    from .meshes import box_mesh, ring_plate, tube
+
+    kind = int(rng.integers(0, 3))
+    target = np.array([rng.uniform(500, 1400), rng.uniform(-400, 400), rng.uniform(-200, 200)])
+    if kind == 0:
+        size = rng.uniform(60, 160)
+        o = _sphere3(target + rng.uniform(-0.3, 0.3, 3) * size, size) if rng.random() < 0.5 else \
+            _box3(target + rng.uniform(-0.2, 0.2, 3) * size, rng.uniform(1.4, 2.5, 3) * size, _random_rotation(rng))
+        b.obstacles.append(o)
+        _open_field3(rng, b)
+        return target
+    if kind == 1:
+        b.mesh("block", box_mesh(target + rng.uniform(-20, 20, 3), rng.uniform(120, 400, 3), _random_rotation(rng)),
+               "closed box mesh")
+        return target
+    radius, length = rng.uniform(100, 170), rng.uniform(900, 1500)
+    at = rng.uniform(250, 0.6 * length)
+    hole = rng.uniform(5, 2 * HALF_WIDTH - 2)
+    xs = np.unique(np.r_[np.arange(30.0, 30.0 + length + 1e-9, 100.0), 30.0 + at])
+    pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
+    v, t, phase = tube(pts, radius, 48, cap_end=True)
+    b.mesh("pipe", (v, t), "pipe (capped)")
+    k = int(np.searchsorted(xs, 30.0 + at))
+    b.mesh("plate", ring_plate(pts[k], (1.0, 0.0, 0.0), hole / 2, radius, 48,
+                               r_out_scale=1.0 / math.cos(math.pi / 48), phase_vector=phase[k]), "plate")
+    return np.array([30.0 + at + rng.uniform(0.3, 0.9) * (length - at), 0.0, 0.0])
+
+
+_BUILDERS3 = {"open_field3": _open_field3, "casing3": _casing3, "pipe3": _pipe3, "gate3": _gate3,
+              "impossible3": _impossible3}
+
+
+def _transform3(scene: dict, angle: float, shift) -> dict:
+    c, s = math.cos(angle), math.sin(angle)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    shift = np.asarray(shift, float)
+
+    def pt(p):
+        return [float(x) for x in R @ np.asarray(p, float) + shift]
+
+    scene["start"]["backbone"] = [pt(p) for p in scene["start"]["backbone"]]
+    scene["target"] = pt(scene["target"])
+    for o in scene["obstacles"]:
+        if o["type"] in ("sphere", "cylinder", "box"):
+            o["center"] = pt(o["center"])
+        if o["type"] == "cylinder":
+            o["axis"] = [float(x) for x in R @ np.asarray(o["axis"])]
+        if o["type"] == "box":
+            o["rotation"] = [[float(x) for x in row] for row in R @ np.asarray(o["rotation"])]
+    scene["_meshes"] = {f: (np.asarray(v) @ R.T + shift, t) for f, (v, t) in scene["_meshes"].items()}
+    return scene
+
+
+def random_cluttered_scene3(seed: int, family: str | None = None, *, min_start_clearance: float = 0.5,
+                            transform: bool = True) -> dict:
+    """One random 3-D scene as an ``hrmplan-scene/1`` dict with ``dimension: 3``, for the paper's
+    robot; write it with ``hrmplan.scenes.write_scene_dict(scene, path)`` (which writes the meshes
+    it carries under ``_meshes`` beside it, as ``meshes/random3-<family>-<seed>_<part>.stl``).
+
+    Families (``SCENE3_FAMILIES``): ``open_field3`` (random spheres, cylinders and boxes of any
+    orientation in front of the arm, the target 0.5-1.6 m away, up to 250 mm off the base plane),
+    ``casing3`` (a random ``cavity3d``: mesh casings, floor and ceiling, 2-4 gates of vertical
+    struts with 95-130 mm gaps, sometimes a slot gate of radial vanes above or below the base
+    plane), ``pipe3`` (a tube mesh with 1-3 elbows in the base plane and sometimes one pitching
+    near its end), ``gate3`` (a wall of boxes with a slot or a hole 52-200 mm wide, the hole up to
+    200 mm off the base plane) and ``impossible3`` (no plan exists: the target inside a solid or
+    a closed mesh, or behind a plate whose only hole is narrower than the link).
+
+    Same seed and arguments, same scene. Except in ``impossible3``, convex obstacles closer than
+    ``min_start_clearance`` (mm) to the start body or touching the target's ball of radius
+    half_width are dropped; meshes are built clear of both. Returns the dict with ``name``,
+    ``family``, ``seed``, ``possible`` (False for ``impossible3``; True means only that nothing
+    was built to block the way) and ``_meshes``.
+    """
+    from .scenes import _robot, _Scene3Builder, _straight_backbone3
+
+    if family is None:
+        family = SCENE3_FAMILIES[int(seed) % len(SCENE3_FAMILIES)]
+    if family not in _BUILDERS3:
+        raise ValueError(f"[hrmplan] random_cluttered_scene3: family {family!r} unknown, expected one of "
+                         f"{list(SCENE3_FAMILIES)}")
+    if not (isinstance(seed, (int, np.integer)) and seed >= 0):
+        raise ValueError(f"[hrmplan] random_cluttered_scene3: seed must be an int >= 0, got {seed!r}")
+    rng = np.random.default_rng([int(seed), 100 + SCENE3_FAMILIES.index(family)])
+    name = f"random3-{family}-{seed}"
+    b = _Scene3Builder(name)
+    out = _BUILDERS3[family](rng, b)
+    target, shift = (out, None) if not isinstance(out, tuple) else out
+    bb = np.asarray(_straight_backbone3((0.0, 0.0, 0.0)))
+    if shift is not None:  # the family built its scene about another origin: move it to the local frame
+        for o in b.obstacles:
+            if "center" in o:
+                o["center"] = [float(x) for x in np.asarray(o["center"]) + shift]
+        b.meshes = {f: (v + shift, t) for f, (v, t) in b.meshes.items()}
+        target = target + shift
+    scene = {
+        "format": "hrmplan-scene/1", "name": name, "family": family, "seed": int(seed),
+        "possible": family != "impossible3", "units": "mm", "dimension": 3, "robot": _robot(),
+        "start": {"backbone": bb.tolist()}, "target": [float(x) for x in target], "tolerance": 5.0,
+        "obstacles": [], "_meshes": b.meshes,
+    }
+    for o in b.obstacles:
+        if o["type"] != "mesh":
+            ok = all(_item3_segment_clearance(o, bb[k], bb[k + 1]) - HALF_WIDTH >= min_start_clearance
+                     for k in range(LINKS))
+            if ok and family != "impossible3":
+                ok = _item3_segment_clearance(o, target, target) > HALF_WIDTH
+            if not ok:
+                continue
+        scene["obstacles"].append(o)
+    if transform:
+        scene = _transform3(scene, float(rng.uniform(-math.pi, math.pi)),
+                            np.r_[rng.uniform(-2000, 2000, 2), rng.uniform(-500, 500)])
+    return scene
+
+
+def random_scenes3(count: int, first_seed: int = 0, families=None, **options) -> list[dict]:
+    """``count`` 3-D scenes of seeds first_seed, first_seed+1, ... cycling through ``families``
+    (default ``SCENE3_FAMILIES``)."""
+    families = list(SCENE3_FAMILIES if families is None else families)
+    return [random_cluttered_scene3(first_seed + i, families[i % len(families)], **options) for i in range(count)]

@@ -27,8 +27,8 @@ EXPECTED = {
 
 
 def test_bundled_scene_accessors():
-    assert hrmplan.bundled_scenes() == list(EXPECTED)
-    for name in hrmplan.bundled_scenes():
+    assert hrmplan.bundled_scenes(dimension=2) == list(EXPECTED)
+    for name in hrmplan.bundled_scenes(dimension=2):
         path = hrmplan.bundled_scene_path(name)
         assert os.path.isfile(path)
         scene = hrmplan.bundled_scene(name)

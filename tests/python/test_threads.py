@@ -19,7 +19,7 @@ DETERMINISTIC = dict(time_limit=600.0, reference_time_limit=600.0, max_iteration
 
 def jobs():
     out = []
-    for name in hrmplan.bundled_scenes():
+    for name in hrmplan.bundled_scenes(dimension=2):
         scene = hrmplan.bundled_scene(name)  # one Scene object shared by all its jobs
         for method in ("dse", "expanded"):
             for seed in (1, 2):
