@@ -76,10 +76,10 @@ def annulus_sector(r_in: float, r_out: float, theta0: float, theta1: float, z: f
     return _grid(g)
 
 
-def quad(p0, u, v):
-    """The parallelogram p0, p0 + u, p0 + u + v, p0 + v (two triangles, open)."""
-    p0, u, v = (np.asarray(x, float) for x in (p0, u, v))
-    return np.array([p0, p0 + u, p0 + u + v, p0 + v]), np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64)
+def quad(p0, p1, p2, p3):
+    """The planar quadrilateral p0, p1, p2, p3 (corners in order; two triangles, open). The
+    corners are used as given, so that they can be exactly another mesh's vertices."""
+    return np.array([p0, p1, p2, p3], float), np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64)
 
 
 def _frame(n: np.ndarray):

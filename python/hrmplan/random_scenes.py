@@ -642,7 +642,7 @@ def _pipe3(rng, b):
         legs += [("elbow", float(rng.uniform(300, 600)), float(rng.uniform(20, 70) * rng.choice([-1, 1])), "up"),
                  ("straight", float(rng.uniform(300, 500)))]
     pts, ends = _pipe_centerline(legs, start=(30.0, 0.0, 0.0))
-    v, t, _ = tube(pts, radius, 48)
+    v, t, _ = tube(pts, radius, 32)
     b.mesh("pipe", (v, t), "pipe")
     last = pts[ends[len(legs) - 2]]
     return last + _unit(pts[-1] - last) * rng.uniform(100, 250)
@@ -703,7 +703,7 @@ def _impossible3(rng, b):
     radius, length = rng.uniform(100, 170), rng.uniform(900, 1500)
     at = rng.uniform(250, 0.6 * length)
     hole = rng.uniform(5, 2 * HALF_WIDTH - 2)
-    xs = np.unique(np.r_[np.arange(30.0, 30.0 + length + 1e-9, 100.0), 30.0 + at])
+    xs = np.array([30.0, 30.0 + at, 30.0 + length])
     pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
     v, t, phase = tube(pts, radius, 48, cap_end=True)
     b.mesh("pipe", (v, t), "pipe (capped)")

@@ -259,10 +259,10 @@ def _duct(b: _Scene3Builder, inner: float, outer: float, lo: float, hi: float, z
            "outer casing")
     for part, z in (("floor", z_floor), ("ceiling", z_ceiling)):
         b.mesh(part, annulus_sector(inner, outer, lo, hi, z, max_step=step, r_out_scale=out_scale), part)
-    u = (math.cos(lo), math.sin(lo))
+    c, s = np.cos(np.array([lo])), np.sin(np.array([lo]))  # as the shells compute their vertices
     r0, r1 = inner - wall_margin, outer * out_scale + wall_margin
-    b.mesh("end_wall", quad((r0 * u[0], r0 * u[1], z_floor), ((r1 - r0) * u[0], (r1 - r0) * u[1], 0.0),
-                            (0.0, 0.0, z_ceiling - z_floor)), "end wall")
+    b.mesh("end_wall", quad((r0 * c[0], r0 * s[0], z_floor), (r1 * c[0], r1 * s[0], z_floor),
+                            (r1 * c[0], r1 * s[0], z_ceiling), (r0 * c[0], r0 * s[0], z_ceiling)), "end wall")
 
 
 #: cavity3d: the in-plane gates (as CAVITY_GATES: angle in degrees, gap position, gap width in mm),
@@ -338,9 +338,10 @@ PIPE3D_RADIUS = 140.0
 PIPE3D_LEGS = [("straight", 600.0), ("elbow", 450.0, 90.0, "z"), ("straight", 400.0), ("elbow", 450.0, -90.0, "z"),
                ("straight", 300.0), ("elbow", 400.0, 60.0, "up"), ("straight", 400.0)]
 PIPE3D_TARGET_PAST_ELBOW = 200.0
+PIPE3D_AROUND = 32  # vertices per ring (circumscribed: the facets lie outside r = 140)
 
 
-def _pipe_centerline(legs, start=(0.0, 0.0, 0.0), step_deg: float = 3.0, straight_step: float = 100.0):
+def _pipe_centerline(legs, start=(0.0, 0.0, 0.0), step_deg: float = 5.0):
     """Points of a centre line of straight legs and circular elbows, from ``start`` heading +x;
     "z" elbows turn in the horizontal plane (positive = left), "up" elbows pitch up (positive =
     up) about the horizontal normal. Returns (points (k, 3), marks: dict leg index -> point index
@@ -351,10 +352,8 @@ def _pipe_centerline(legs, start=(0.0, 0.0, 0.0), step_deg: float = 3.0, straigh
     ends = {}
     for i, leg in enumerate(legs):
         if leg[0] == "straight":
-            n = max(1, math.ceil(leg[1] / straight_step))
-            for k in range(1, n + 1):
-                pts.append(p + d * leg[1] * k / n)
             p = p + d * leg[1]
+            pts.append(p)
         else:
             _, radius, turn, kind = leg
             if kind == "z":
@@ -395,7 +394,7 @@ def build_pipe3d() -> dict:
 
     b = _Scene3Builder("pipe3d")
     pts, ends = _pipe_centerline(PIPE3D_LEGS)
-    v, t, _ = tube(pts, PIPE3D_RADIUS, 48)
+    v, t, _ = tube(pts, PIPE3D_RADIUS, PIPE3D_AROUND)
     b.mesh("pipe", (v, t), "pipe")
     # the target on the last leg's centre line
     last_start = pts[ends[len(PIPE3D_LEGS) - 2]]
@@ -454,7 +453,7 @@ def build_impossible3d() -> dict:
 
     b = _Scene3Builder("impossible3d")
     n_around = 48
-    xs = np.unique(np.r_[np.arange(0.0, IMPOSSIBLE3D_LENGTH + 1e-9, 100.0), IMPOSSIBLE3D_PLATE_AT])
+    xs = np.array([0.0, IMPOSSIBLE3D_PLATE_AT, IMPOSSIBLE3D_LENGTH])
     pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
     v, t, phase = tube(pts, IMPOSSIBLE3D_RADIUS, n_around, cap_end=True)
     b.mesh("pipe", (v, t), "pipe (capped at its far end)")
