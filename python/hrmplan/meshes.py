@@ -90,27 +90,27 @@ def _frame(n: np.ndarray):
     return e1, np.cross(n, e1)
 
 
-def ring_plate(center, normal, r_in: float, r_out: float, n_around: int = 48, *, r_out_scale: float = 1.0,
-               phase_vector=None):
+def ring_plate(center, normal, r_in: float, r_out: float, n_around: int = 48, *, outer=None):
     """A flat ring (r_in < r <= r_out) about ``center`` perpendicular to ``normal``; r_in = 0
-    gives a disc (a fan about the centre). The outer vertices sit at angles 2 pi k / n_around
-    from ``phase_vector`` (default the first vector of the normal's frame), times
-    ``r_out_scale``, so that a plate can share its edge with a ``tube`` ring."""
+    gives a disc (a fan about the centre). ``outer`` (n, 3), when given, is the outer edge's
+    vertices, used as they are (a ``tube`` ring, so that the plate shares its edge exactly:
+    r_out and n_around are then taken from it), the inner ones at r_in in the same directions."""
     c, nrm = np.asarray(center, float), np.asarray(normal, float)
     nrm = nrm / np.linalg.norm(nrm)
-    e1, e2 = _frame(nrm)
-    if phase_vector is not None:
-        e1 = np.asarray(phase_vector, float) - nrm * float(np.dot(phase_vector, nrm))
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(nrm, e1)
-    ph = 2 * math.pi * np.arange(n_around) / n_around
-    ring = np.cos(ph)[:, None] * e1 + np.sin(ph)[:, None] * e2
-    outer = c + r_out * r_out_scale * ring
+    if outer is None:
+        e1, e2 = _frame(nrm)
+        ph = 2 * math.pi * (np.arange(n_around) + 0.5) / n_around
+        outer = c + r_out * (np.cos(ph)[:, None] * e1 + np.sin(ph)[:, None] * e2)
+    outer = np.asarray(outer, float)
+    n_around = len(outer)
     if r_in <= 0:
         v = np.vstack([outer, c[None]])
         k = np.arange(n_around)
         return v, np.stack([np.full(n_around, n_around), k, (k + 1) % n_around], -1).astype(np.int64)
-    return _grid(np.stack([c + r_in * ring, outer]), wrap=True)
+    radial = outer - c
+    radial -= np.outer(radial @ nrm, nrm)
+    inner = c + r_in * radial / np.linalg.norm(radial, axis=1)[:, None]
+    return _grid(np.stack([inner, outer]), wrap=True)
 
 
 def tube(centerline, radius: float, n_around: int = 48, *, circumscribed: bool = True, cap_end: bool = False,
@@ -119,8 +119,10 @@ def tube(centerline, radius: float, n_around: int = 48, *, circumscribed: bool =
     vertices carried along by parallel transport (rotation-minimising frames), each ring in the
     plane that bisects the turn at its point (mitred), so that the wall keeps its radius through
     the bends. Open at both ends unless capped (a cap is a fan to the end point; the tube stays
-    open while either end is uncapped). Returns (vertices, triangles, ring_vectors): ring_vectors
-    (k, 3) the direction of each ring's vertex 0 (for ``ring_plate(phase_vector=...)``)."""
+    open while either end is uncapped). The vertices sit half a step off the frame's axes (no
+    vertex in the plane of a bend or of the base plane, where a section would graze it).
+    Returns (vertices, triangles, rings): rings (k, n_around, 3) the vertices of each ring (for
+    ``ring_plate(outer=...)``)."""
     c = np.asarray(centerline, float)
     d = np.diff(c, axis=0)
     d /= np.linalg.norm(d, axis=1)[:, None]
@@ -128,8 +130,8 @@ def tube(centerline, radius: float, n_around: int = 48, *, circumscribed: bool =
     tang /= np.linalg.norm(tang, axis=1)[:, None]
     e1, _ = _frame(tang[0])
     scale = 1.0 / math.cos(math.pi / n_around) if circumscribed else 1.0
-    ph = 2 * math.pi * np.arange(n_around) / n_around
-    rings, phases = [], []
+    ph = 2 * math.pi * (np.arange(n_around) + 0.5) / n_around
+    rings = []
     u = e1
     for i in range(len(c)):
         if i > 0:  # transport u from the previous tangent to this one (rotation about their cross product)
@@ -155,7 +157,6 @@ def tube(centerline, radius: float, n_around: int = 48, *, circumscribed: bool =
                 along = ring @ bend
                 ring = ring + np.outer(along * (1.0 / math.cos(half) - 1.0), bend)
         rings.append(c[i] + radius * scale * ring)
-        phases.append(u)
     v, t = _grid(np.stack(rings), wrap=True)
     n = len(v)
     k = np.arange(n_around)
@@ -171,7 +172,7 @@ def tube(centerline, radius: float, n_around: int = 48, *, circumscribed: bool =
     if extra_v:
         v = np.vstack([v] + [np.asarray(extra_v)])
         t = np.vstack([t] + extra_t)
-    return v, t.astype(np.int64), np.asarray(phases)
+    return v, t.astype(np.int64), np.stack(rings)
 
 
 def box_mesh(center, size, rotation=None):

@@ -705,11 +705,10 @@ def _impossible3(rng, b):
     hole = rng.uniform(5, 2 * HALF_WIDTH - 2)
     xs = np.array([30.0, 30.0 + at, 30.0 + length])
     pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
-    v, t, phase = tube(pts, radius, 48, cap_end=True)
+    v, t, rings = tube(pts, radius, 32, cap_end=True)
     b.mesh("pipe", (v, t), "pipe (capped)")
     k = int(np.searchsorted(xs, 30.0 + at))
-    b.mesh("plate", ring_plate(pts[k], (1.0, 0.0, 0.0), hole / 2, radius, 48,
-                               r_out_scale=1.0 / math.cos(math.pi / 48), phase_vector=phase[k]), "plate")
+    b.mesh("plate", ring_plate(pts[k], (1.0, 0.0, 0.0), hole / 2, radius, outer=rings[k]), "plate")
     return np.array([30.0 + at + rng.uniform(0.3, 0.9) * (length - at), 0.0, 0.0])
 
 

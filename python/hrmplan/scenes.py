@@ -455,11 +455,10 @@ def build_impossible3d() -> dict:
     n_around = 48
     xs = np.array([0.0, IMPOSSIBLE3D_PLATE_AT, IMPOSSIBLE3D_LENGTH])
     pts = np.c_[xs, np.zeros_like(xs), np.zeros_like(xs)]
-    v, t, phase = tube(pts, IMPOSSIBLE3D_RADIUS, n_around, cap_end=True)
+    v, t, rings = tube(pts, IMPOSSIBLE3D_RADIUS, n_around, cap_end=True)
     b.mesh("pipe", (v, t), "pipe (capped at its far end)")
     k = int(np.searchsorted(xs, IMPOSSIBLE3D_PLATE_AT))
-    plate = ring_plate(pts[k], (1.0, 0.0, 0.0), 0.5 * IMPOSSIBLE3D_HOLE, IMPOSSIBLE3D_RADIUS, n_around,
-                       r_out_scale=1.0 / math.cos(math.pi / n_around), phase_vector=phase[k])
+    plate = ring_plate(pts[k], (1.0, 0.0, 0.0), 0.5 * IMPOSSIBLE3D_HOLE, IMPOSSIBLE3D_RADIUS, outer=rings[k])
     b.mesh("plate", plate, "plate with a 40 mm hole")
     return b.scene("a capped pipe closed by a plate whose only opening is a 40 mm hole, narrower than the 50 mm "
                    "link; the target behind it: no plan exists", (-30.0, 0.0, 0.0),

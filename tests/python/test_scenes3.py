@@ -141,9 +141,9 @@ def test_meshes_builders():
     assert not M.closed_edges(shell[1])
     full = M.cylindrical_shell(100.0, 0.0, 2 * math.pi, 0.0, 100.0)
     assert not M.closed_edges(full[1]) and len(full[0]) == 2 * 720  # a full turn: two rings of 720
-    n = len(full[0]) // 2
-    cap0 = M.ring_plate((0, 0, 0), (0, 0, 1), 0.0, 100.0, n, phase_vector=(1, 0, 0))
-    cap1 = M.ring_plate((0, 0, 100.0), (0, 0, 1), 0.0, 100.0, n, phase_vector=(1, 0, 0))
+    rings = full[0].reshape(2, -1, 3)
+    cap0 = M.ring_plate((0, 0, 0), (0, 0, 1), 0.0, 100.0, outer=rings[0])
+    cap1 = M.ring_plate((0, 0, 100.0), (0, 0, 1), 0.0, 100.0, outer=rings[1])
     v, t = M.join(full, cap0, cap1)
     assert M.closed_edges(t)  # the shell and its two caps seal: a closed can
     assert M.closed_edges(M.box_mesh((0, 0, 0), (1, 2, 3))[1])
@@ -159,6 +159,12 @@ def test_meshes_builders():
     a = np.array([[0.0, 0, 0], [200, 0, 0]])
     b = np.array([[200.0, 0, 0], [200, 200, 0]])
     assert np.allclose(c3.segment_mesh_distance(a, b, sc), 50.0 * math.cos(math.pi / 64), atol=1e-9)
+    # a tube's rings are what ring_plate(outer=...) seals
+    v, t, rings = M.tube(pts, 50.0, 16, circumscribed=True)
+    v, t = M.join((v, t), M.ring_plate(pts[0], (-1, 0, 0), 0.0, 0.0, outer=rings[0]),
+                  M.ring_plate(pts[-1], (0, 1, 0), 10.0, 0.0, outer=rings[-1]))
+    _, be = mesh_boundary_edges(c3.Mesh(v, t, False))
+    assert len(be) == 16 and np.allclose(np.linalg.norm(v[be] - pts[-1], axis=-1), 10.0, atol=1e-4)
     with pytest.raises(ValueError, match="degenerate"):
         M.write_stl("/tmp/never.stl", np.zeros((3, 3)), np.array([[0, 1, 2]]))
 
