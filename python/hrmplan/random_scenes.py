@@ -39,6 +39,11 @@ Families (``SCENE_FAMILIES``):
     No plan exists: the target inside an obstacle, the way closed by a slot narrower than the
     link, or the target boxed in by a closed polyline wall.
 
+3-D scenes: ``random_cluttered_scene3(seed)`` draws one of ``SCENE3_FAMILIES`` (``open_field3``,
+``casing3``, ``pipe3``, ``gate3``, ``impossible3``: spheres, cylinders and boxes of any orientation,
+mesh casings and pipes; see its docstring), with the same guarantees; its meshes travel in the
+dict's ``_meshes`` and ``hrmplan.scenes.write_scene_dict`` writes them beside the scene file.
+
 Lengths in mm, angles in radians.
 """
 

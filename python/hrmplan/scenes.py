@@ -28,6 +28,25 @@ Scenes:
 ``impossible_gap``
     A corridor closed by a wall with a 40 mm slot: narrower than the 50 mm link. Every method
     must fail, promptly.
+
+3-D scenes (``dimension: 3``, the base plane z = 0; their meshes, binary STL made by
+:mod:`hrmplan.meshes`, in ``data/scenes/meshes/``; each builder's docstring has the details and
+the facts that tests/python/test_scenes3.py measures):
+
+``cavity3d``
+    The cavity made 3-D: a duct between open casing meshes (r = 1000 and 1500 mm, floor, ceiling,
+    end wall), four gates of vertical struts with 110-115 mm gaps, then two radial vanes that
+    close the base plane and leave a 120 mm slot above it; the target behind them, 125 mm up.
+    Every way is narrower than 2 x 89.25 mm: the expanded method has none, the DSE method has one
+    that leaves the floor only near its end.
+``pipe3d``
+    A pipe of radius 140 mm (open tube mesh) with two elbows in the base plane and a third
+    pitching up by 60 degrees near its end; the target inside past it.
+``cavity_extruded``
+    The planar ``cavity`` extruded from z = -200 to 200 mm (cylinders, shell meshes, floor and
+    ceiling): every horizontal section is the planar scene, so its planar plan is a 3-D plan.
+``impossible3d``
+    A capped pipe closed by a plate whose only opening is a 40 mm hole: no plan exists.
 """
 
 from __future__ import annotations
@@ -304,7 +323,9 @@ def build_cavity3d() -> dict:
       width), less than 2 x 89.25 = 178.5 mm: grown by 89.25 mm, every gate closes the duct, and
       the duct has no other opening than its mouth.
     - DSE method, a way: the gates' gaps (110-115 mm) are those the planar DSE planner passes in
-      the planar cavity; the slot (120 mm) passes a 50 mm link crossing it at up to 45 degrees
+      the planar cavity (its plan of this scene's base-plane section, with the tip's path then
+      lifted smoothly into the slot 150-400 mm before the vanes, is a plan of this scene that
+      the independent checker passes, smallest clearance about 9 mm); the slot (120 mm) passes a 50 mm link crossing it at up to 45 degrees
       (its centre line keeps 25 mm from both vanes); the way needs out-of-plane motion (the floor
       level is closed at the vanes), and only near its end: from the last in-plane gate (46
       degrees) to the target the tip travels about 0.6 m, within the 8 x 128.5 = 1028 mm that
