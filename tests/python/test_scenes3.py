@@ -220,10 +220,13 @@ def test_cavity3d_expanded_method_has_no_way():
     assert len(be) > 0 and np.abs(v[be][..., 0]).max() < 1e-3
 
 
-def test_cavity3d_dse_way_exists_and_leaves_the_floor_only_near_its_end(tmp_path):
+@pytest.fixture(scope="module")
+def cavity3d_witness():
+    """A node chain through cavity3d made without the 3-D planner: in the base plane the strut
+    gates are the planar cavity's, so the planar DSE planner plans that section (with the
+    target's x, y); the tip's path is then lifted smoothly into the slot (a 250 mm rise, level
+    150 mm before the vanes) and cut into nodes one link apart."""
     sc = scene3("cavity3d")
-    # in the base plane the strut gates are the planar cavity's (the planar DSE planner passes them):
-    # plan that slice with the target's x, y, then lift the tip's path into the slot before the vanes
     planar = S.build_cavity(S.CAVITY3D_GATES, target_deg=S.CAVITY3D_TARGET[0])
     p = hrmplan.plan(hrmplan.parse_scene(json.dumps(planar)), method="dse", seed=1, frames=False, **DETERMINISTIC)
     assert p.status == hrmplan.PlanStatus.reached, p.message
@@ -233,9 +236,14 @@ def test_cavity3d_dse_way_exists_and_leaves_the_floor_only_near_its_end(tmp_path
     xy = np.c_[np.interp(s, cum, tip[:, 0]), np.interp(s, cum, tip[:, 1])]
     ang = np.degrees(np.arctan2(xy[:, 1], xy[:, 0]))
     s_vane = s[np.argmax(ang <= S.CAVITY3D_VANE_DEG)]
-    u = np.clip((s - (s_vane - 400.0)) / 250.0, 0, 1)  # rise 250 mm, level 150 mm before the vanes
+    u = np.clip((s - (s_vane - 400.0)) / 250.0, 0, 1)
     curve = np.c_[xy, S.CAVITY3D_TARGET[1] * u * u * (3 - 2 * u)]
-    path = chain_along(sc.start, curve, sc.target)
+    return chain_along(sc.start, curve, sc.target)
+
+
+def test_cavity3d_dse_way_exists_and_leaves_the_floor_only_near_its_end(cavity3d_witness, tmp_path):
+    sc = scene3("cavity3d")
+    path = cavity3d_witness
     r = check_witness("cavity3d", path, tmp_path)
     assert r.ok, r.problems
     assert r.min_clearance > 5.0 and r.max_joint_angle < r.joint_limit
@@ -246,6 +254,24 @@ def test_cavity3d_dse_way_exists_and_leaves_the_floor_only_near_its_end(tmp_path
     assert arc_off < 8 * L
     zs = sc.target[2]
     assert S.CAVITY3D_SLOT[0] + HW + 30 <= zs <= S.CAVITY3D_SLOT[1] - HW - 30
+
+
+def test_cavity3d_local_planner_on_the_witness_reference(cavity3d_witness, tmp_path):
+    # Algorithm 1 alone (plan_local) tracking the witness's tip path: the DSE method reaches with
+    # a plan the independent checker passes; the expanded method is stuck at once (every way is
+    # narrower than 2 x 89.25 mm)
+    scene = hrmplan.bundled_scene("cavity3d")
+    ref = cavity3d_witness[8:]
+    limits = dict(seed=1, time_limit=600.0, max_iterations=20000)
+    r = hrmplan.plan_local(scene, ref, method="dse", **limits)
+    assert r.status == hrmplan.PlanStatus.reached, r.message
+    out = tmp_path / "cavity3d.local.plan.json"
+    hrmplan.write_plan(str(out), r.to_plan())
+    chk = c3.check_plan3(hrmplan.bundled_scene_path("cavity3d"), out, samples_per_link=16)
+    assert chk.ok, chk.problems
+    assert np.abs(np.asarray(r.path)[:, 2]).max() > S.CAVITY3D_SLOT[0]  # it left the floor to pass the vanes
+    e = hrmplan.plan_local(scene, ref, method="expanded", **limits)
+    assert e.status == hrmplan.PlanStatus.failed
 
 
 # ------------------------------------------------------------------------------ pipe3d
