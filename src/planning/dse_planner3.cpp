@@ -10,6 +10,7 @@
 #include "hrmplan/planning/follow_the_leader.hpp"
 #include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/plan.hpp"
+#include "hrmplan/planning/reference_path3.hpp"
 #include "planning/detail/dse_search.hpp"
 
 #include <array>
@@ -351,6 +352,33 @@ PlannerResult3 plan_local(const Scene3& scene, const CollisionWorld3& world, con
   detail::dse::local_impl(su, scene.start_backbone, reference, res);
   res.planning_time_ms = ms_since(t0);
   return res;
+}
+
+PlannerResult3 plan_dse(const Scene3& scene, const PlannerOptions& options) { return plan_dse(scene, options, Clock::now()); }
+
+PlannerResult3 plan_dse(const Scene3& scene, const PlannerOptions& options, Clock::time_point started) {
+  validate_planner_options(options);
+  const CollisionWorld3 world(scene);  // meshes read once, for the reference and the envelopes
+  return plan_dse(scene, world, options, started);
+}
+
+PlannerResult3 plan_dse(const Scene3& scene, const CollisionWorld3& world, const PlannerOptions& options,
+                        Clock::time_point started) {
+  validate_planner_options(options);
+  PlannerResult3 res;
+  fill_common(res, scene, options);
+  plan_pipeline(
+      scene, options, started, res,
+      [&world](const Scene3& s, const ReferenceOptions& ro) { return reference_for_scene(s, world, ro); },
+      [&](const Points3& reference) {
+        const Space3 su(scene, world, options, started);
+        detail::dse::local_impl(su, scene.start_backbone, reference, res);
+      });
+  return res;
+}
+
+Plan3 plan_scene(const Scene3& scene, const PlannerOptions& options, const PlanOutputOptions3& output) {
+  return to_plan(plan_dse(scene, options), output);
 }
 
 PlannerResult3 plan_local(const Scene3& scene, const Points3& reference, const PlannerOptions& options) {

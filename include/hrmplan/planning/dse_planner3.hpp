@@ -34,6 +34,7 @@
 ///   G_{k+2} meet.
 ///
 /// Threads, determinism and limits as in the plane; "no plan" is a result, never an exception.
+/// The whole pipeline (reference + local) is plan_dse(); plan_local() takes a given reference.
 
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/io/plan_io.hpp"
@@ -47,6 +48,20 @@ class CollisionWorld3;
 
 /// The result of planning a 3-D scene (path and reference K x 3).
 using PlannerResult3 = BasicPlannerResult<Points3>;
+
+/// Plans a 3-D scene: the 3-D reference tip path (the scene's own, else plan_reference_path()
+/// of planning/reference_path3.hpp: obstacles at true size for `dse`, the tip ball grown to the
+/// expanded size for `expanded`; the base-plane rule kept), then Algorithm 1 in space, under one
+/// time budget (as the planar plan_dse()). Never throws for a plan that cannot be found.
+/// \throws InvalidArgument for an invalid scene or options, FormatError for an unreadable mesh
+PlannerResult3 plan_dse(const Scene3& scene, const PlannerOptions& options = {});
+
+/// plan_dse() with the budget counted from `started` (time spent reading the scene counts).
+PlannerResult3 plan_dse(const Scene3& scene, const PlannerOptions& options, std::chrono::steady_clock::time_point started);
+
+/// plan_dse() on the scene's obstacles already prepared (`world` = CollisionWorld3(scene)).
+PlannerResult3 plan_dse(const Scene3& scene, const CollisionWorld3& world, const PlannerOptions& options,
+                        std::chrono::steady_clock::time_point started);
 
 /// Algorithm 1 alone (prediction + update + verification) in space, on a given 3-D reference
 /// (M x 3; tracking starts at its point closest to the start tip). `world` must hold the
@@ -68,5 +83,8 @@ struct PlanOutputOptions3 : PlanOutputOptions {
 /// backbone, base, arm_joints and cable_lengths; plan_frames() of the 3-D path) and the same
 /// stats as the planar to_plan(). Frames are written for failed plans too when the chain moves.
 Plan3 to_plan(const PlannerResult3& result, const PlanOutputOptions3& output = {});
+
+/// plan_dse() then to_plan().
+Plan3 plan_scene(const Scene3& scene, const PlannerOptions& options = {}, const PlanOutputOptions3& output = {});
 
 }  // namespace hrmplan
