@@ -7,6 +7,7 @@
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/dse_planner3.hpp"
+#include "hrmplan/planning/reference_path3.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -15,6 +16,8 @@
 namespace {
 
 const std::string kData = HRMPLAN_TEST_DATA_DIR;
+const std::string kScenes = HRMPLAN_SCENES_DIR;
+const char* const kBundled3[] = {"cavity3d", "pipe3d", "cavity_extruded"};
 
 void BM_local3_strut_gate(benchmark::State& state) {
   const hrmplan::Scene3 scene = std::get<hrmplan::Scene3>(hrmplan::read_any_scene(kData + "/strut-gate.scene.json"));
@@ -33,6 +36,52 @@ void BM_local3_strut_gate(benchmark::State& state) {
   state.counters["candidates"] = double(iterations);
 }
 BENCHMARK(BM_local3_strut_gate)->ArgName("verify")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+/// Local planning of a bundled 3-D scene on its reference (planned once, outside the timing).
+void BM_local3_bundled(benchmark::State& state) {
+  const std::string name = kBundled3[state.range(0)];
+  const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
+  const hrmplan::CollisionWorld3 world(scene);
+  hrmplan::ReferenceOptions ro;
+  ro.seed = 1;
+  const hrmplan::ReferenceResult3 ref = hrmplan::reference_for_scene(scene, world, ro);
+  if (!ref) {
+    state.SkipWithError(("no reference: " + ref.message).c_str());
+    return;
+  }
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.verify = state.range(1) != 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    const hrmplan::PlannerResult3 r = hrmplan::plan_local(scene, world, ref.waypoints, o);
+    if (!r) state.SkipWithError(r.message.c_str());
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(name);
+  state.counters["candidates"] = double(iterations);
+}
+BENCHMARK(BM_local3_bundled)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+/// The whole pipeline (3-D reference + local planning + verification) of a bundled 3-D scene,
+/// both methods (the scene's obstacles prepared once).
+void BM_pipeline3(benchmark::State& state) {
+  const std::string name = kBundled3[state.range(0)];
+  const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
+  const hrmplan::CollisionWorld3 world(scene);
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.method = state.range(1) ? hrmplan::PlannerMethod::expanded : hrmplan::PlannerMethod::dse;
+  std::string status;
+  for (auto _ : state) {
+    const hrmplan::PlannerResult3 r = hrmplan::plan_dse(scene, world, o, std::chrono::steady_clock::now());
+    status = r ? "reached" : "failed";
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(name + " " + hrmplan::to_string(o.method) + " " + status);
+}
+BENCHMARK(BM_pipeline3)->ArgNames({"scene", "expanded"})->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -502,8 +502,22 @@ std::pair<Eigen::Vector3d, Eigen::Vector2d> PlanarBody3::read_witness(const fcl:
 }
 
 // FCL: unsigned distance only (never the aborting signed GST_INDEP path).
-Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+namespace {
+// The raw FCL centreline distance below which a body's result (centre distance - d_) can be
+// below `bound`; +inf for no bound. FCL's traversals keep result.min_distance as their pruning
+// bound and only ever lower it, so seeding it skips everything beyond (distance-inl.h does not
+// reset the result).
+double fcl_seed(double bound, double d) { return std::isfinite(bound) ? bound + d : std::numeric_limits<double>::max(); }
+}  // namespace
+
+Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const {
   const fcl::DistanceRequestd req = make_request(opt_);
+  const double seed = fcl_seed(bound, d_);
+  const auto none = [] {
+    Distance3 r;
+    r.distance = std::numeric_limits<double>::infinity();
+    return r;
+  };
   const auto cover_region = [this](const Eigen::Vector2d& q) { return detail::cover_point(cover_, q); };
   // Not for spheres: FCL's sphere-triangle closed form reports its witnesses in the shapes'
   // local frames, which makes the pocket test below ambiguous (the fan is cheap for them).
@@ -512,7 +526,10 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
     // cover is T minus the convex pocket between the chord E1(0) E1(1) and the E1 chords; if
     // T's witness lies outside the pocket it lies in the cover, and d(cover) = d(T).
     fcl::DistanceResultd rt;
+    rt.min_distance = seed;
     fcl::distance(hull_object_.get(), &obj, req, rt);
+    // The hull contains the cover: nothing of the hull below the seed, nothing of the cover.
+    if (!(rt.min_distance < seed)) return none();
     if (rt.min_distance > 0) {
       const auto hull_region = [this](const Eigen::Vector2d& q) {
         const Closest2<double> c = point_polygon<double>(q, hull_);
@@ -524,7 +541,14 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
     }
   }
   fcl::DistanceResultd res;
+  res.min_distance = seed;
   fcl::distance(object_.get(), &obj, req, res);
+  if (!(res.min_distance < seed)) {
+    // Nothing of the surface below the seed: clear by at least the bound, unless the cover lies
+    // inside a closed mesh (then its depth is needed: the exact query).
+    if (!(ob.closed && inside_closed_mesh(ob, anchor()))) return none();
+    return fcl_distance(ob, obj, std::numeric_limits<double>::infinity());
+  }
   const auto [on_obst, w] = read_witness(res, obj, *object_, cover_region);
   const Eigen::Vector3d on_cover = world2(w);
   const double dc = res.min_distance;
@@ -542,10 +566,10 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
   return finish(dc, on_cover, on_obst, false);
 }
 
-Distance3 PlanarBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+Distance3 PlanarBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const {
   if (opt_.method == QueryMethod::Automatic)
     if (auto r = exact(ob.shape)) return *r;
-  return fcl_distance(ob, obj);
+  return fcl_distance(ob, obj, bound);
 }
 
 namespace {
@@ -609,7 +633,7 @@ Points3 TetraBody3::points() const {
   return out;
 }
 
-Distance3 TetraBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const {
+Distance3 TetraBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const {
   if (opt_.method == QueryMethod::Automatic) {
     if (const auto* s = std::get_if<Sphere>(&ob.shape)) {
       const auto [dc, q] = point_tetra(p_, faces_, s->center);
@@ -620,7 +644,15 @@ Distance3 TetraBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& 
     }
   }
   fcl::DistanceResultd res;
+  const double seed = fcl_seed(bound, d_);
+  res.min_distance = seed;
   fcl::distance(object_.get(), &obj, make_request(opt_), res);
+  if (!(res.min_distance < seed)) {  // nothing below the bound (see PlanarBody3::fcl_distance)
+    if (ob.closed && inside_closed_mesh(ob, anchor())) return distance(ob, obj, std::numeric_limits<double>::infinity());
+    Distance3 r;
+    r.distance = std::numeric_limits<double>::infinity();
+    return r;
+  }
   const double dc = res.min_distance;
   // The obstacle witness: whichever frame reading lies at the reported distance.
   const bool swapped = res.o1 != geom_.get();
@@ -872,7 +904,7 @@ bool nearest_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void
   // box is no nearer than the best so far (or the caller's bound) is skipped here too.
   if (mine->getAABB().distance(ob->getAABB()) - d < data->best.distance) {
     const auto i = reinterpret_cast<std::size_t>(ob->getUserData());
-    Distance3 r = data->body->distance((*data->prepared)[i], *ob);
+    Distance3 r = data->body->distance((*data->prepared)[i], *ob, data->best.distance);
     if (r.distance < data->best.distance) {
       data->best = r;
       data->best.index = int(i);

@@ -7,6 +7,8 @@
 
 #include "hrmplan/collision/motion_sweep3.hpp"
 #include "hrmplan/geometry/distance3d.hpp"
+#include "hrmplan/io/plan_io.hpp"
+#include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/configuration_prediction.hpp"
 #include "hrmplan/planning/detail/motion_checks.hpp"
 #include "hrmplan/planning/follow_the_leader.hpp"
@@ -161,4 +163,43 @@ TEST_CASE("MotionSweep3 of capsules at rest, and motion_clearance's cutoff", "[p
   CHECK(std::isinf(far.distance));
   CHECK(far.obstacle == -1);
   CHECK_THROWS_AS(hrmplan::MotionSweep3(poly.topRows(1), 0.1, 1.0), hrmplan::InvalidArgument);
+}
+
+TEST_CASE("motion_clearance with a cutoff equals the naive loop below it (meshes, cylinders; FCL seeded)", "[planner3]") {
+  // The strut gate's open casing meshes and cylinders; motions of the example plan's tail moved
+  // about: every answer below the cutoff is the naive loop's (the FCL traversals start from the
+  // bound), and +inf above it.
+  const std::string data = HRMPLAN_TEST_DATA_DIR;
+  const hrmplan::Scene3 scene = std::get<hrmplan::Scene3>(hrmplan::read_any_scene(data + "/strut-gate.scene.json"));
+  const hrmplan::Plan3 plan = hrmplan::read_plan3(data + "/strut-gate.plan.json");
+  const hrmplan::CollisionWorld3 world(scene);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-40, 40);
+  int below = 0, above = 0;
+  for (int c = 0; c < 24; ++c) {
+    hrmplan::Points3 tail = plan.path.bottomRows(6);
+    const V3 shift(u(rng), u(rng), u(rng));
+    for (Eigen::Index k = 0; k < tail.rows(); ++k) tail.row(k) += shift.transpose();
+    const hrmplan::FollowTheLeader3d m(tail, 2, 128.5, hrmplan::NodeSpacing::any);
+    const hrmplan::MotionSweep3 sweep(m, 25.0);
+    const hrmplan::MotionClearance3 naive = hrmplan::motion_clearance_naive(sweep, world);
+    for (double cutoff : {naive.distance - 5.0, naive.distance + 5.0, 10.0, 40.0}) {
+      const hrmplan::MotionClearance3 r = hrmplan::motion_clearance(sweep, world, cutoff);
+      if (naive.distance <= 0 && cutoff > 0) {
+        CHECK(r.distance <= 0);  // a contact: the query stops at the first one found
+      } else if (naive.distance <= 0) {
+        continue;  // a negative cutoff inside a contact: either answer holds
+      } else if (naive.distance < cutoff - 1e-9) {
+        ++below;
+        CHECK(r.distance == Approx(naive.distance).margin(1e-9));
+        CHECK(r.obstacle >= 0);
+      } else if (naive.distance > cutoff + 1e-9) {
+        ++above;
+        CHECK(std::isinf(r.distance));
+        CHECK(r.obstacle == -1);
+      }
+    }
+  }
+  CHECK(below > 20);
+  CHECK(above > 10);
 }

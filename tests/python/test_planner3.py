@@ -76,3 +76,59 @@ def test_bad_3d_reference_is_an_error():
         _core.plan_local(scene, np.zeros((4, 2)))
     with pytest.raises(_core.InvalidArgument, match="reference: expected at least 2 points"):
         _core.plan_local(scene, np.zeros((1, 3)))
+
+
+# The bundled 3-D scenes (hrmplan.scenes): every feasible one is planned by the DSE method and
+# passes the independent referee with zero contacts; the 3-D cavity defeats the expanded
+# baseline; the impossible scene fails, promptly, as a result.
+from hrmplan.scenes import bundled_scene_path  # noqa: E402
+
+FEASIBLE3 = ["cavity3d", "pipe3d", "cavity_extruded"]
+
+
+@pytest.mark.parametrize("name", FEASIBLE3)
+def test_bundled_3d_scene_planned_and_checked(name, tmp_path):
+    path = bundled_scene_path(name)
+    r = hrmplan.plan_dse(path, method="dse", seed=1)
+    assert r.status, f"{name}: {r.message}"
+    out = tmp_path / f"{name}.plan.json"
+    _core.write_plan(str(out), r.to_plan())
+    res = check_plan3(path, str(out))
+    assert res.ok, res.problems
+    assert res.first_contact is None
+    assert res.extra["clearance_lower_bound"] > 0
+    assert res.max_joint_angle <= r.robot.joint_limit
+
+
+def test_cavity3d_needs_the_envelopes():
+    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), method="expanded", seed=1)
+    assert not r.status
+    assert "expanded size" in r.message
+
+
+def test_cavity3d_leaves_the_floor_only_near_the_end():
+    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=1)
+    assert r.status, r.message
+    z = r.path[:, 2] - r.path[0, 2]
+    off = np.nonzero(np.abs(z) > 1e-6 * r.robot.link_length)[0]
+    assert off.size > 0                       # the slot is above the base plane
+    assert off[0] >= len(z) - 1 - r.robot.links  # only the last `links` nodes are off the floor
+
+
+def test_impossible3d_fails_within_its_time_limit():
+    import time
+
+    t0 = time.perf_counter()
+    r = hrmplan.plan_dse(bundled_scene_path("impossible3d"), time_limit=10.0)
+    assert not r.status
+    assert r.message
+    assert time.perf_counter() - t0 < 10.0 * 1.1 + 0.5
+
+
+def test_same_seed_same_3d_plan():
+    a = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3)
+    b = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3)
+    assert str(a.status) == str(b.status)
+    assert np.array_equal(a.path, b.path)
+    assert np.array_equal(a.reference, b.reference)
+    assert a.iterations == b.iterations

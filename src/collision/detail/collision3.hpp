@@ -17,6 +17,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -82,7 +83,11 @@ bool inside_closed_mesh(const Prepared& m, const Eigen::Vector3d& q);
 class Body3 {
 public:
   virtual ~Body3() = default;
-  virtual Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const = 0;
+  // With a finite `bound`, a distance at or above it need not be computed: the result is then
+  // +inf (the FCL traversals start from the bound and prune every pair of boxes beyond it; the
+  // body's nearest-obstacle queries pass the best distance so far).
+  virtual Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj,
+                             double bound = std::numeric_limits<double>::infinity()) const = 0;
   const fcl::CollisionObjectd& object() const { return *object_; }
   double half_width() const { return d_; }
   double error() const { return error_; }  // Hausdorff excess over the centreline sweep it covers
@@ -109,7 +114,8 @@ public:
   // and the one-GJK hull shortcut); otherwise any simple polygon (ear-clipped) or 2 points.
   PlanarBody3(const CornerFrame3& frame, detail::PlanarCover cover, bool corner, double L, double d, double error,
               const SweptVolumeOptions& opt);
-  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const override;
+  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj,
+                     double bound = std::numeric_limits<double>::infinity()) const override;
   Eigen::Vector3d anchor() const override { return world2(cover_.polygon.row(0).transpose()); }
   Points3 points() const override;
   const CornerFrame3& frame() const { return frame_; }
@@ -118,7 +124,7 @@ public:
 
 private:
   Eigen::Vector3d world2(const Eigen::Vector2d& q, double h = 0) const { return frame_.to_world({q.x(), q.y(), h}); }
-  Distance3 fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const;
+  Distance3 fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const;
   template <class Region>
   std::pair<Eigen::Vector3d, Eigen::Vector2d> read_witness(const fcl::DistanceResultd& res, const fcl::CollisionObjectd& obj,
                                                            const fcl::CollisionObjectd& mine, Region region) const;
@@ -133,7 +139,8 @@ private:
 class TetraBody3 final : public Body3 {
 public:
   TetraBody3(const std::array<Eigen::Vector3d, 4>& p, double L, double d, double error, const SweptVolumeOptions& opt);
-  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj) const override;
+  Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj,
+                     double bound = std::numeric_limits<double>::infinity()) const override;
   Eigen::Vector3d anchor() const override { return p_[0]; }
   Points3 points() const override;
 
