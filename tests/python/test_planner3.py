@@ -22,7 +22,8 @@ STRUT_GATE_PLAN = os.path.join(DATA, "strut-gate.plan.json")
 
 
 def _reference():
-    p = json.load(open(STRUT_GATE_PLAN))
+    with open(STRUT_GATE_PLAN) as f:
+        p = json.load(f)
     return np.array(p["path"][p["robot"]["links"]:])
 
 
