@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'ReferenceResult3', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_reference', 'plan_reference3', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'reference_floor_arc', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1670,6 +1670,12 @@ class CollisionWorld3:
         """
         Same by the loop over all obstacles.
         """
+    def nearest_point(self, points: typing.Any, cutoff: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
+        """
+        Nearest obstacle to each point, exactly (C++ nearest_point): dict of arrays distance (N,)
+        (signed for solids, unsigned for open meshes; +inf with index -1 when nothing is nearer than
+        cutoff), index (N,), on_body (N, 3) (the points), on_obstacle (N, 3), exact (N,).
+        """
     @property
     def size(self) -> int:
         """
@@ -1729,6 +1735,109 @@ class MotionSweep3:
     def stats(self) -> dict:
         """
         piece counts: dict full_corners, partial_corners, segments, straddle_hulls
+        """
+class ReferenceResult3:
+    """
+    A 3-D tip reference path (see plan_reference3). Lengths in the scene's unit.
+    """
+    def __bool__(self) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cost(self) -> float:
+        """
+        cost J of the returned path
+        """
+    @property
+    def evaluations(self) -> int:
+        """
+        PS-ABC cost evaluations
+        """
+    @property
+    def floor_arc(self) -> float:
+        """
+        arc length from waypoints[0] where the path first leaves the base plane (length if never)
+        """
+    @property
+    def found(self) -> bool:
+        """
+        a collision-free path for the tip ball obeying the base-plane rule was found
+        """
+    @property
+    def grid_cells(self) -> int:
+        """
+        grid cells the search touched
+        """
+    @property
+    def grid_cost(self) -> float:
+        """
+        cost J of the grid path (0 if none)
+        """
+    @property
+    def grid_evaluations(self) -> int:
+        """
+        exact clearance evaluations of cells
+        """
+    @property
+    def iterations(self) -> int:
+        """
+        PS-ABC iterations run
+        """
+    @property
+    def length(self) -> float:
+        """
+        path length
+        """
+    @property
+    def max_turn_per_link(self) -> float:
+        """
+        largest turning within one link length of arc (rad)
+        """
+    @property
+    def message(self) -> str:
+        """
+        why nothing was found, or notes
+        """
+    @property
+    def method(self) -> str:
+        """
+        "grid", "psabc", "scene" or "" (nothing found)
+        """
+    @property
+    def min_clearance(self) -> float:
+        """
+        min_distance - half_width
+        """
+    @property
+    def min_distance(self) -> float:
+        """
+        smallest distance from the path to any obstacle (within 1e-3 link_length, refined locally)
+        """
+    @property
+    def off_plane_budget(self) -> float:
+        """
+        longest off-plane end allowed (0.9 links link_length, less what the start spends)
+        """
+    @property
+    def time_ms(self) -> float:
+        """
+        wall-clock time of the call (ms)
+        """
+    @property
+    def tip_radius(self) -> float:
+        """
+        radius of the tip ball kept clear (half_width + margin)
+        """
+    @property
+    def waypoints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (M, 3) waypoints: the start tip first, the target (or a free point within tolerance) last
+        """
+    @property
+    def z0(self) -> float:
+        """
+        height of the base plane (start_backbone[0])
         """
 class SweepRegion:
     """
@@ -2134,6 +2243,17 @@ def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any
     Returns a ReferenceResult (waypoints as an (M, 2) array).
     Raises hrmplan.InvalidArgument on bad shapes or values.
     """
+def plan_reference3(scene: Scene3, world: typing.Any = None, *, use_scene_reference: bool = False, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_grid_cells: typing.SupportsInt | typing.SupportsIndex = 250000) -> ReferenceResult3:
+    """
+    Plans the 3-D tip reference path of a Scene3 (C++ plan_reference_path; reference_for_scene with
+    use_scene_reference=True), on the obstacles at their true size, under the base-plane rule: the
+    path stays in the base plane z = z0 except for an end of at most 0.9 links link_length (the
+    base never leaves the plane). world: the scene's CollisionWorld3 (built from the scene when None;
+    pass one to reuse it). Options as in plan_reference, plus max_grid_cells (cells the lazy 3-D grid
+    may touch). "No path" is a result (found False; message starts with "no corridor", "time limit"
+    or "the base-plane rule"), not an exception. Releases the GIL.
+    Returns a ReferenceResult3 (waypoints as an (M, 3) array).
+    """
 def plan_reference_path(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """
     Same as plan_reference (the C++ name).
@@ -2184,6 +2304,10 @@ def read_scene(path: os.PathLike | str | bytes) -> typing.Any:
 def read_trajectory(path: os.PathLike | str | bytes) -> TrajectoryRecord:
     """
     Reads a trajectory file (hrmplan-trajectory/1); FormatError names the key path.
+    """
+def reference_floor_arc(path: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], z0: typing.SupportsFloat | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    Arc length along an (M, 3) path where it first leaves the plane z = z0 (|z - z0| > tol); its length if never.
     """
 def safety_envelope(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex = 0.0, samples: typing.SupportsInt | typing.SupportsIndex = 200, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> numpy.typing.NDArray[numpy.float64]:
     """

@@ -247,7 +247,26 @@ void bind_collision3d(py::module_& m) {
            "on_obstacle (M, 3), exact (M,).")
       .def("collides", [](const CollisionWorld3& w, const CornerVolume3& c) { return w.collides(c); }, "corner"_a,
            py::call_guard<py::gil_scoped_release>(),
-           "True when the body touches or overlaps any obstacle.");
+           "True when the body touches or overlaps any obstacle.")
+      .def("nearest_point",
+           [](const CollisionWorld3& w, const py::object& points, double cutoff) {
+             const py::array_t<double, py::array::c_style | py::array::forcecast> a = py::array_t<double>::ensure(points);
+             if (!a || !((a.ndim() == 2 && a.shape(1) == 3) || (a.ndim() == 1 && a.shape(0) == 3)))
+               detail::raise("points: expected an array of shape (N, 3) or (3,)");
+             const py::ssize_t n = a.ndim() == 1 ? 1 : a.shape(0);
+             const double* data = a.data();
+             std::vector<Distance3> r(static_cast<std::size_t>(n));
+             {
+               py::gil_scoped_release release;
+               for (py::ssize_t i = 0; i < n; ++i)
+                 r[size_t(i)] = w.nearest_point(Eigen::Vector3d(data[3 * i], data[3 * i + 1], data[3 * i + 2]), cutoff);
+             }
+             return results_dict(r);
+           },
+           "points"_a, "cutoff"_a = std::numeric_limits<double>::infinity(),
+           "Nearest obstacle to each point, exactly (C++ nearest_point): dict of arrays distance (N,)\n"
+           "(signed for solids, unsigned for open meshes; +inf with index -1 when nothing is nearer than\n"
+           "cutoff), index (N,), on_body (N, 3) (the points), on_obstacle (N, 3), exact (N,).");
 
   py::class_<MotionSweep3>(m, "MotionSweep3",
                            "The set swept by all links of a 3-D follow-the-leader motion (node chain `path`, tip from\n"

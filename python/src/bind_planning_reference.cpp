@@ -114,6 +114,27 @@ Scene make_scene(const py::handle& start, const py::handle& target, const py::ha
 
 }  // namespace
 
+ReferenceOptions reference_options(const std::string& method, std::uint64_t seed, double time_limit, int max_iterations,
+                                   int population, int waypoints, double tip_margin, double clearance_band,
+                                   double w_clearance, double w_turn, double w_excess, double turn_allowance,
+                                   double grid_resolution) {
+  ReferenceOptions o;
+  o.method = reference_method_from_string(method);
+  o.seed = seed;
+  o.time_limit = time_limit;
+  o.max_iterations = max_iterations;
+  o.population = population;
+  o.waypoints = waypoints;
+  o.tip_margin = tip_margin;
+  o.clearance_band = clearance_band;
+  o.w_clearance = w_clearance;
+  o.w_turn = w_turn;
+  o.w_excess = w_excess;
+  o.turn_allowance = turn_allowance;
+  o.grid_resolution = grid_resolution;
+  return o;
+}
+
 void bind_reference(py::module_& m) {
   py::class_<ReferenceResult>(m, "ReferenceResult",
                               "A tip reference path (see plan_reference). Lengths in the scene's unit.")
@@ -158,26 +179,7 @@ void bind_reference(py::module_& m) {
                               ", length=", c.length, ", min_distance=", c.min_distance, ")");
       });
 
-  // One lambda for plan_reference / plan_reference_path and evaluate_reference_path's scene part.
-  auto options_of = [](const std::string& method, std::uint64_t seed, double time_limit, int max_iterations,
-                       int population, int waypoints, double tip_margin, double clearance_band, double w_clearance,
-                       double w_turn, double w_excess, double turn_allowance, double grid_resolution) {
-    ReferenceOptions o;
-    o.method = reference_method_from_string(method);
-    o.seed = seed;
-    o.time_limit = time_limit;
-    o.max_iterations = max_iterations;
-    o.population = population;
-    o.waypoints = waypoints;
-    o.tip_margin = tip_margin;
-    o.clearance_band = clearance_band;
-    o.w_clearance = w_clearance;
-    o.w_turn = w_turn;
-    o.w_excess = w_excess;
-    o.turn_allowance = turn_allowance;
-    o.grid_resolution = grid_resolution;
-    return o;
-  };
+  auto options_of = &reference_options;
   const ReferenceOptions d;
   auto plan = [options_of](const py::object& start, const py::object& target, const py::object& circles,
                            const py::object& polygons, const py::object& arcs, const py::object& polylines,

@@ -10,6 +10,7 @@ PYBIND11_MODULE(_core, m) {
   hrmplan::python::bind_planner(m);
   hrmplan::python::bind_kinematics(m);
   hrmplan::python::bind_collision3d(m);
+  hrmplan::python::bind_reference3(m);
   hrmplan::python::bind_envelope(m);
   hrmplan::python::bind_trajectory(m);
 }
