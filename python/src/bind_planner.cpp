@@ -1,10 +1,12 @@
 // The DSE planner: hrmplan.plan(), hrmplan.plan_file(), hrmplan.plan_dse() and their value types.
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/dse_planner.hpp"
+#include "hrmplan/planning/dse_planner3.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 namespace hrmplan::python {
 
@@ -21,24 +24,17 @@ namespace {
 
 using namespace pybind11::literals;
 
-/// The planar scene of a scene file; a 3-D scene is refused with the planner's message. Pure C++
-/// (call without the GIL).
-Scene planar_scene_file(const std::string& path) {
-  AnyScene any = read_any_scene(path);
-  if (auto* s = std::get_if<Scene>(&any)) return std::move(*s);
-  detail::raise<FormatError>(path, ": dimension: only planar (dimension 2) scenes can be planned (3-D scenes can be "
-                             "checked, plotted and animated)");
-}
-
-/// A planar Scene from a Scene object or a scene file path.
-Scene scene_of(const py::object& obj) {
+/// A Scene or Scene3 from a Scene / Scene3 object or a scene file path (the file's `dimension`
+/// decides). Reading is pure C++ (without the GIL).
+AnyScene scene_of(const py::object& obj) {
   if (py::isinstance<Scene>(obj)) return obj.cast<Scene>();
+  if (py::isinstance<Scene3>(obj)) return obj.cast<Scene3>();
   if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
     const std::string path = py::str(py::module_::import("os").attr("fspath")(obj));
     py::gil_scoped_release release;  // file reading and parsing are pure C++
-    return planar_scene_file(path);
+    return read_any_scene(path);
   }
-  detail::raise<InvalidArgument>("scene: expected an hrmplan.Scene or a scene file path, got ",
+  detail::raise<InvalidArgument>("scene: expected an hrmplan.Scene, an hrmplan.Scene3 or a scene file path, got ",
                                  std::string(py::str(py::type::of(obj).attr("__name__"))));
 }
 
@@ -74,9 +70,45 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   return o;
 }
 
-PlannerResult run_planner(const Scene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started) {
-  py::gil_scoped_release release;  // planning is pure C++: let other Python threads run
-  return plan_dse(scene, o, started);
+/// plan_dse() of either dimension, without the GIL: a PlannerResult or a PlannerResult3.
+py::object run_planner(const AnyScene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started) {
+  return std::visit(
+      [&](const auto& sc) -> py::object {
+        auto r = [&] {
+          py::gil_scoped_release release;  // planning is pure C++: let other Python threads run
+          return plan_dse(sc, o, started);
+        }();
+        return py::cast(std::move(r));
+      },
+      scene);
+}
+
+/// The plan file value of a scene of either dimension (planar: arm_joints optional; 3-D: always
+/// arm_joints, cable_lengths with `arm_joints` too), without the GIL.
+py::object run_plan(const AnyScene& scene, const PlannerOptions& o, std::chrono::steady_clock::time_point started,
+                    double frame_step, bool frames, bool arm_joints, const std::string* out_path = nullptr) {
+  return std::visit(
+      [&](const auto& sc) -> py::object {
+        using S = std::decay_t<decltype(sc)>;
+        auto p = [&] {
+          py::gil_scoped_release release;  // planning, frames and writing are pure C++
+          if constexpr (std::is_same_v<S, Scene>) {
+            Plan plan = to_plan(plan_dse(sc, o, started), PlanOutputOptions{frame_step, frames, arm_joints});
+            if (out_path) write_plan(*out_path, plan);  // atomic: a temporary file, then a rename
+            return plan;
+          } else {
+            PlanOutputOptions3 out;
+            out.frame_step = frame_step;
+            out.frames = frames;
+            out.cable_lengths = arm_joints;
+            Plan3 plan = to_plan(plan_dse(sc, o, started), out);
+            if (out_path) write_plan(*out_path, plan);
+            return plan;
+          }
+        }();
+        return py::cast(std::move(p));
+      },
+      scene);
 }
 
 const char* kOptionsDoc =
@@ -95,60 +127,123 @@ const char* kOptionsDoc =
 
 }  // namespace
 
-void bind_planner(py::module_& m) {
-  py::class_<PlannerResult>(m, "PlannerResult",
-                            "Outcome of plan_dse(): node chain, status, message and diagnostics. "
-                            "to_plan() makes the Plan file value.")
-      .def_property_readonly("status", [](const PlannerResult& r) { return r.status; }, "PlanStatus")
-      .def_readonly("message", &PlannerResult::message, "why and where it failed ('' when reached)")
-      .def_property_readonly("method", [](const PlannerResult& r) { return std::string(to_string(r.method)); },
+/// The result class of either dimension (PlannerResult, PlannerResult3): the same fields; `D`
+/// is the path's column count.
+template <class R>
+py::class_<R> bind_planner_result(py::module_& m, const char* name, const char* doc, int D) {
+  const std::string shape = D == 2 ? "2)" : "3)";
+  py::class_<R> cls(m, name, doc);
+  cls
+      .def_property_readonly("status", [](const R& r) { return r.status; }, "PlanStatus")
+      .def_readonly("message", &R::message, "why and where it failed ('' when reached)")
+      .def_property_readonly("method", [](const R& r) { return std::string(to_string(r.method)); },
                              "'dse' or 'expanded'")
-      .def_readonly("robot", &PlannerResult::robot, "the scene's robot (PlanarRobot)")
-      .def_readonly("units", &PlannerResult::units, "the scene's length unit")
-      .def_readonly("path", &PlannerResult::path,
-                    "node chain, shape (K, 2): start backbone (links+1 points, base first) then G_1..G_k")
-      .def_readonly("reference", &PlannerResult::reference, "the tip reference path tracked, shape (M, 2)")
-      .def_readonly("planning_time_ms", &PlannerResult::planning_time_ms, "whole call (ms)")
-      .def_readonly("reference_time_ms", &PlannerResult::reference_time_ms, "reference planner (ms)")
-      .def_readonly("local_time_ms", &PlannerResult::local_time_ms, "prediction + update, Algorithm 1 (ms)")
-      .def_readonly("verify_time_ms", &PlannerResult::verify_time_ms, "final verification (ms)")
-      .def_readonly("min_clearance", &PlannerResult::min_clearance,
+      .def_readonly("robot", &R::robot, "the scene's robot (PlanarRobot)")
+      .def_readonly("units", &R::units, "the scene's length unit")
+      .def_readonly("path", &R::path,
+                    ("node chain, shape (K, " + shape + ": start backbone (links+1 points, base first) then G_1..G_k").c_str())
+      .def_readonly("reference", &R::reference, ("the tip reference path tracked, shape (M, " + shape).c_str())
+      .def_readonly("planning_time_ms", &R::planning_time_ms, "whole call (ms)")
+      .def_readonly("reference_time_ms", &R::reference_time_ms, "reference planner (ms)")
+      .def_readonly("local_time_ms", &R::local_time_ms, "prediction + update, Algorithm 1 (ms)")
+      .def_readonly("verify_time_ms", &R::verify_time_ms, "final verification (ms)")
+      .def_readonly("min_clearance", &R::min_clearance,
                     "smallest clearance of the whole motion (conservative; NaN when not verified)")
-      .def_readonly("min_self_clearance", &PlannerResult::min_self_clearance,
+      .def_readonly("min_self_clearance", &R::min_self_clearance,
                     "smallest distance between non-neighbour link capsules (sampled)")
-      .def_readonly("max_joint_angle", &PlannerResult::max_joint_angle, "largest |joint angle| over the motion (rad)")
-      .def_readonly("expanded_size", &PlannerResult::expanded_size, "(L/2) tan(alpha_max/2) + d_w")
-      .def_readonly("iterations", &PlannerResult::iterations, "candidate node evaluations")
-      .def_readonly("backtracks", &PlannerResult::backtracks, "nodes removed again")
-      .def_readonly("rotations", &PlannerResult::rotations, "accepted nodes rotated away from the prediction")
-      .def_readonly("second_choices", &PlannerResult::second_choices, "accepted nodes whose look-ahead failed")
-      .def_readonly("tip_error", &PlannerResult::tip_error, "distance from the last node to the target")
-      .def_readonly("joint_limit_margin", &PlannerResult::joint_limit_margin,
+      .def_readonly("max_joint_angle", &R::max_joint_angle,
+                    D == 2 ? "largest |joint angle| over the motion (rad)"
+                           : "largest |arm joint angle| (any of the 2 links angles) over the motion (rad)")
+      .def_readonly("expanded_size", &R::expanded_size, "(L/2) tan(alpha_max/2) + d_w")
+      .def_readonly("iterations", &R::iterations, "candidate node evaluations")
+      .def_readonly("backtracks", &R::backtracks, "nodes removed again")
+      .def_readonly("rotations", &R::rotations, "accepted nodes rotated away from the prediction")
+      .def_readonly("second_choices", &R::second_choices, "accepted nodes whose look-ahead failed")
+      .def_readonly("tip_error", &R::tip_error, "distance from the last node to the target")
+      .def_readonly("joint_limit_margin", &R::joint_limit_margin,
                     "joint_limit - max_joint_angle (rad; NaN when not verified)")
-      .def_readonly("max_speed_gain", &PlannerResult::max_speed_gain,
+      .def_readonly("max_speed_gain", &R::max_speed_gain,
                     "largest ratio of a backbone point's speed to the tip's along the motion")
-      .def_readonly("max_speed_gain_s", &PlannerResult::max_speed_gain_s, "tip arc s where the largest speed gain occurs")
-      .def_readonly("max_speed_gain_point", &PlannerResult::max_speed_gain_point,
+      .def_readonly("max_speed_gain_s", &R::max_speed_gain_s, "tip arc s where the largest speed gain occurs")
+      .def_readonly("max_speed_gain_point", &R::max_speed_gain_point,
                     "backbone point (0 = base) that moves fastest there")
-      .def_readonly("objective", &PlannerResult::objective, "the objective's penalty J of the returned chain")
-      .def_readonly("objective_first", &PlannerResult::objective_first,
+      .def_readonly("objective", &R::objective, "the objective's penalty J of the returned chain")
+      .def_readonly("objective_first", &R::objective_first,
                     "J of the first chain reached (before post-optimisation)")
-      .def_readonly("optimized_moves", &PlannerResult::optimized_moves, "post-optimisation moves kept")
-      .def_readonly("reference_tip_margin", &PlannerResult::reference_tip_margin,
+      .def_readonly("optimized_moves", &R::optimized_moves, "post-optimisation moves kept")
+      .def_readonly("reference_tip_margin", &R::reference_tip_margin,
                     "tip margin of the reference tip disc used (r_tip - half_width)")
-      .def("__bool__", [](const PlannerResult& r) { return bool(r); })
+      .def("__bool__", [](const R& r) { return bool(r); })
+      .def("__repr__", [name](const R& r) {
+        std::ostringstream os;
+        os << name << "(status=" << r.status.str() << ", method=" << to_string(r.method) << ", nodes="
+           << r.path.rows() << ", iterations=" << r.iterations << ", planning_time_ms=" << r.planning_time_ms << ")";
+        return os.str();
+      });
+  return cls;
+}
+
+void bind_planner(py::module_& m) {
+  bind_planner_result<PlannerResult>(m, "PlannerResult",
+                                     "Outcome of plan_dse() on a planar scene: node chain, status, message and "
+                                     "diagnostics. to_plan() makes the Plan file value.", 2)
       .def("to_plan",
            [](const PlannerResult& r, double frame_step, bool frames, bool arm_joints) {
              return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
            },
            "frame_step"_a = 0.0, "frames"_a = true, "arm_joints"_a = true,
-           "The Plan: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link).")
-      .def("__repr__", [](const PlannerResult& r) {
-        std::ostringstream os;
-        os << "PlannerResult(status=" << r.status.str() << ", method=" << to_string(r.method) << ", nodes="
-           << r.path.rows() << ", iterations=" << r.iterations << ", planning_time_ms=" << r.planning_time_ms << ")";
-        return os.str();
-      });
+           "The Plan: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link).");
+  bind_planner_result<PlannerResult3>(m, "PlannerResult3",
+                                      "Outcome of plan_dse() on a 3-D scene: node chain (K, 3), status, message and "
+                                      "diagnostics (the arm's 2 links joints). to_plan() makes the Plan3 file value.", 3)
+      .def("to_plan",
+           [](const PlannerResult3& r, double frame_step, bool frames, bool cable_lengths) {
+             PlanOutputOptions3 o;
+             o.frame_step = frame_step;
+             o.frames = frames;
+             o.cable_lengths = cable_lengths;
+             py::gil_scoped_release release;
+             return to_plan(r, o);
+           },
+           "frame_step"_a = 0.0, "frames"_a = true, "cable_lengths"_a = true,
+           "The Plan3: frames every frame_step of tip travel (<= 0: half a link) with arm_joints (2 per link) and, "
+           "with cable_lengths, the robot model's cable lengths.");
+
+  // Algorithm 1 alone on a given reference, in the plane and in space (the overload is chosen by
+  // the scene's type).
+  auto local = [&m](auto tag) {
+    using SceneT = decltype(tag);
+    constexpr int D = std::is_same_v<SceneT, Scene3> ? 3 : 2;
+    m.def(
+        "plan_local",
+        [](const SceneT& scene, const py::object& reference, const std::string& method, std::uint64_t seed,
+           double time_limit, long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
+           double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
+           bool verify, double desired_clearance, double max_speed_gain, int rank_candidates, int optimize_moves) {
+          const auto ref = to_points<D>(reference, "reference");
+          const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
+                                                delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
+                                                look_ahead, look_ahead_tries, verify, -1.0, desired_clearance,
+                                                max_speed_gain, rank_candidates, optimize_moves);
+          py::gil_scoped_release release;
+          return plan_local(scene, ref, o);
+        },
+        "scene"_a, "reference"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
+        "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
+        "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
+        "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
+        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
+        (std::string(D == 2 ? "Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip "
+                              "reference, shape (M, 2): what bench_planner times as local planning. "
+                            : "Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) "
+                              "(planning/dse_planner3.hpp: candidates turned in a cone, the base-plane rule, all 2 "
+                              "links arm joints). ") +
+         "Returns the PlannerResult(3); never raises for a plan that cannot be found. The GIL is released. " +
+         kOptionsDoc)
+            .c_str());
+  };
+  local(Scene{});
+  local(Scene3{});
 
   m.def("max_expanded_size", &max_expanded_size, "robot"_a,
         "The maximum expanded size (L/2) tan(alpha_max/2) + d_w, alpha_max = min(joint_limit, pi/2): 89.25 for the "
@@ -162,7 +257,7 @@ void bind_planner(py::module_& m) {
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
-        const Scene s = scene_of(scene);
+        const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
@@ -174,8 +269,8 @@ void bind_planner(py::module_& m) {
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
-      (std::string("Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult "
-                   "(node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
+      (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or "
+                   "the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
                    "released while planning. ") + kOptionsDoc).c_str());
 
@@ -187,14 +282,12 @@ void bind_planner(py::module_& m) {
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves, double frame_step, bool frames, bool arm_joints) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
-        const Scene s = scene_of(scene);
+        const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves);
-        py::gil_scoped_release release;  // planning and the frames are pure C++
-        const PlannerResult r = plan_dse(s, o, started);
-        return to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
+        return run_plan(s, o, started, frame_step, frames, arm_joints);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
@@ -202,9 +295,10 @@ void bind_planner(py::module_& m) {
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
-      (std::string("Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): "
-                   "status, message, path, frames every frame_step of tip travel (<= 0: half a link) with "
-                   "per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. "
+      (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), "
+                   "or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: "
+                   "half a link) with per-frame arm_joints (2 per link; planar scenes: the planar angles on the "
+                   "arm's pitch joints; 3-D: also the cable lengths, both turned off by arm_joints=False) and stats. "
                    "Never raises for a plan that cannot be found; the GIL is released while planning. ") +
        kOptionsDoc)
           .c_str());
@@ -221,13 +315,13 @@ void bind_planner(py::module_& m) {
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves);
-        py::gil_scoped_release release;  // reading, planning, frames and writing are pure C++
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
-        const Scene s = planar_scene_file(scene_path.string());
-        const PlannerResult r = plan_dse(s, o, started);
-        Plan p = to_plan(r, PlanOutputOptions{frame_step, frames, arm_joints});
-        write_plan(out_path.string(), p);  // atomic: a temporary file, then a rename
-        return p;
+        const AnyScene s = [&] {
+          py::gil_scoped_release release;  // reading is pure C++
+          return read_any_scene(scene_path.string());
+        }();
+        const std::string out = out_path.string();
+        return run_plan(s, o, started, frame_step, frames, arm_joints, &out);
       },
       "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
@@ -236,7 +330,7 @@ void bind_planner(py::module_& m) {
       "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
-      "Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: "
+      "Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: "
       "status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises "
       "FormatError / InvalidArgument before anything is written.");
 }
