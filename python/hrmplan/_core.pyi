@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'PlannerResult3', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_local', 'plan_reference', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'PlannerResult3', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'ReferenceResult3', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_local', 'plan_reference', 'plan_reference3', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'reference_floor_arc', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -1822,6 +1822,12 @@ class CollisionWorld3:
         """
         Same by the loop over all obstacles.
         """
+    def nearest_point(self, points: typing.Any, cutoff: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
+        """
+        Nearest obstacle to each point, exactly (C++ nearest_point): dict of arrays distance (N,)
+        (signed for solids, unsigned for open meshes; +inf with index -1 when nothing is nearer than
+        cutoff), index (N,), on_body (N, 3) (the points), on_obstacle (N, 3), exact (N,).
+        """
     @property
     def size(self) -> int:
         """
@@ -1881,6 +1887,109 @@ class MotionSweep3:
     def stats(self) -> dict:
         """
         piece counts: dict full_corners, partial_corners, segments, straddle_hulls
+        """
+class ReferenceResult3:
+    """
+    A 3-D tip reference path (see plan_reference3). Lengths in the scene's unit.
+    """
+    def __bool__(self) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cost(self) -> float:
+        """
+        cost J of the returned path
+        """
+    @property
+    def evaluations(self) -> int:
+        """
+        PS-ABC cost evaluations
+        """
+    @property
+    def floor_arc(self) -> float:
+        """
+        arc length from waypoints[0] where the path first leaves the base plane (length if never)
+        """
+    @property
+    def found(self) -> bool:
+        """
+        a collision-free path for the tip ball obeying the base-plane rule was found
+        """
+    @property
+    def grid_cells(self) -> int:
+        """
+        grid cells the search touched
+        """
+    @property
+    def grid_cost(self) -> float:
+        """
+        cost J of the grid path (0 if none)
+        """
+    @property
+    def grid_evaluations(self) -> int:
+        """
+        exact clearance evaluations of cells
+        """
+    @property
+    def iterations(self) -> int:
+        """
+        PS-ABC iterations run
+        """
+    @property
+    def length(self) -> float:
+        """
+        path length
+        """
+    @property
+    def max_turn_per_link(self) -> float:
+        """
+        largest turning within one link length of arc (rad)
+        """
+    @property
+    def message(self) -> str:
+        """
+        why nothing was found, or notes
+        """
+    @property
+    def method(self) -> str:
+        """
+        "grid", "psabc", "scene" or "" (nothing found)
+        """
+    @property
+    def min_clearance(self) -> float:
+        """
+        min_distance - half_width
+        """
+    @property
+    def min_distance(self) -> float:
+        """
+        smallest distance from the path to any obstacle (within 1e-3 link_length, refined locally)
+        """
+    @property
+    def off_plane_budget(self) -> float:
+        """
+        longest off-plane end allowed (0.9 links link_length, less what the start spends)
+        """
+    @property
+    def time_ms(self) -> float:
+        """
+        wall-clock time of the call (ms)
+        """
+    @property
+    def tip_radius(self) -> float:
+        """
+        radius of the tip ball kept clear (half_width + margin)
+        """
+    @property
+    def waypoints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (M, 3) waypoints: the start tip first, the target (or a free point within tolerance) last
+        """
+    @property
+    def z0(self) -> float:
+        """
+        height of the base plane (start_backbone[0])
         """
 class SweepRegion:
     """
@@ -2241,21 +2350,21 @@ def parse_trajectory(text: str, source_name: str = '<trajectory>') -> Trajectory
     """
     Parses trajectory JSON text.
     """
-def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def plan(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> typing.Any:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the Plan (hrmplan-plan/1): status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (the planar angles on the arm's pitch joints, 2 per link) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
+    Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: half a link) with per-frame arm_joints (2 per link; planar scenes: the planar angles on the arm's pitch joints; 3-D: also the cable lengths, both turned off by arm_joints=False) and stats. Never raises for a plan that cannot be found; the GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
     """
 def plan_arm(robot: PlanarRobot, units: str = 'mm') -> ...:
     """
     The arm model a plan's robot block means: one universal joint per link, tip one link beyond, Table II pairs.
     """
-def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> PlannerResult:
+def plan_dse(scene: typing.Any, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200) -> typing.Any:
     """
-    Plans a planar scene (a Scene or a scene file path) and returns the PlannerResult (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
+    Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is released while planning. Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' (obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain (speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: automatic, the rest of time_limit).
     """
-def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> Plan:
+def plan_file(scene_path: os.PathLike | str | bytes, out_path: os.PathLike | str | bytes, *, method: str = 'dse', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 20000, max_backtracks: typing.SupportsInt | typing.SupportsIndex = 400, max_nodes: typing.SupportsInt | typing.SupportsIndex = -1, delta_theta: typing.SupportsFloat | typing.SupportsIndex = 0.0261799387799, tries: typing.SupportsInt | typing.SupportsIndex = 60, clearance_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, joint_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0872664625997, sweep_tolerance: typing.SupportsFloat | typing.SupportsIndex = -1.0, look_ahead: bool = True, look_ahead_tries: typing.SupportsInt | typing.SupportsIndex = 6, verify: bool = True, reference_time_limit: typing.SupportsFloat | typing.SupportsIndex = -1.0, desired_clearance: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_speed_gain: typing.SupportsFloat | typing.SupportsIndex = 20.0, rank_candidates: typing.SupportsInt | typing.SupportsIndex = 8, optimize_moves: typing.SupportsInt | typing.SupportsIndex = 200, frame_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, frames: bool = True, arm_joints: bool = True) -> typing.Any:
     """
-    Reads a scene file, plans it (see plan()) and writes the plan file atomically (also when the plan failed: status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises FormatError / InvalidArgument before anything is written.
+    Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: status failed and why). Returns the Plan. Bad input (unreadable file, schema error, bad option) raises FormatError / InvalidArgument before anything is written.
     """
 def plan_frames(path: typing.Any, links: typing.SupportsInt | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.0, cable_lengths: bool = False) -> typing.Any:
     """
@@ -2295,6 +2404,17 @@ def plan_reference(start: typing.Any, target: typing.Any, *, circles: typing.Any
       w_excess, turn_allowance (fraction of joint_limit per link length), grid_resolution (< 0: auto)
     Returns a ReferenceResult (waypoints as an (M, 2) array).
     Raises hrmplan.InvalidArgument on bad shapes or values.
+    """
+def plan_reference3(scene: Scene3, world: typing.Any = None, *, use_scene_reference: bool = False, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_grid_cells: typing.SupportsInt | typing.SupportsIndex = 250000) -> ReferenceResult3:
+    """
+    Plans the 3-D tip reference path of a Scene3 (C++ plan_reference_path; reference_for_scene with
+    use_scene_reference=True), on the obstacles at their true size, under the base-plane rule: the
+    path stays in the base plane z = z0 except for an end of at most 0.9 links link_length (the
+    base never leaves the plane). world: the scene's CollisionWorld3 (built from the scene when None;
+    pass one to reuse it). Options as in plan_reference, plus max_grid_cells (cells the lazy 3-D grid
+    may touch). "No path" is a result (found False; message starts with "no corridor", "time limit"
+    or "the base-plane rule"), not an exception. Releases the GIL.
+    Returns a ReferenceResult3 (waypoints as an (M, 3) array).
     """
 def plan_reference_path(start: typing.Any, target: typing.Any, *, circles: typing.Any = None, polygons: typing.Any = None, arcs: typing.Any = None, polylines: typing.Any = None, link_length: typing.SupportsFloat | typing.SupportsIndex = 128.5, half_width: typing.SupportsFloat | typing.SupportsIndex = 25.0, joint_limit: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, tolerance: typing.SupportsFloat | typing.SupportsIndex = 5.0, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> ReferenceResult:
     """
@@ -2346,6 +2466,10 @@ def read_scene(path: os.PathLike | str | bytes) -> typing.Any:
 def read_trajectory(path: os.PathLike | str | bytes) -> TrajectoryRecord:
     """
     Reads a trajectory file (hrmplan-trajectory/1); FormatError names the key path.
+    """
+def reference_floor_arc(path: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], z0: typing.SupportsFloat | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    Arc length along an (M, 3) path where it first leaves the plane z = z0 (|z - z0| > tol); its length if never.
     """
 def safety_envelope(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex, half_width: typing.SupportsFloat | typing.SupportsIndex = 0.0, samples: typing.SupportsInt | typing.SupportsIndex = 200, max_deflection: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> numpy.typing.NDArray[numpy.float64]:
     """
