@@ -76,23 +76,24 @@ target_link_libraries(hrmplan
 
 include(CMakePackageConfigHelpers)
 
-if(NOT SKBUILD)
-  install(TARGETS hrmplan EXPORT hrmplanTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY include/hrmplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  set(HRMPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hrmplan)
-  install(EXPORT hrmplanTargets NAMESPACE hrmplan:: DESTINATION ${HRMPLAN_CMAKE_DIR})
-  configure_package_config_file(cmake/hrmplanConfig.cmake.in
-    ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfig.cmake
-    INSTALL_DESTINATION ${HRMPLAN_CMAKE_DIR})
-  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfigVersion.cmake
-    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfig.cmake
-                ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfigVersion.cmake
-          DESTINATION ${HRMPLAN_CMAKE_DIR})
-endif()
+# The C++ package (library, headers, CMake config) is the "devel" install component. The Python
+# wheel installs only the "python" component (pyproject.toml: install.components), so one build tree
+# can serve both the wheel and the C++ suite, whose downstream_find_package test installs this.
+install(TARGETS hrmplan EXPORT hrmplanTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/hrmplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT devel)
+set(HRMPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hrmplan)
+install(EXPORT hrmplanTargets NAMESPACE hrmplan:: DESTINATION ${HRMPLAN_CMAKE_DIR} COMPONENT devel)
+configure_package_config_file(cmake/hrmplanConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfig.cmake
+  INSTALL_DESTINATION ${HRMPLAN_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/hrmplanConfigVersion.cmake
+        DESTINATION ${HRMPLAN_CMAKE_DIR} COMPONENT devel)
 
 if(HRMPLAN_BUILD_PYTHON)
   add_subdirectory(python)

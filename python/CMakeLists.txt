@@ -8,5 +8,5 @@ target_link_libraries(_core PRIVATE hrmplan hrmplan_warnings)
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 if(SKBUILD)
-  install(TARGETS _core LIBRARY DESTINATION ${SKBUILD_PROJECT_NAME})
+  install(TARGETS _core LIBRARY DESTINATION ${SKBUILD_PROJECT_NAME} COMPONENT python)
 endif()

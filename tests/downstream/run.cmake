@@ -1,7 +1,7 @@
 # Installs the hrmplan build tree into a scratch prefix, then configures, builds and runs a
 # consumer that only does find_package(hrmplan) and links hrmplan::hrmplan.
 file(REMOVE_RECURSE ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${HRMPLAN_BUILD_DIR} --prefix ${WORK_DIR}/prefix
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${HRMPLAN_BUILD_DIR} --component devel --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "install failed: ${rc}")
