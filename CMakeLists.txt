@@ -26,9 +26,9 @@ if(HRMPLAN_BUILD_FUZZERS)
     message(FATAL_ERROR "HRMPLAN_BUILD_FUZZERS needs Clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}: "
                         "configure with -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
-  # Coverage feedback for every object (library included); only the harnesses link libFuzzer's
-  # main (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt), so the Catch2 suite still builds here.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage feedback for the library (below) and the harnesses (-fsanitize=fuzzer, which also links
+  # libFuzzer's main: tests/fuzz/CMakeLists.txt). The Catch2 suite's own objects get none: nothing
+  # fuzzes them, and the instrumentation only costs compile time; the suite still builds here.
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -60,6 +60,9 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/hrm_kerne
   ${CMAKE_CURRENT_SOURCE_DIR}/src/envelope/envelope_kernels.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>;$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
 add_library(hrmplan::hrmplan ALIAS hrmplan)
+if(HRMPLAN_BUILD_FUZZERS)
+  target_compile_options(hrmplan PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 set_target_properties(hrmplan PROPERTIES
   POSITION_INDEPENDENT_CODE ON   # it is linked into the Python module
   EXPORT_NAME hrmplan)

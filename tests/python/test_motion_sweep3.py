@@ -24,33 +24,43 @@ def chain(rng, links=8, extra=6, max_defl=1.2):
     return np.array(pts)
 
 
-def backbone(path, tip, links):
+def backbone(path, tips, links):
+    """Backbones (tips x links+1 x 3) of the follow-the-leader motion along the polyline `path` with
+    the tip at arc lengths `tips`: node by node from the tip, a step search then a 60-step bisection
+    for the arc length whose chord to the previous node is L (numpy, vectorised over the tips)."""
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     arc = np.concatenate([[0], np.cumsum(seg)])
 
     def at(s):
-        i = min(max(np.searchsorted(arc, s) - 1, 0), len(seg) - 1)
-        return path[i] + (s - arc[i]) / seg[i] * (path[i + 1] - path[i])
+        i = np.clip(np.searchsorted(arc, s) - 1, 0, len(seg) - 1)
+        return path[i] + ((s - arc[i]) / seg[i])[:, None] * (path[i + 1] - path[i])
 
-    out, s = [at(tip)], tip
+    def inside(s, x):  # chord from x to the path point at s shorter than L
+        return np.linalg.norm(at(s) - x, axis=1) < L
+
+    s = np.asarray(tips, dtype=float)
+    out = [at(s)]
     for _ in range(links):
-        x, hi, lo = out[-1], s, s - L / 256
-        while np.linalg.norm(at(lo) - x) < L:
-            hi, lo = lo, lo - L / 256
+        x, hi, lo = out[-1], s.copy(), s - L / 256
+        step = inside(lo, x)
+        while step.any():
+            hi = np.where(step, lo, hi)
+            lo = np.where(step, lo - L / 256, lo)
+            step = inside(lo, x)
         for _ in range(60):
             mid = 0.5 * (lo + hi)
-            if np.linalg.norm(at(mid) - x) < L:
-                hi = mid
-            else:
-                lo = mid
+            ins = inside(mid, x)
+            hi, lo = np.where(ins, mid, hi), np.where(ins, lo, mid)
         s = 0.5 * (lo + hi)
         out.append(at(s))
-    return np.array(out[::-1]), arc
+    return np.stack(out[::-1], axis=1), arc
 
 
 def point_segment(p, a, b):
-    t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0, 1)
-    return np.linalg.norm(p - (a + t * (b - a)))
+    """Distances of points p (..., 3) to segments [a, b] (..., 3), broadcast."""
+    ab = b - a
+    t = np.clip(np.sum((p - a) * ab, axis=-1) / np.sum(ab * ab, axis=-1), 0, 1)
+    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -58,9 +68,9 @@ def test_sweep_against_brute_force_capsules(seed):
     rng = np.random.default_rng(seed)
     path = chain(rng)
     sweep = hrmplan.MotionSweep3(path, 8, L, DW)
-    _, arc = backbone(path, 8 * L, 8)
+    _, arc = backbone(path, [8 * L], 8)
     tips = np.linspace(arc[8], arc[-1], 300)
-    bbs = [backbone(path, t, 8)[0] for t in tips]
+    bbs, _ = backbone(path, tips, 8)
     spheres = []
     for _ in range(20):
         bb = bbs[rng.integers(len(bbs))]
@@ -74,7 +84,9 @@ def test_sweep_against_brute_force_capsules(seed):
     res = hrmplan.motion_clearance(sweep, world)
     naive = hrmplan.motion_clearance(sweep, world, naive=True)
     assert res["on_body"].shape == (3,)
-    brute = min(point_segment(s[:3], bb[k], bb[k + 1]) - s[3] - DW for bb in bbs for s in spheres for k in range(8))
+    # Every sphere against every link of every ladder backbone: (spheres, tips, links).
+    p = spheres[:, None, None, :3]
+    brute = float(np.min(point_segment(p, bbs[None, :, :-1], bbs[None, :, 1:]) - spheres[:, 3, None, None] - DW))
     if naive["distance"] <= 0:  # contact: the broad phase stops at the first one found
         assert res["distance"] <= 0 and brute <= 0.02 * L
         return
