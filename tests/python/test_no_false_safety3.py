@@ -15,8 +15,11 @@ from hrmplan.random_scenes import SCENE3_FAMILIES, random_cluttered_scene3
 from hrmplan.scenes import write_scene_dict
 
 SEED = int(os.environ.get("HRMPLAN_TEST_SEED", "0"))
-# Two seeds per family and method in CI (the referee is numpy: a few seconds per plan).
-CASES = [(family, SEED + k) for family in SCENE3_FAMILIES for k in range(2)]
+# One seed per family and method in CI (the referee is numpy: seconds to a minute per plan on
+# mesh scenes); the long run is bench/no_false_safety3.py.
+CASES = [(family, SEED) for family in SCENE3_FAMILIES]
+# The referee samples 16 tip positions per link and certifies the clearance between them.
+SAMPLES = 16
 
 
 @pytest.mark.parametrize("method", ["dse", "expanded"])
@@ -32,7 +35,7 @@ def test_reached_3d_plans_pass_the_referee(family, seed, method, tmp_path):
         return
     plan_path = str(tmp_path / "plan.json")
     hrmplan._core.write_plan(plan_path, r.to_plan())
-    res = check_plan3(scene_path, plan_path)
+    res = check_plan3(scene_path, plan_path, samples_per_link=SAMPLES)
     assert res.ok, f"{family} seed {seed} ({method}): {res.problems}"
     assert res.first_contact is None
     assert res.extra["clearance_lower_bound"] > 0

@@ -94,7 +94,7 @@ def test_bundled_3d_scene_planned_and_checked(name, tmp_path):
     assert r.status, f"{name}: {r.message}"
     out = tmp_path / f"{name}.plan.json"
     _core.write_plan(str(out), r.to_plan())
-    res = check_plan3(path, str(out))
+    res = check_plan3(path, str(out), samples_per_link=16)  # certified between the samples
     assert res.ok, res.problems
     assert res.first_contact is None
     assert res.extra["clearance_lower_bound"] > 0
