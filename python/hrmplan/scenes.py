@@ -469,7 +469,8 @@ def build_impossible3d() -> dict:
     at its far end) closed 600 mm from its mouth by a plate whose only opening is a hole of 40 mm
     diameter on the axis: narrower than the 50 mm link. The target is on the axis 950 mm in,
     behind the plate, in the chamber that the plate, the pipe wall and the cap enclose (the
-    plate's rim is the pipe's ring there: no gap). No plan exists."""
+    plate's rim is the pipe's ring there: no gap; the hole is the 48-gon inscribed in its
+    circle, 19.96 mm from the axis at its edges' middles). No plan exists."""
     from .meshes import ring_plate, tube
 
     b = _Scene3Builder("impossible3d")
