@@ -354,7 +354,9 @@ public:
         out.closest_gap = hc;
         out.closest = pc;
       }
-      if ((++expansions & 255) == 0 && Clock::now() > deadline) {
+      // Every 8 expansions: one expansion can cost up to 26 exact point queries against meshes
+      // (milliseconds), and the clock is cheap (the time limit must hold within 10 % + 50 ms).
+      if ((++expansions & 7) == 0 && Clock::now() > deadline) {
         out.timed_out = true;
         break;
       }

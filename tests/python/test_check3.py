@@ -53,11 +53,17 @@ def test_cli_check_3d_exit_codes(tmp_path, capsys):
     assert "PASS" in out and "min clearance: 20.59" in out and "certified lower bound" in out
     assert cli.main(["check", str(SCENE3), str(PLAN3), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["ok"] is True
-    # plan still refuses 3-D scenes, with its message, writing nothing
+    # plan takes 3-D scenes (issue 10): the plan it writes passes the 3-D check
     out_plan = tmp_path / "p.json"
-    assert cli.main(["plan", str(SCENE3), "-o", str(out_plan)]) == 2
-    assert "only planar (dimension 2) scenes can be planned" in capsys.readouterr().err
-    assert not out_plan.exists()
+    assert cli.main(["plan", str(SCENE3), "-o", str(out_plan)]) == 0
+    assert "REACHED" in capsys.readouterr().out
+    assert cli.main(["check", str(SCENE3), str(out_plan)]) == 0
+    # bad input to a 3-D plan is still exit 2, writing nothing
+    bad = tmp_path / "bad.scene.json"
+    bad.write_text(SCENE3.read_text().replace('"tolerance": 5.0', '"tolerance": -1', 1))
+    assert cli.main(["plan", str(bad), "-o", str(tmp_path / "q.json")]) == 2
+    assert "tolerance" in capsys.readouterr().err
+    assert not (tmp_path / "q.json").exists()
 
 
 # ------------------------------------------------------------------------------ building 3-D cases
