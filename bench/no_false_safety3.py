@@ -34,7 +34,7 @@ def main() -> int:
             scene_path = os.path.join(tmp, f"{family}-{seed}.scene.json")
             write_scene_dict(random_cluttered_scene3(seed, family), scene_path)
             for method in ("dse", "expanded"):
-                r = hrmplan.plan_dse(scene_path, method=method, seed=seed, time_limit=20.0)
+                r = hrmplan.plan_dse(scene_path, method=method, seed=seed, time_limit=120.0)
                 counts[(family, method, "reached" if r.status else "failed")] += 1
                 if not r.status:
                     continue

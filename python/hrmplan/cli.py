@@ -30,6 +30,11 @@ EXIT_INVALID = 1
 EXIT_BAD_INPUT = 2
 
 
+#: Default whole-job time limits of `hrmplan plan` (seconds): safety stops, not tuning knobs.
+DEFAULT_TIME_LIMIT = 10.0
+DEFAULT_TIME_LIMIT_3D = 120.0
+
+
 def subcommand(builder: Callable) -> Callable:
     """Registers a subcommand builder ``builder(subparsers) -> None``."""
     _SUBCOMMANDS.append(builder)
@@ -139,9 +144,10 @@ def _plan(sub) -> None:
                    help="dse: envelopes, obstacles at true size (default); expanded: obstacles and walls grown by "
                         "the maximum expanded size (paper Fig. 11b)")
     p.add_argument("--seed", type=int, default=0, help="seed of the reference optimiser (default 0)")
-    p.add_argument("--time-limit", type=float, default=10.0, metavar="S",
-                   help="time limit of the whole job in seconds, reading the scene included (default 10: a safety "
-                        "stop; the iteration limits end a run long before it)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help="time limit of the whole job in seconds, reading the scene included (default 10 for a "
+                        "planar scene, 120 for a 3-D one: safety stops far above what the iteration limits take, "
+                        "so that a loaded machine gives the same plans)")
     p.add_argument("--reference-time-limit", type=float, default=None, metavar="S",
                    help="an explicit budget of the reference planner in seconds (default: the rest of --time-limit)")
     p.add_argument("--max-iterations", type=int, default=20000, metavar="N", help="candidate evaluations (default 20000)")
@@ -156,6 +162,8 @@ def _plan(sub) -> None:
 
         if args.seed < 0:
             raise _core.InvalidArgument(f"[hrmplan] --seed: expected an integer >= 0, got {args.seed}")
+        if args.time_limit is None:  # a safety stop: 3-D references take seconds where planar ones take ms
+            args.time_limit = DEFAULT_TIME_LIMIT_3D if _scene_dimension(args.scene) == 3 else DEFAULT_TIME_LIMIT
         if not (math.isfinite(args.time_limit) and args.time_limit > 0):
             raise _core.InvalidArgument(f"[hrmplan] --time-limit: expected a finite number of seconds > 0, got "
                                         f"{args.time_limit}")

@@ -169,7 +169,9 @@ def run_demo3(out_dir: str, stream=None, animate: bool = True, seed: int = 1) ->
     summary: dict = {}
     written: list[str] = []
     for method in ("expanded", "dse"):
-        r = _core.plan_dse(scene, method=method, seed=seed)
+        # The 3-D reference takes seconds: a generous safety stop, so that a busy machine gives the
+        # same plan (the iteration limits end the search).
+        r = _core.plan_dse(scene, method=method, seed=seed, time_limit=120.0)
         plan = r.to_plan()
         out = os.path.join(out_dir, f"cavity3d-{method}.plan.json")
         _core.write_plan(out, plan)

@@ -27,7 +27,7 @@ SAMPLES = 16
 def test_reached_3d_plans_pass_the_referee(family, seed, method, tmp_path):
     scene_path = str(tmp_path / f"{family}-{seed}.scene.json")
     write_scene_dict(random_cluttered_scene3(seed, family), scene_path)
-    r = hrmplan.plan_dse(scene_path, method=method, seed=seed, time_limit=20.0)
+    r = hrmplan.plan_dse(scene_path, method=method, seed=seed, time_limit=120.0)
     assert r.message or r.status  # a failed plan says why
     if family == "impossible3":
         assert not r.status, "a plan through an impossible scene"

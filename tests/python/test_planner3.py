@@ -19,6 +19,9 @@ from hrmplan.check3 import check_plan3
 DATA = os.path.join(os.path.dirname(__file__), "..", "data")
 STRUT_GATE = os.path.join(DATA, "strut-gate.scene.json")
 STRUT_GATE_PLAN = os.path.join(DATA, "strut-gate.plan.json")
+# A generous safety stop for 3-D runs (the 3-D reference takes seconds on a loaded machine): the
+# iteration limits, not the clock, end every run here.
+LIMIT = 120.0
 
 
 def _reference():
@@ -50,7 +53,7 @@ def test_plan_local_3d_passes_the_referee(tmp_path):
 
 
 def test_plan_dse_3d_whole_pipeline(tmp_path):
-    r = hrmplan.plan_dse(STRUT_GATE)
+    r = hrmplan.plan_dse(STRUT_GATE, time_limit=LIMIT)
     assert isinstance(r, _core.PlannerResult3)
     assert r.status, r.message
     assert r.reference.shape[1] == 3
@@ -90,7 +93,7 @@ FEASIBLE3 = ["cavity3d", "pipe3d", "cavity_extruded"]
 @pytest.mark.parametrize("name", FEASIBLE3)
 def test_bundled_3d_scene_planned_and_checked(name, tmp_path):
     path = bundled_scene_path(name)
-    r = hrmplan.plan_dse(path, method="dse", seed=1)
+    r = hrmplan.plan_dse(path, method="dse", seed=1, time_limit=LIMIT)
     assert r.status, f"{name}: {r.message}"
     out = tmp_path / f"{name}.plan.json"
     _core.write_plan(str(out), r.to_plan())
@@ -102,13 +105,13 @@ def test_bundled_3d_scene_planned_and_checked(name, tmp_path):
 
 
 def test_cavity3d_needs_the_envelopes():
-    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), method="expanded", seed=1)
+    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), method="expanded", seed=1, time_limit=LIMIT)
     assert not r.status
     assert "expanded size" in r.message
 
 
 def test_cavity3d_leaves_the_floor_only_near_the_end():
-    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=1)
+    r = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=1, time_limit=LIMIT)
     assert r.status, r.message
     z = r.path[:, 2] - r.path[0, 2]
     off = np.nonzero(np.abs(z) > 1e-6 * r.robot.link_length)[0]
@@ -127,8 +130,8 @@ def test_impossible3d_fails_within_its_time_limit():
 
 
 def test_same_seed_same_3d_plan():
-    a = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3)
-    b = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3)
+    a = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3, time_limit=LIMIT)
+    b = hrmplan.plan_dse(bundled_scene_path("cavity3d"), seed=3, time_limit=LIMIT)
     assert str(a.status) == str(b.status)
     assert np.array_equal(a.path, b.path)
     assert np.array_equal(a.reference, b.reference)
