@@ -261,30 +261,13 @@ struct PlanarSpace : SpaceValues {
     const FollowTheLeaderd motion(pts, links, L);
     const double S = motion.length();
     const int samples = std::max(2, int(std::ceil(S / L * 64)));
-    double self = kInf;
     for (int k = 0; k <= samples; ++k) {
       const double s = S * k / samples;
       if ((k & 255) == 255 && late()) return late_msg(detail::concat("motion sample at tip arc ", fmt(s), " of ", fmt(S)));
       const Eigen::VectorXd q = motion.joints(s);
       jmax = std::max(jmax, q.cwiseAbs().maxCoeff());
     }
-    // Self clearance certified between samples (every L/32 of tip travel), node step by node step.
-    if (hw > 0)
-      for (int i = links; i + 1 < n; ++i) {
-        if ((i & 15) == 0 && late()) return late_msg(detail::concat("self-clearance check at node index ", i, " of ", n));
-        const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
-        const int steps = std::max(2, int(std::ceil((x1 - x0) / L * 32)));
-        const double d = detail::certified_self_clearance(path, x0, x1, hw, 0.0, steps);
-        if (d == d) self = std::min(self, d);
-      }
-    res.max_joint_angle = jmax;
-    res.min_self_clearance = self;
-    if (!(h.distance > 0))
-      return detail::concat("the motion comes within ", fmt(h.distance, 3), " of ", describe(h.shape), " near ",
-                            fmt_point(h.on_shape));
-    if (jmax > limit + 1e-9) return detail::concat("a joint bends ", jmax, " rad along the motion, above the limit ", limit);
-    if (!(self > 0)) return detail::concat("non-neighbour links come within ", fmt(self, 3), " of each other");
-    return "";
+    return verify_self_and_verdict(*this, path, h, jmax, "a joint", res, late_msg);
   }
 };
 

@@ -313,23 +313,7 @@ struct Space3 : SpaceValues {
     } catch (const InvalidArgument& e) {
       return std::string("the arm joints are undefined along the motion: ") + e.what();
     }
-    double self = kInf;
-    if (hw > 0)
-      for (int i = links; i + 1 < n; ++i) {
-        if ((i & 15) == 0 && late()) return late_msg(detail::concat("self-clearance check at node index ", i, " of ", n));
-        const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
-        const int steps = std::max(2, int(std::ceil((x1 - x0) / L * 32)));
-        const double d = detail::certified_self_clearance(path, x0, x1, hw, 0.0, steps);
-        if (d == d) self = std::min(self, d);
-      }
-    res.max_joint_angle = jmax;
-    res.min_self_clearance = self;
-    if (!(h.distance > 0))
-      return detail::concat("the motion comes within ", fmt(h.distance, 3), " of ", describe(h.shape), " near ",
-                            fmt_point(h.on_shape));
-    if (jmax > limit + 1e-9) return detail::concat("an arm joint bends ", jmax, " rad along the motion, above the limit ", limit);
-    if (!(self > 0)) return detail::concat("non-neighbour links come within ", fmt(self, 3), " of each other");
-    return "";
+    return verify_self_and_verdict(*this, path, h, jmax, "an arm joint", res, late_msg);
   }
 };
 

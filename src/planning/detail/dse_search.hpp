@@ -753,6 +753,34 @@ void quality_figures(const Sp& su, const typename Sp::Path& path, typename Sp::R
   if (res.max_joint_angle == res.max_joint_angle) res.joint_limit_margin = su.limit - res.max_joint_angle;
 }
 
+/// The end of a Space's verify_motion(): the self clearance certified between samples (every
+/// L/32 of tip travel), node step by node step, then the verdict on the sweep's clearance `h`,
+/// the largest joint angle `jmax` ("a joint" / "an arm joint": `joint_word`) and self-overlap.
+/// `late_msg(where)` is the message when the time limit ends the verification. "" when valid.
+template <class Sp, class LateMsg>
+std::string verify_self_and_verdict(const Sp& su, const typename Sp::Path& path, const Hit<typename Sp::V>& h,
+                                    double jmax, const char* joint_word, typename Sp::Result& res, LateMsg&& late_msg) {
+  const int n = path.nodes();
+  double self = kInf;
+  if (su.hw > 0)
+    for (int i = su.links; i + 1 < n; ++i) {
+      if ((i & 15) == 0 && su.late()) return late_msg(detail::concat("self-clearance check at node index ", i, " of ", n));
+      const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
+      const int steps = std::max(2, int(std::ceil((x1 - x0) / su.L * 32)));
+      const double d = certified_self_clearance(path, x0, x1, su.hw, 0.0, steps);
+      if (d == d) self = std::min(self, d);
+    }
+  res.max_joint_angle = jmax;
+  res.min_self_clearance = self;
+  if (!(h.distance > 0))
+    return detail::concat("the motion comes within ", fmt(h.distance, 3), " of ", su.describe(h.shape), " near ",
+                          fmt_point(h.on_shape));
+  if (jmax > su.limit + 1e-9)
+    return detail::concat(joint_word, " bends ", jmax, " rad along the motion, above the limit ", su.limit);
+  if (!(self > 0)) return detail::concat("non-neighbour links come within ", fmt(self, 3), " of each other");
+  return "";
+}
+
 /// The result fields every run starts with.
 template <class Result, class SceneT>
 void fill_common(Result& r, const SceneT& scene, const PlannerOptions& opt) {
