@@ -21,6 +21,15 @@ using V3 = Eigen::Vector3d;
 
 namespace {
 
+// A safety stop far above what the iteration limits take (the sanitizer build is ~10x slower
+// than Release): no outcome here races the clock.
+constexpr double kSafetyStop = 600.0;
+hrmplan::ReferenceOptions safe() {
+  hrmplan::ReferenceOptions o;
+  o.time_limit = kSafetyStop;
+  return o;
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 // Brute-force signed distance from p to the obstacles (closed forms of brute3.hpp; meshes by
@@ -148,6 +157,7 @@ TEST_CASE("the extruded planar cavity: a path is found and stays on the base pla
   const auto [scene, shapes] = extruded(test::cavity_scene(), 600.0);
   const CollisionWorld3 world(shapes);
   ReferenceOptions o;
+  o.time_limit = kSafetyStop;
   o.seed = 3;
   const ReferenceResult3 r = plan_reference_path(scene, world, o);
   INFO(r.message);
@@ -166,6 +176,7 @@ TEST_CASE("strut-gate: the path leaves the base plane only within the reach of i
   const CollisionWorld3 world(scene);
   for (auto method : {ReferenceMethod::grid, ReferenceMethod::automatic}) {
     ReferenceOptions o;
+    o.time_limit = kSafetyStop;
     o.method = method;
     o.seed = 1;
     const ReferenceResult3 r = plan_reference_path(scene, world, o);
@@ -180,6 +191,7 @@ TEST_CASE("same seed, same path (bitwise) when the iteration limit ends the run"
   const Scene3 scene = read_scene3(dir() + "/strut-gate.scene.json");
   const CollisionWorld3 world(scene);
   ReferenceOptions o;
+  o.time_limit = kSafetyStop;
   o.seed = 7;
   o.max_iterations = 15;
   o.method = ReferenceMethod::psabc;
@@ -208,7 +220,7 @@ TEST_CASE("a closed corridor: found = false, 'no corridor', without the time lim
     }
   const CollisionWorld3 world(shapes);
   ReferenceOptions o;
-  o.time_limit = 30;
+  o.time_limit = kSafetyStop;
   const ReferenceResult3 r = plan_reference_path(scene, world, o);
   CHECK_FALSE(r.found);
   INFO(r.message);
@@ -218,7 +230,7 @@ TEST_CASE("a closed corridor: found = false, 'no corridor', without the time lim
 
 TEST_CASE("targets the base-plane rule makes unreachable", "[reference3]") {
   ReferenceOptions o;
-  o.time_limit = 30;
+  o.time_limit = kSafetyStop;
   SECTION("high above the plane, in free space") {
     const Scene3 scene = open_scene(V3(0, 0, 0), V3(800, 0, 1200));
     const CollisionWorld3 world(std::vector<Shape3>{Sphere{V3(2000, 2000, 0), 10}});
@@ -261,6 +273,7 @@ TEST_CASE("a start backbone that leaves the plane spends reach: the whole refere
   const V3 tip = scene.start_backbone.row(8).transpose();
   const CollisionWorld3 world(std::vector<Shape3>{Sphere{V3(0, 2000, 0), 10}});
   ReferenceOptions o;
+  o.time_limit = kSafetyStop;
   scene.target = tip + V3(120, 60, 0);  // 0.9 x 8 L - 6 L = 154.2 left
   const ReferenceResult3 r = plan_reference_path(scene, world, o);
   INFO(r.message);
@@ -280,7 +293,7 @@ TEST_CASE("a large tip ball (the expanded baseline's size) is planned clear of e
   std::vector<Shape3> shapes;
   for (double y : {-300.0, 0.0, 300.0}) shapes.push_back(Cylinder{V3(600, y, 0), V3::UnitZ(), 40.0, 400.0});
   const CollisionWorld3 world(shapes);
-  const ReferenceResult3 r = plan_reference_path(scene, world, {});
+  const ReferenceResult3 r = plan_reference_path(scene, world, safe());
   INFO(r.message);
   check_path(scene, world, r);
   CHECK(r.tip_radius == Approx(89.25 + 0.02 * 128.5));
@@ -303,11 +316,11 @@ TEST_CASE("a large tip ball (the expanded baseline's size) is planned clear of e
   const CollisionWorld3 tight_world(tight);
   Scene3 small = scene;
   small.robot.half_width = 25.0;
-  const ReferenceResult3 ok = plan_reference_path(small, tight_world, {});
+  const ReferenceResult3 ok = plan_reference_path(small, tight_world, safe());
   INFO(ok.message);
   check_path(small, tight_world, ok);
   ReferenceOptions o;
-  o.time_limit = 60;
+  o.time_limit = kSafetyStop;
   const ReferenceResult3 t = plan_reference_path(scene, tight_world, o);
   INFO(t.message);
   CHECK_FALSE(t.found);
@@ -318,16 +331,17 @@ TEST_CASE("3-D reference: bad input is rejected with named values", "[reference3
   Scene3 scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
   const CollisionWorld3 world(std::vector<Shape3>{});
   scene.start_backbone(1, 2) = 1.0;  // first segment off the plane (and not L long)
-  CHECK_THROWS_AS(plan_reference_path(scene, world, {}), InvalidArgument);
+  CHECK_THROWS_AS(plan_reference_path(scene, world, safe()), InvalidArgument);
   scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
   scene.target.x() = std::nan("");
-  CHECK_THROWS_WITH(plan_reference_path(scene, world, {}), Catch::Contains("target"));
+  CHECK_THROWS_WITH(plan_reference_path(scene, world, safe()), Catch::Contains("target"));
   scene = open_scene(V3(0, 0, 0), V3(500, 0, 0));
   ReferenceOptions o;
+  o.time_limit = kSafetyStop;
   o.population = 1;
   CHECK_THROWS_WITH(plan_reference_path(scene, world, o), Catch::Contains("options.population"));
   // An empty world: the straight way, on the plane.
-  const ReferenceResult3 r = plan_reference_path(scene, world, {});
+  const ReferenceResult3 r = plan_reference_path(scene, world, safe());
   check_path(scene, world, r);
   CHECK(r.floor_arc == Approx(r.length));
 }
