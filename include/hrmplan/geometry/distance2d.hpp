@@ -83,7 +83,12 @@ Closest2<Scalar> segment_segment(const Vec2<Scalar>& a0, const Vec2<Scalar>& a1,
       const Scalar t = ((b0.x() - a0.x()) * db.y() - (b0.y() - a0.y()) * db.x()) / den;
       x = a0 + std::clamp(t, Scalar(0), Scalar(1)) * da;
     } else {
-      x = point_segment(a0, b0, b1).distance == Scalar(0) ? a0 : b0;
+      // Parallel (collinear) overlap: the endpoint nearest the other segment (one of the four
+      // lies on it; a0 and b0 alone can both miss it, as for [0, 2] and [3, 1]).
+      const Scalar e[4] = {point_segment(a0, b0, b1).distance, point_segment(a1, b0, b1).distance,
+                           point_segment(b0, a0, a1).distance, point_segment(b1, a0, a1).distance};
+      const int k = int(std::min_element(e, e + 4) - e);
+      x = k == 0 ? a0 : k == 1 ? a1 : k == 2 ? b0 : b1;
     }
     return {Scalar(0), x, x};
   }
