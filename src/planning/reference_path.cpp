@@ -56,7 +56,15 @@ struct Aabb {
     lo = lo.cwiseMin(b.lo);
     hi = hi.cwiseMax(b.hi);
   }
-  /// Distance between two boxes (0 when they overlap): a lower bound of any distance between contents.
+  /// A lower bound of the signed distance from anything in the query box to a primitive in this
+  /// box: the gap when the boxes are apart, -inf when they overlap (the query may then lie inside
+  /// a solid, below 0). Pruning by gap() alone skipped every primitive once the best value so far
+  /// was 0 (a tip radius of 0): a segment through a circle was then "free".
+  double bound(const V& qlo, const V& qhi) const {
+    const double g = gap(qlo, qhi);
+    return g > 0 ? g : -kInf;
+  }
+  /// Distance between two boxes (0 when they overlap): a lower bound of any unsigned distance between contents.
   double gap(const V& qlo, const V& qhi) const {
     const double dx = std::max({0.0, lo.x() - qhi.x(), qlo.x() - hi.x()});
     const double dy = std::max({0.0, lo.y() - qhi.y(), qlo.y() - hi.y()});
@@ -165,7 +173,7 @@ public:
   double point_distance(const V& p, int* which = nullptr) const {
     double best = kInf;
     for (std::size_t i = 0; i < prims.size(); ++i) {
-      if (prims[i].box.gap(p, p) >= best) continue;
+      if (prims[i].box.bound(p, p) >= best) continue;
       const double d = prims[i].point(p);
       if (d < best) {
         best = d;
@@ -181,7 +189,7 @@ public:
     const V lo = p.cwiseMin(q), hi = p.cwiseMax(q);
     double best = cutoff;
     for (std::size_t i = 0; i < prims.size(); ++i) {
-      if (prims[i].box.gap(lo, hi) >= best) continue;
+      if (prims[i].box.bound(lo, hi) >= best) continue;
       const double d = prims[i].seg(p, q);
       if (d < best) {
         best = d;
@@ -739,6 +747,13 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
   if (!grid_path.empty()) {
     grid_cost = eval(grid_path);
     res.grid_cost = grid_cost.total;
+    // The grid's edges are proven free, so this never fires; it keeps a bug in a proof from
+    // becoming a reference through an obstacle.
+    if (!grid_cost.feasible) {
+      grid_message = detail::concat("the grid path failed its exact check (min distance ", exact_min_distance(world, grid_path),
+                                    ", tip radius ", r, "): a bug, please report it");
+      grid_path.clear();
+    }
   }
 
   std::vector<V> best_path;

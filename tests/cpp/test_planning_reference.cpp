@@ -8,6 +8,7 @@
 #include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -186,6 +187,55 @@ TEST_CASE("a wall across the cavity: found = false, promptly, saying why", "[ref
     REQUIRE(dt < o.time_limit + 0.2);
     REQUIRE(r.time_ms == Approx(1e3 * dt).margin(50.0));
   }
+}
+
+TEST_CASE("a tip disc of radius 0 (no width, no margin) still keeps the path out of the obstacles", "[reference]") {
+  // The pruning of segment queries once took a box gap of 0 as a bound of 0: with a tip radius of
+  // 0 every primitive was skipped and coarse-grid edges, shortcuts and fillets through circles
+  // were "free" (found by fuzz_planner; 69 of 250 such paths entered a circle).
+  auto rng = hrmplan::test::make_rng(31);
+  int found = 0;
+  const int cases = hrmplan::test::kSanitized ? 60 : 300;
+  for (int t = 0; t < cases; ++t) {
+    Scene s;
+    s.robot.links = 2;
+    s.robot.link_length = 1.0;
+    s.robot.half_width = 0.0;
+    s.robot.joint_limit = 1.5;
+    s.start_backbone.resize(3, 2);
+    s.start_backbone << -5, 0, -4, 0, -3, 0;
+    s.target = V(4 + hrmplan::test::uniform(rng, -1, 1), hrmplan::test::uniform(rng, -2, 2));
+    s.tolerance = 0.04;
+    for (int k = 0; k < 4; ++k)
+      s.obstacles.emplace_back(hrmplan::Circle{V(hrmplan::test::uniform(rng, -3, 3), hrmplan::test::uniform(rng, -2.5, 2.5)),
+                                               hrmplan::test::uniform(rng, 0.5, 1.0)});
+    ReferenceOptions o = options(ReferenceMethod(t % 3));
+    o.tip_margin = 0.0;
+    o.max_grid_cells = 100 + 50 * (t % 5);  // coarse grids: cells larger than the gaps
+    o.max_iterations = t % 4;
+    o.population = 4;
+    const ReferenceResult r = hrmplan::plan_reference_path(s, o);
+    CAPTURE(t, r.message);
+    REQUIRE(r.tip_radius == 0.0);
+    if (!r.found) {
+      REQUIRE_FALSE(r.message.empty());
+      continue;
+    }
+    ++found;
+    // Independent: the waypoints' segments against the circles in closed form.
+    double d = INFINITY;
+    for (Eigen::Index k = 0; k + 1 < r.waypoints.rows(); ++k) {
+      const V a = r.waypoints.row(k).transpose(), b = r.waypoints.row(k + 1).transpose();
+      for (const auto& o2 : s.obstacles) {
+        const auto& c = std::get<hrmplan::Circle>(o2);
+        const double u = std::clamp((c.center - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        d = std::min(d, (a + u * (b - a) - c.center).norm() - c.radius);
+      }
+    }
+    REQUIRE(d >= 0.0);
+    REQUIRE(r.min_distance == Approx(d).margin(1e-9));
+  }
+  REQUIRE(found >= cases / 2);  // most of them are found (250 of 300 when this was written)
 }
 
 TEST_CASE("target inside an obstacle or too close to a wall", "[reference]") {

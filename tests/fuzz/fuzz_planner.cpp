@@ -353,6 +353,29 @@ void check_plan_result(const hrmplan::Scene& sc, const hrmplan::PlannerOptions& 
              w + ": sweep clearance " + str(c.distance) + " above the sampled true clearance " + str(truth));
 }
 
+// The raw numbers of a scene the writer refuses (an invalid polygon, say), for reproducing it.
+void dump_scene(const hrmplan::Scene& sc) {
+  auto rows = [](const char* what, const hrmplan::Points2& p) {
+    std::fprintf(stderr, "  %s:", what);
+    for (Eigen::Index i = 0; i < p.rows(); ++i) std::fprintf(stderr, " [%.17g, %.17g]", p(i, 0), p(i, 1));
+    std::fprintf(stderr, "\n");
+  };
+  const auto& rb = sc.robot;
+  std::fprintf(stderr, "  robot: links %d L %.17g hw %.17g limit %.17g; target [%.17g, %.17g] tolerance %.17g\n", rb.links,
+               rb.link_length, rb.half_width, rb.joint_limit, sc.target.x(), sc.target.y(), sc.tolerance);
+  rows("start", sc.start_backbone);
+  for (const auto& o : sc.obstacles) {
+    if (const auto* c = std::get_if<hrmplan::Circle>(&o))
+      std::fprintf(stderr, "  circle [%.17g, %.17g] r %.17g\n", c->center.x(), c->center.y(), c->radius);
+    else rows("polygon", std::get<hrmplan::Polygon>(o).points);
+  }
+  for (const auto& w : sc.walls) {
+    if (const auto* a = std::get_if<hrmplan::Arc>(&w))
+      std::fprintf(stderr, "  arc [%.17g, %.17g] r %.17g from %.17g to %.17g\n", a->center.x(), a->center.y(), a->radius, a->start, a->end);
+    else rows("polyline", std::get<hrmplan::Polyline>(w).points);
+  }
+}
+
 void run(const hrmplan::Scene& sc, FuzzedDataProvider& in) {
   hrmplan::PlannerOptions po;
   hrmplan::ReferenceOptions ro;
@@ -361,7 +384,8 @@ void run(const hrmplan::Scene& sc, FuzzedDataProvider& in) {
     try {
       std::fprintf(stderr, "scene:\n%s\n", hrmplan::format_scene(sc).c_str());
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "scene (not writable: %s)\n", e.what());
+      std::fprintf(stderr, "scene (not writable: %s):\n", e.what());
+      dump_scene(sc);
     }
     std::fprintf(stderr, "reference %s iters %d pop %d waypoints %d cells %d tip_margin %g; planner %s iters %lld backtracks %d "
                  "nodes %d tries %d dtheta %g look_ahead %d/%d verify %d margin %g sweep_tol %g\n",
