@@ -44,7 +44,11 @@ public:
   /// A proof that the segment [a, b] stays at least `cutoff` from every obstacle: bisection in
   /// which a piece of half-length l around a point at distance d >= cutoff + l is free
   /// (Lipschitz). Returns `cutoff` when proven, otherwise a value < cutoff (a point distance
-  /// below it, or, where the bisection reached 1e-9 link_length without a verdict, a lower bound).
+  /// below it, or, where the bisection reached 1e-9 link_length or kMaxProofQueries point
+  /// queries without a verdict, a lower bound of the piece it stopped at). The query limit
+  /// bounds the work: a segment that stays only slightly more than `cutoff` away along its
+  /// length (a path along a pipe's axis) needs ~length / excess queries to prove, which cost
+  /// seconds against meshes; such a segment counts as not free (conservative), whatever the clock.
   double segment_distance(const V& a, const V& b, double cutoff) const {
     const double len = (b - a).norm();
     struct Piece {
@@ -54,13 +58,15 @@ public:
     Piece stack[96];
     int top = 0;
     stack[top++] = {0.0, 1.0, 0};
+    int queries = 0;
     while (top > 0) {
       const Piece pc = stack[--top];
       const double tm = 0.5 * (pc.t0 + pc.t1), hl = 0.5 * (pc.t1 - pc.t0) * len;
       const double d = point_distance(V(a + tm * (b - a)), cutoff + hl);
+      ++queries;
       if (d >= cutoff + hl) continue;
       if (d < cutoff) return d;
-      if (pc.depth >= 60 || hl < 1e-9 * L_) return d - hl;
+      if (pc.depth >= 60 || hl < 1e-9 * L_ || queries >= kMaxProofQueries) return d - hl;
       stack[top++] = {tm, pc.t1, pc.depth + 1};
       stack[top++] = {pc.t0, tm, pc.depth + 1};
     }
@@ -107,6 +113,8 @@ public:
   }
 
   const CollisionWorld3& world() const { return w_; }
+
+  static constexpr int kMaxProofQueries = 1024;
 
 private:
   const CollisionWorld3& w_;

@@ -8,10 +8,12 @@
 #include "hrmplan/planning/reference_path3.hpp"
 
 #include "support/brute3.hpp"
+#include "support/random.hpp"
 #include "support/reference_scenes.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -325,6 +327,31 @@ TEST_CASE("a large tip ball (the expanded baseline's size) is planned clear of e
   INFO(t.message);
   CHECK_FALSE(t.found);
   CHECK(t.message.rfind("no corridor", 0) == 0);
+}
+
+TEST_CASE("pipe3d with a tip ball nearly the pipe's size: found, and within a time limit", "[reference3]") {
+  // The expanded baseline's ball (89.25 + 2.57) along the pipe's axis: the shortcut's segment
+  // proofs then run at a clearance barely above the cutoff along their whole length, which once
+  // took a second of point queries each and, with the clock read every 64th extension only, a
+  // 0.5 s limit ended after 9.5 s. Each proof is now bounded by a query count (not the clock).
+  Scene3 scene = std::get<Scene3>(read_any_scene(std::string(HRMPLAN_SCENES_DIR) + "/pipe3d.scene.json"));
+  scene.robot.half_width = 89.25;
+  const CollisionWorld3 world(scene);
+  ReferenceOptions o = safe();
+  o.method = ReferenceMethod::grid;
+  const ReferenceResult3 r = plan_reference_path(scene, world, o);
+  INFO(r.message);
+  check_path(scene, world, r);
+  // The limit (a clock test): 1.1 x limit + 50 ms is the bug line, plus room for a loaded machine.
+  for (ReferenceMethod m : {ReferenceMethod::grid, ReferenceMethod::automatic}) {
+    o.method = m;
+    o.time_limit = 0.5;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ReferenceResult3 q = plan_reference_path(scene, world, o);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CAPTURE(to_string(m), dt, q.message);
+    CHECK(dt < 1.1 * o.time_limit + 0.05 + (test::kSanitized ? 3.0 : 0.3));
+  }
 }
 
 TEST_CASE("3-D reference: bad input is rejected with named values", "[reference3]") {

@@ -148,8 +148,11 @@ Path<N> shortcut(const World& world, const Path<N>& in, double r, double band, d
   while (i + 1 < in.size()) {
     std::size_t j = i + 1;
     double stretch = std::min(cl[i], cl[j]);
-    // Past the deadline, stop extending: every kept edge is already free (grid edges are).
-    while (j + 1 < in.size() && ((j & 63) != 0 || Clock::now() <= deadline)) {
+    // Past the deadline, stop extending: every kept edge is already free (grid edges are). The
+    // clock is read before every extension: one segment proof against meshes can cost
+    // milliseconds, and reading it only every 64th j never read it when extensions kept failing
+    // early (pipe3d's grown reference overran a 0.5 s limit by 10 s here).
+    while (j + 1 < in.size() && Clock::now() <= deadline) {
       const double need = std::max(r, std::min(r + band, std::min(stretch, cl[j + 1])) - slack);
       if (!(world.segment_distance(in[i], in[j + 1], need) >= need)) break;
       stretch = std::min(stretch, cl[j + 1]);
