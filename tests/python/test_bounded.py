@@ -293,3 +293,22 @@ def test_one_time_limit_bounds_reading_and_planning_a_50000_vertex_outline(metho
     code, t = timed(cli.main, ["plan", str(src), "-o", str(out), "--method", method, "--time-limit", "1",
                                "--max-iterations", str(10**8)])
     assert code in (0, 1) and t < 1.2, (code, t)
+
+
+SCENES3 = ["cavity3d", "pipe3d", "cavity_extruded", "impossible3d"]
+
+
+@pytest.mark.parametrize("method", ["dse", "expanded"])
+@pytest.mark.parametrize("name", SCENES3)
+def test_one_time_limit_bounds_every_bundled_3d_scene(name, method, tmp_path):
+    # A limit test (issue 11): reading the scene and its meshes, the 3-D reference and the local
+    # planner within the limit, reached or failed. pipe3d's grown reference once took 9.5 s with a
+    # 0.5 s limit (its shortcut read the clock every 64th extension only, and one segment proof
+    # along the pipe's axis took a second of point queries). 1.1 x limit + 50 ms is the bug
+    # line; the 0.25 s beyond it leaves room for a loaded machine.
+    src = hrmplan.scenes.bundled_scene_path(name)
+    out = tmp_path / "p.plan.json"
+    for limit in (0.2, 1.0):
+        p, t = timed(hrmplan.plan_file, src, out, method=method, time_limit=limit, max_iterations=10**8)
+        assert t < 1.1 * limit + 0.05 + 0.25, (limit, t, p.message)
+        assert p.status or p.message
