@@ -175,10 +175,12 @@ class Counter:
         sys.setswitchinterval(self.old)
 
 
-def assert_runs_during(f, min_seconds=0.03, prepare=None):
+def assert_runs_during(f, min_seconds=0.03, prepare=None, attempts=3):
     """Runs f() while a thread counts; the counter must advance in the middle 60 % of the call.
     With `prepare`, the call is f(prepare(k)) (the input made outside the timed call), k doubled
-    until the call lasts min_seconds."""
+    until the call lasts min_seconds. A call that holds the GIL fails every attempt; up to
+    `attempts` calls are made because beside two CPU-bound processes on 2 cores (.ci/test) the
+    counter thread once got no time slice in a 0.1 s call's middle 60 ms."""
     scale = 1
     while True:
         arg = prepare(scale) if prepare else None
@@ -191,9 +193,17 @@ def assert_runs_during(f, min_seconds=0.03, prepare=None):
             break
         scale *= 2
     assert dt > min_seconds, f"the call took {dt:.4f} s: too short to tell"
-    inside = [s for s in c.stamps if t0 + 0.2 * dt < s < t1 - 0.2 * dt]
-    assert len(inside) > 0, f"the counter did not advance during a {dt:.3f} s call: the GIL was held"
-    return out
+    for attempt in range(attempts):
+        if attempt:
+            with Counter() as c:
+                t0 = time.perf_counter()
+                out = f(arg) if prepare else f()
+                t1 = time.perf_counter()
+            dt = t1 - t0
+        inside = [s for s in c.stamps if t0 + 0.2 * dt < s < t1 - 0.2 * dt]
+        if inside:
+            return out
+    raise AssertionError(f"the counter did not advance during any of {attempts} calls (the last {dt:.3f} s): the GIL was held")
 
 
 def test_planning_releases_the_gil():
