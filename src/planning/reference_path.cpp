@@ -784,21 +784,11 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
     const detail::ref::PsabcOutcome<2> po = opt.run(detail::ref::encode_seed<2>(seed_path, tip, K), lo, hi, deadline);
     res.iterations = po.iterations;
     res.evaluations = po.evaluations;
-    if (po.cost.feasible && (best_path.empty() || po.cost.total < best_cost.total)) {
-      best_path = po.best;
-      best_cost = po.cost;
-      method = "psabc";
-    } else if (!po.cost.feasible && !best_path.empty()) {
-      res.message += std::string(res.message.empty() ? "" : "; ") +
-                     "PS-ABC found no collision-free path better than the grid path; the grid path is returned";
-    }
+    detail::ref::adopt_psabc<2>(po, best_path, best_cost, method, res.message);
   }
 
   if (best_path.empty()) {
-    std::string why = grid_message;
-    if (options.method == ReferenceMethod::psabc)
-      why += (why.empty() ? "" : "; ") + std::string("PS-ABC found no collision-free path either");
-    res.message = res.message.empty() ? why : res.message + "; " + why;
+    res.message = detail::ref::not_found_message(grid_message, options.method == ReferenceMethod::psabc, res.message);
     return finish(res);
   }
   res.found = true;

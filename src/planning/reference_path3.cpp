@@ -866,21 +866,10 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     const detail::ref::PsabcOutcome<3> po = opt.run(x0, clo, chi, deadline);
     res.iterations = po.iterations;
     res.evaluations = po.evaluations;
-    if (po.cost.feasible && (best_path.empty() || po.cost.total < best_cost.total)) {
-      best_path = po.best;
-      best_cost = po.cost;
-      method = "psabc";
-    } else if (!po.cost.feasible && !best_path.empty()) {
-      res.message += std::string(res.message.empty() ? "" : "; ") +
-                     "PS-ABC found no collision-free path better than the grid path; the grid path is returned";
-    }
+    detail::ref::adopt_psabc<3>(po, best_path, best_cost, method, res.message);
   }
   if (best_path.empty()) {
-    std::string why = grid_message;
-    if (options.method == ReferenceMethod::psabc)
-      why += (why.empty() ? "" : "; ") + std::string("PS-ABC found no collision-free path either");
-    // The planner's convention: the reason first (plan_dse reads its prefix), notes after.
-    res.message = res.message.empty() ? why : why + "; " + res.message;
+    res.message = detail::ref::not_found_message(grid_message, options.method == ReferenceMethod::psabc, res.message);
     return finish(res, t0);
   }
   res.found = true;

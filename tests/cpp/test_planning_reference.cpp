@@ -238,6 +238,24 @@ TEST_CASE("a tip disc of radius 0 (no width, no margin) still keeps the path out
   REQUIRE(found >= cases / 2);  // most of them are found (250 of 300 when this was written)
 }
 
+TEST_CASE("not found: the reason comes first, notes after it", "[reference]") {
+  // The blocked cavity with its target 25 from the outer wall: the path would end at a free point
+  // within the tolerance (a note), but no corridor leads there. plan_dse reads the prefix "no
+  // corridor" to retry with a smaller tip margin; the planar planner once put the note first.
+  Scene s = hrmplan::test::blocked_cavity_scene();
+  const double a = std::atan2(s.target.y(), s.target.x());
+  s.target = (1500.0 - 25.0) * V(std::cos(a), std::sin(a));
+  for (ReferenceMethod m : {ReferenceMethod::grid, ReferenceMethod::automatic, ReferenceMethod::psabc}) {
+    ReferenceOptions o = options(m);
+    o.max_iterations = 5;
+    const ReferenceResult r = hrmplan::plan_reference_path(s, o);
+    CAPTURE(hrmplan::to_string(m), r.message);
+    REQUIRE_FALSE(r.found);
+    CHECK(r.message.rfind("no corridor wide enough for the tip disc", 0) == 0);
+    CHECK(r.message.find("within tolerance") != std::string::npos);
+  }
+}
+
 TEST_CASE("target inside an obstacle or too close to a wall", "[reference]") {
   Scene s = hrmplan::test::cavity_scene();
   s.target = std::get<hrmplan::Circle>(s.obstacles[7]).center + V(10.0, 0.0);

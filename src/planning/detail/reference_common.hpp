@@ -258,6 +258,28 @@ struct PsabcOutcome {
   int iterations = 0, evaluations = 0;
 };
 
+/// Adopts PS-ABC's path when it is feasible and cheaper than the grid path (or there is none);
+/// a PS-ABC run that found nothing feasible while the grid path stands adds a note to `notes`.
+template <int N>
+void adopt_psabc(const PsabcOutcome<N>& po, Path<N>& best_path, ReferenceCost& best_cost, std::string& method,
+                 std::string& notes) {
+  if (po.cost.feasible && (best_path.empty() || po.cost.total < best_cost.total)) {
+    best_path = po.best;
+    best_cost = po.cost;
+    method = "psabc";
+  } else if (!po.cost.feasible && !best_path.empty()) {
+    notes += std::string(notes.empty() ? "" : "; ") +
+             "PS-ABC found no collision-free path better than the grid path; the grid path is returned";
+  }
+}
+
+/// The message of a reference that was not found: the reason first (plan_dse reads its prefix,
+/// e.g. "no corridor", to decide on a retry with a smaller tip margin), earlier notes after.
+inline std::string not_found_message(std::string why, bool psabc_requested, const std::string& notes) {
+  if (psabc_requested) why += (why.empty() ? "" : "; ") + std::string("PS-ABC found no collision-free path either");
+  return notes.empty() ? why : why + "; " + notes;
+}
+
 /// The PS-ABC optimiser (reference_path.hpp) over the vector [lead, K waypoints of N
 /// coordinates]. Each coordinate has its own bounds [lo, hi] (a coordinate with lo = hi is held
 /// there exactly: the 3-D planner pins the height of waypoints on the base plane).
