@@ -201,6 +201,54 @@ def _plan(sub) -> None:
 
 
 @subcommand
+def _batch(sub) -> None:
+    p = sub.add_parser(
+        "batch", help="plan and check many scenes on all cores (or a Ray cluster), with a summary table",
+        description="Plans every scene (planar or 3-D), re-checks every reached plan with the independent referee "
+                    "(as hrmplan check), writes DIR/<name>.plan.json per scene and DIR/summary.csv / summary.json "
+                    "(status, time, clearance, check verdict). Resumes where it stopped: a scene already done with "
+                    "the same options is not planned again. Exit 0 when every scene was planned and every reached "
+                    "plan passed its check (failed plans are results), 1 when a check rejected a plan or a scene "
+                    "could not be read, 2 for bad options.")
+    p.add_argument("scenes", nargs="+", metavar="SCENE.json")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory (created)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N", help="worker processes (default: every core)")
+    p.add_argument("--ray", default=None, metavar="ADDRESS",
+                   help="run on a Ray cluster at ADDRESS ('local': start a local instance); needs hrmplan[ray]")
+    p.add_argument("--method", choices=["dse", "expanded"], default="dse", help="planner method (default dse)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every scene's planning (default 0)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help="safety stop per scene in seconds (default 10 planar, 120 for 3-D, as hrmplan plan)")
+    p.add_argument("--max-iterations", type=int, default=20000, metavar="N", help="candidate evaluations (default 20000)")
+    p.add_argument("--samples-per-link", type=int, default=None, metavar="N", help="the check's tip samples per link")
+    p.add_argument("--no-check", action="store_true", help="plan only, do not re-check the plans")
+    p.add_argument("--json", action="store_true", help="print the summary records as JSON instead of a table")
+
+    def run(args) -> int:
+        from .batch import BatchOptions, format_table, run_batch
+
+        opts = BatchOptions(method=args.method, seed=args.seed, time_limit=args.time_limit,
+                            max_iterations=args.max_iterations, check=not args.no_check,
+                            samples_per_link=args.samples_per_link)
+
+        def progress(row, done, total):
+            if not args.json:
+                print(f"[{done}/{total}] {row['scene']}: {row['status']}"
+                      + (f", check {row['check']}" if row.get("check") else ""), file=sys.stderr)
+
+        rows = run_batch(args.scenes, args.output, opts, jobs=args.jobs, ray_address=args.ray, progress=progress)
+        if args.json:
+            print(json.dumps(rows, indent=2))
+        else:
+            print(format_table(rows))
+            print(f"summary: {os.path.join(args.output, 'summary.csv')}")
+        bad = any(r["status"] == "error" or r["check"] == "INVALID" for r in rows)
+        return EXIT_INVALID if bad else EXIT_OK
+
+    p.set_defaults(run=run)
+
+
+@subcommand
 def _plot(sub) -> None:
     p = sub.add_parser("plot", help="plot a scene, optionally with a plan, to a PNG",
                        description="Draws the obstacles, walls, start backbone, target, reference and, with a "

@@ -734,10 +734,13 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
       // fits in the cell budget and, at about 4x the coarse grid's time, in the time left.
       const double hf = h / 2;
       const double coarse = seconds_since(tl);
-      if (go.timed_out || (std::ceil(ext.x() / hf) + 1) * (std::ceil(ext.y() / hf) + 1) > double(options.max_grid_cells) ||
-          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(5 * coarse)) >
-              deadline) {
-        if (!go.timed_out) grid_message += "; no time left for a finer grid";
+      if (go.timed_out) break;
+      if ((std::ceil(ext.x() / hf) + 1) * (std::ceil(ext.y() / hf) + 1) > double(options.max_grid_cells)) {
+        grid_message += detail::concat("; a finer grid (resolution ", hf, ") would exceed max_grid_cells = ", options.max_grid_cells);
+        break;
+      }
+      if (Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(5 * coarse)) > deadline) {
+        grid_message += "; no time left for a finer grid";
         break;
       }
       h = hf;
