@@ -27,6 +27,9 @@ struct TrajectoryModel {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Refinement splits an interval whose midpoint has no limit at least this tight (of the
+// margined limits): the profile is then time-optimal to within a few per cent everywhere.
+constexpr double kTightEnough = 0.98;
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
@@ -728,6 +731,18 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
       for (std::size_t q = 0; q < mid.fp.size() && !bad; ++q) {
         const double A = ev.accel_limit(int(q)) * scale / keep;
         if (std::isfinite(A) && std::abs(mid.fp[q] * u + mid.fpp[q] * xm) > A * (1 + 1e-9)) bad = true;
+      }
+      // Time-optimality: x is linear in s on an interval (constant s_ddot), so where the binding
+      // limit changes inside it (an acceleration switch, a rate curve bending away) its middle
+      // keeps below every limit. Such an interval is split too, down to L / 256, so that at
+      // every instant some limit is within a few per cent of tight.
+      if (!bad && D > L / 256) {
+        double tight = mid.xcap > 0 && std::isfinite(mid.xcap) ? std::sqrt(std::max(xm, 0.0) / mid.xcap) : 0.0;
+        for (std::size_t q = 0; q < mid.fp.size(); ++q) {
+          const double A = ev.accel_limit(int(q)) * scale;
+          if (std::isfinite(A) && A > 0) tight = std::max(tight, std::abs(mid.fp[q] * u + mid.fpp[q] * xm) / A);
+        }
+        bad = tight < kTightEnough;
       }
       if (bad) {
         split = true;

@@ -110,15 +110,14 @@ def test_base_never_moves_sideways_and_turns_only_in_place(corner):
     assert np.ptp(s_turn) == 0
 
 
-@pytest.mark.xfail(reason="known gap: s_ddot is constant per grid interval (L/16), so where the binding "
-                          "acceleration limit changes along an interval the sample in its middle uses ~86% of it; "
-                          "needs switch points inserted into the grid (issue 12 follow-up)", strict=False)
 def test_optimality_one_limit_tight_at_each_sample(corner):
     _, lim, tr, a = corner
     passages = np.array(tr.passages)
     h = 1e-7
     ratios = []
-    for t in a["t"][1:-1:7]:
+    # Every control sample (refinement splits intervals whose middle had no limit within 2 %;
+    # with a constant s_ddot per L/16 interval the middle of a switch once used ~86 %).
+    for t in a["t"][1:-1]:
         lo, mid, hi = tr.sample(t - h), tr.sample(t), tr.sample(t + h)
         r = [mid["s_dot"] / lim.tip_speed, abs(mid["base_velocity"][0]) / lim.base_speed,
              abs(mid["base_velocity"][1]) / lim.base_yaw_rate, np.abs(mid["arm_joint_rates"]).max() / lim.joint_rate,

@@ -20,7 +20,8 @@
 ///
 /// ## The timing (a TOPP forward / backward pass over s)
 /// On a grid over s (every passage a grid point, the pieces between refined where a limit's
-/// midpoint check fails), x = s_dot^2 is piecewise linear (s_ddot constant per interval, the
+/// midpoint check fails, or where the midpoint keeps more than 2 % below every limit: an
+/// acceleration switch inside the interval; down to L / 256), x = s_dot^2 is piecewise linear (s_ddot constant per interval, the
 /// scheme of toppra). Every rate limit caps x at the grid points (and, refined, at the midpoints);
 /// every acceleration limit, f_ddot = f' s_ddot + f'' s_dot^2, is imposed at both ends of each
 /// interval (from the inside, so the one-sided derivatives at passages both count). A backward
