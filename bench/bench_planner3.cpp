@@ -64,6 +64,38 @@ void BM_local3_bundled(benchmark::State& state) {
 }
 BENCHMARK(BM_local3_bundled)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
+/// The paper's Algorithm 1 alone on a bundled 3-D scene's reference: the first admissible
+/// candidate is taken (rank_candidates = 1) and the chain is not post-optimised
+/// (optimize_moves = 0), without the final verification; the default planner adds the ranking by
+/// the objective and the post-optimisation (issue 15) on top of this.
+void BM_local3_first_fit(benchmark::State& state) {
+  const std::string name = kBundled3[state.range(0)];
+  const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
+  const hrmplan::CollisionWorld3 world(scene);
+  hrmplan::ReferenceOptions ro;
+  ro.seed = 1;
+  const hrmplan::ReferenceResult3 ref = hrmplan::reference_for_scene(scene, world, ro);
+  if (!ref) {
+    state.SkipWithError(("no reference: " + ref.message).c_str());
+    return;
+  }
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.verify = false;
+  o.rank_candidates = 1;
+  o.optimize_moves = 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    const hrmplan::PlannerResult3 r = hrmplan::plan_local(scene, world, ref.waypoints, o);
+    if (!r) state.SkipWithError(r.message.c_str());
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(name);
+  state.counters["candidates"] = double(iterations);
+}
+BENCHMARK(BM_local3_first_fit)->ArgName("scene")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
 /// The whole pipeline (3-D reference + local planning + verification) of a bundled 3-D scene,
 /// both methods (the scene's obstacles prepared once).
 void BM_pipeline3(benchmark::State& state) {
