@@ -632,11 +632,15 @@ inline void move_range(const SpaceValues& su, int n, int k, int& c0, int& c1, in
 }
 
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
-/// unchanged corner query) into `out`; false when any breaks a hard rule.
+/// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
+/// false when any breaks a hard rule, or as soon as the partial sum shows that the move cannot
+/// beat `best` (pen - old_pen >= best: penalties are >= 0, so the full sum could not either; the
+/// same comparison the caller makes, so the moves kept are the same, with fewer queries).
 template <class Sp>
 bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1, int e1,
-             std::vector<Verdict<typename Sp::V>>& out) {
+             double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
   out.clear();
+  pen = 0;
   for (int i = c0; i <= e1; ++i) {
     Verdict<typename Sp::V> v;
     if (i <= c1) {
@@ -655,6 +659,8 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
     }
     if (v.reason != Reason::none) return false;
     out.push_back(v);
+    pen += step_penalty(su, v);
+    if (!(pen - old_pen < best)) return false;
   }
   return true;
 }
@@ -706,14 +712,13 @@ int optimise_chain(const Sp& su, typename Sp::Path& path, ChainFigures<typename 
         Q.row(k) = nk.transpose();
         Q.row(k + 1) = nk1.transpose();
         --budget;
+        double pen = 0;
         try {
           const Path m(Q, su.links, su.L, NodeSpacing::any, su.alpha_max);
-          if (!recheck(su, m, fig, c0, c1, e1, figs)) continue;
+          if (!recheck(su, m, fig, c0, c1, e1, old_pen, best, figs, pen)) continue;
         } catch (const InvalidArgument&) {
           continue;  // a deflection above alpha_max
         }
-        double pen = 0;
-        for (const Verdict<V>& v : figs) pen += step_penalty(su, v);
         if (pen - old_pen < best) {
           best = pen - old_pen;
           best_P = Q;
