@@ -27,10 +27,14 @@ std::string HrmParameters::problem() const {
   constexpr double kMax = max_planar_magnitude<double>();
   if (!(std::isfinite(link_length) && link_length > 0)) return concat("link_length: must be > 0, got ", link_length);
   if (link_length > kMax) return concat("link_length: must be <= ", max_planar_magnitude_text<double>(), " (the valid range), got ", link_length);
+  if (link_length < min_planar_length<double>())
+    return concat("link_length: must be >= ", min_planar_length_text<double>(), " (the valid range), got ", link_length);
   if (tip_offset && !(std::isfinite(*tip_offset) && *tip_offset > 0))
     return concat("tip_offset: must be > 0, got ", *tip_offset);
   if (tip_offset && *tip_offset > kMax)
     return concat("tip_offset: must be <= ", max_planar_magnitude_text<double>(), " (the valid range), got ", *tip_offset);
+  if (tip_offset && *tip_offset < min_planar_length<double>())
+    return concat("tip_offset: must be >= ", min_planar_length_text<double>(), " (the valid range), got ", *tip_offset);
   if (!pair_orders.empty() && int(pair_orders.size()) != universal_joints)
     return concat("pair_axes: expected ", universal_joints, " pairs (one per universal joint), got ", pair_orders.size());
   for (std::size_t k = 0; k < pair_orders.size(); ++k)

@@ -71,6 +71,22 @@ TEST_CASE("robot lengths beyond the valid range are rejected", "[hardening]") {
   hrmplan::HrmParameters p = hrmplan::HrmParameters::paper();
   p.tip_offset = 1e80;
   CHECK_THAT(p.problem(), Catch::Contains("tip_offset: must be <= "));
+  // Too small: the squares would underflow (found by the fuzz campaign: a 1e-300 link read, then
+  // its own straight backbone failed the inverse's spacing check).
+  CHECK_THAT(message_of([] { hrmplan::parse_robot_json(R"({"format": "hrmplan-robot/1", "link_length": 1e-300})", "r.json"); }),
+             Catch::Contains("r.json: link_length: must be >= 1e-75 (the valid range), got 1e-300"));
+  p = hrmplan::HrmParameters::paper();
+  p.tip_offset = 1e-80;
+  CHECK_THAT(p.problem(), Catch::Contains("tip_offset: must be >= 1e-75"));
+  // The smallest accepted link: the straight arm's backbone inverts to q = 0.
+  p = hrmplan::HrmParameters::paper();
+  p.link_length = 1e-75;
+  p.tip_offset = 1e-75;
+  INFO(p.problem());
+  REQUIRE(p.problem().empty());
+  const hrmplan::Hrmd arm(p);
+  const hrmplan::Hrmd::JointVector q0 = hrmplan::Hrmd::JointVector::Zero(arm.num_joints());
+  CHECK(arm.joints_from_backbone(arm.backbone(q0)).cwiseAbs().maxCoeff() <= 1e-9);
 }
 
 TEST_CASE("write_robot_json is atomic: a failed write leaves the target and no temporary", "[hardening]") {

@@ -28,6 +28,29 @@ constexpr Scalar max_planar_magnitude() {
   }
 }
 
+/// Smallest accepted length where a length's square must stay a normal number (the robot's
+/// link length: its backbone inverse compares squared link lengths): the reciprocal of
+/// max_planar_magnitude, 1e-75 for double, 1e-9 for float. A link of 1e-300 once read, and
+/// its own straight backbone then failed the spacing check (the squares underflowed to 0).
+template <class Scalar>
+constexpr Scalar min_planar_length() {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return Scalar(1e-9);
+  } else {
+    return Scalar(1e-75);  // the literal, so that "1e-75" itself is accepted
+  }
+}
+
+/// min_planar_length<Scalar>() as written in messages: "1e-75" or "1e-09".
+template <class Scalar>
+constexpr const char* min_planar_length_text() {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return "1e-09";
+  } else {
+    return "1e-75";
+  }
+}
+
 /// max_planar_magnitude<Scalar>() as written in messages: "1e+75" or "1e+09".
 template <class Scalar>
 constexpr const char* max_planar_magnitude_text() {
