@@ -302,4 +302,36 @@ Returns a NodePrediction (nodes (k, 2), s (k,), status, message).)doc");
       "on ties the smallest arc length s.");
 }
 
+// The Scene overloads of plan_reference / plan_reference_path, bound after bind_io (which
+// registers Scene) so that their signatures name the type.
+void bind_reference_scene(py::module_& m) {
+  auto options_of = &reference_options;
+  const ReferenceOptions d;
+  // The same on a Scene (read_scene, parse_scene): the scene's robot, tolerance and obstacles;
+  // its own `reference`, if any, is ignored (as in C++ plan_reference_path).
+  auto plan_scene = [options_of](const Scene& scene, const std::string& method, std::uint64_t seed, double time_limit,
+                                 int max_iterations, int population, int waypoints, double tip_margin,
+                                 double clearance_band, double w_clearance, double w_turn, double w_excess,
+                                 double turn_allowance, double grid_resolution) {
+    const ReferenceOptions o = options_of(method, seed, time_limit, max_iterations, population, waypoints, tip_margin,
+                                          clearance_band, w_clearance, w_turn, w_excess, turn_allowance,
+                                          grid_resolution);
+    py::gil_scoped_release nogil;
+    return plan_reference_path(scene, o);
+  };
+#define HRMPLAN_SCENE_ARGS                                                                                             \
+  py::arg("scene"), py::kw_only(), py::arg("method") = "auto", py::arg("seed") = d.seed,                               \
+      py::arg("time_limit") = d.time_limit, py::arg("max_iterations") = d.max_iterations,                              \
+      py::arg("population") = d.population, py::arg("waypoints") = d.waypoints, py::arg("tip_margin") = d.tip_margin, \
+      py::arg("clearance_band") = d.clearance_band, py::arg("w_clearance") = d.w_clearance,                            \
+      py::arg("w_turn") = d.w_turn, py::arg("w_excess") = d.w_excess, py::arg("turn_allowance") = d.turn_allowance,   \
+      py::arg("grid_resolution") = d.grid_resolution
+  const char* scene_doc =
+      "The same on a Scene (read_scene / parse_scene): its robot, tolerance, obstacles and walls; a reference the "
+      "scene carries is ignored. Options as above.";
+  m.def("plan_reference", plan_scene, HRMPLAN_SCENE_ARGS, scene_doc);
+  m.def("plan_reference_path", plan_scene, HRMPLAN_SCENE_ARGS, "Same as plan_reference (the C++ name), on a Scene.");
+#undef HRMPLAN_SCENE_ARGS
+}
+
 }  // namespace hrmplan::python

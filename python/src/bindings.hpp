@@ -14,6 +14,7 @@ namespace py = pybind11;
 void bind_core(py::module_& m);
 void bind_cables(py::module_& m);
 void bind_reference(py::module_& m);  // bind_planning_reference.cpp
+void bind_reference_scene(py::module_& m);  // bind_planning_reference.cpp (after bind_io: Scene)
 void bind_io(py::module_& m);
 void bind_planner(py::module_& m);
 void bind_kinematics(py::module_& m);

@@ -7,6 +7,7 @@ PYBIND11_MODULE(_core, m) {
   hrmplan::python::bind_cables(m);
   hrmplan::python::bind_reference(m);
   hrmplan::python::bind_io(m);
+  hrmplan::python::bind_reference_scene(m);
   hrmplan::python::bind_planner(m);
   hrmplan::python::bind_kinematics(m);
   hrmplan::python::bind_collision3d(m);

@@ -188,3 +188,22 @@ def test_project_onto_polyline():
     assert s == pytest.approx(3.0) and d == pytest.approx(1.0) and k == 1
     np.testing.assert_allclose(q, [2, 1])
     assert shapely.__version__  # shapely is the independent checker of this file
+
+
+def test_a_scene_object_plans_as_its_arrays():
+    # plan_reference(scene) (read_scene / parse_scene) is plan_reference on the scene's arrays.
+    d = hrmplan.scenes.bundled_scene_dict("l_corner")
+    scene = hrmplan.read_scene(hrmplan.scenes.bundled_scene_path("l_corner"))
+    a = hrmplan.plan_reference(scene, seed=3, time_limit=600.0)
+    b = hrmplan.plan_reference(
+        np.array(d["start"]["backbone"]), np.array(d["target"]),
+        circles=np.array([[*o["center"], o["radius"]] for o in d["obstacles"]]),
+        polylines=[np.array(w["points"], float) for w in d["walls"]],
+        link_length=d["robot"]["link_length"], half_width=d["robot"]["half_width"],
+        joint_limit=d["robot"]["joint_limit"], tolerance=d["tolerance"], seed=3, time_limit=600.0)
+    assert a.found and b.found
+    np.testing.assert_array_equal(a.waypoints, b.waypoints)
+    assert a.cost == b.cost and a.method == b.method
+    assert hrmplan.plan_reference_path(scene, method="grid", time_limit=600.0).method == "grid"
+    with pytest.raises(hrmplan.InvalidArgument, match="method"):
+        hrmplan.plan_reference(scene, method="fast")
