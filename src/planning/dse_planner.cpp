@@ -108,8 +108,15 @@ struct PlanarSpace : SpaceValues {
 
   /// Joint angles along the step: 16 samples, refined only when the largest is near the limit
   /// (a joint changes by far less than 0.25 rad between samples 1/15 of a link apart).
+  /// Largest joint angle over the step. The joint right behind the tip covers every arc the tip
+  /// has passed; while some link still slides across the start backbone (its base point before
+  /// the start tip's arc: the tip within sqrt(2) links x L of it, chords being at least 1/sqrt(2)
+  /// of their arcs below 90 degrees), every joint of the backbone is checked too.
   double step_joint(const Path& path, double x0, double x1) const {
-    return detail::max_trailing_joint(path, x0, x1, 16, limit - 0.25);
+    double j = detail::max_trailing_joint(path, x0, x1, 16, limit - 0.25);
+    if (x0 < path.start_arc() + std::sqrt(2.0) * links * L)
+      j = std::max(j, detail::max_backbone_joint(path, x0, x1, 16, limit - 0.25));
+    return j;
   }
 
   std::string step_rule(const Path&, int) const { return ""; }

@@ -43,6 +43,69 @@ double trailing_joint(const FollowTheLeaderd& m, double x) {
   return relative_angle<double>(T - U, P - T);
 }
 
+namespace {
+
+/// Smallest cosine over every joint of the backbone with the tip at arc x (all links have length
+/// L): the most bent joint. 2 when the backbone is undefined there.
+double min_joint_cos(const FollowTheLeaderd& m, double x) {
+  const double L2 = m.link_length() * m.link_length();
+  FollowTheLeaderd::Points bb;
+  try {
+    bb = m.backbone(x - m.start_arc());
+  } catch (const InvalidArgument&) {
+    return 2.0;
+  }
+  double best = 2.0;
+  for (Eigen::Index k = 1; k + 1 < bb.rows(); ++k)
+    best = std::min(best, (bb.row(k) - bb.row(k - 1)).dot(bb.row(k + 1) - bb.row(k)) / L2);
+  return best;
+}
+
+/// Minimum of f over the two sample intervals around best_x (golden section, 24 steps).
+template <class F>
+double refine_min(F&& f, double x0, double x1, double dx, double best_x, double best) {
+  double a = std::max(x0, best_x - dx), b = std::min(x1, best_x + dx);
+  const double g = 0.6180339887498949;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int it = 0; it < 24; ++it) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = f(d);
+    }
+  }
+  return std::min({best, fc, fd});
+}
+
+}  // namespace
+
+double max_backbone_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
+  samples = std::max(samples, 2);
+  double best = 2.0, best_x = x0;
+  const double dx = (x1 - x0) / (samples - 1);
+  for (int i = 0; i < samples; ++i) {
+    const double x = i == samples - 1 ? x1 : x0 + i * dx;
+    const double c = min_joint_cos(m, x);
+    if (c < best) {
+      best = c;
+      best_x = x;
+    }
+  }
+  if (best > 1.5) return 0.0;
+  if (dx > 0 && std::acos(std::clamp(best, -1.0, 1.0)) >= refine_above)
+    best = refine_min([&](double x) { return min_joint_cos(m, x); }, x0, x1, dx, best_x, best);
+  return std::acos(std::clamp(best, -1.0, 1.0));
+}
+
 double max_trailing_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
   samples = std::max(samples, 2);
   double best = 2.0, best_x = x0;

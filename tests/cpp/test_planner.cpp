@@ -205,6 +205,47 @@ TEST_CASE("planner joints: two 80-degree corners one link apart bend a joint to 
   CHECK(refined == Approx(brute).margin(1e-6));
 }
 
+TEST_CASE("planner joints: a start backbone's own corners in series are checked as the arm moves off them", "[planner]") {
+  // The fuzz campaign's scene: a start backbone with three 81-degree corners (each within the
+  // 90-degree limit at rest). As the arm moves forward, a joint whose links straddle two of them
+  // bends to ~103 degrees. The joint right behind the tip never passes there, so the search once
+  // admitted such steps (a reached plan with verify off bent a frame's joint to 97 degrees; with
+  // verify on, the safety net called it "a planner bug").
+  Scene s;
+  s.robot = PlanarRobot{6, 128.5, 25.0061, kPi / 2};
+  s.start_backbone.resize(7, 2);
+  s.start_backbone << 257.0, -187.64061177063928, 175.58780110385362, -88.22077536514973, 58.481626038721856,
+      -35.320928847274914, 7.818980992986361, 82.77033415287177, -116.74376637366524, 51.20497389084197,
+      -105.05293482441684, -76.76210960209029, 23.16751050079901, -85.23367383801128;
+  s.target = V2(-1004.832489499201, -85.23367383801116);
+  s.tolerance = 5.14;
+  // max_backbone_joint against brute force over a motion that leaves the start straight ahead.
+  Points2 p(8, 2);
+  p.topRows(7) = s.start_backbone;
+  const V2 tip = s.start_backbone.row(6).transpose();
+  const V2 dir = (tip - V2(s.start_backbone.row(5).transpose())).normalized();
+  p.row(7) = (tip + 128.5 * dir).transpose();
+  const FollowTheLeaderd m(p, 6, 128.5);
+  const double fast = detail::max_backbone_joint(m, m.start_arc(), m.end_arc(), 16);
+  double brute = 0;
+  for (int k = 0; k <= 20000; ++k) brute = std::max(brute, m.joints(m.length() * k / 20000.0).cwiseAbs().maxCoeff());
+  CAPTURE(fast * 180 / kPi, brute * 180 / kPi);
+  CHECK(brute > kPi / 2 + 0.1);
+  CHECK(fast == Approx(brute).margin(1e-6));
+  CHECK(detail::max_trailing_joint(m, m.start_arc(), m.end_arc(), 16) < kPi / 2);  // the joint behind the tip misses it
+  // The planner: no step off this start is admissible, with or without the final verification.
+  for (bool verify : {false, true}) {
+    PlannerOptions o;
+    o.verify = verify;
+    o.time_limit = test::kGenerousSeconds;
+    const PlannerResult r = plan_dse(s, o);
+    CAPTURE(verify, r.message);
+    CHECK_FALSE(r);
+    CHECK_THAT(r.message, Catch::Contains("exceeded the joint limit along the motion"));
+    CHECK(r.message.find("planner bug") == std::string::npos);
+  }
+}
+
 TEST_CASE("planner self clearance: certified between samples against dense brute-force sampling", "[planner]") {
   // Curled random chains (self-overlap likely). A certified check may only prove a threshold the
   // dense minimum is above; plain sampling at the same points misses some overlaps (found by the

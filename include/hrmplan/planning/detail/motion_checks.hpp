@@ -21,6 +21,15 @@ double trailing_joint(const FollowTheLeaderd& motion, double x);
 double max_trailing_joint(const FollowTheLeaderd& motion, double x0, double x1, int samples = 24,
                           double refine_above = 0.0);
 
+/// Largest |joint angle| of every joint of the backbone over tip arcs x in [x0, x1] (the same
+/// sampling and refinement). The trailing joint alone covers a joint wherever a leading end
+/// passes after the tip has (follow-the-leader: the shape behind a point depends on its arc
+/// only), but not the joints whose leading end slides across the start backbone's own corners:
+/// three 81 degree corners in series bend a joint to 103 degrees as the arm moves off them
+/// (found by the fuzz campaign). 0 when no backbone is defined on the stretch.
+double max_backbone_joint(const FollowTheLeaderd& motion, double x0, double x1, int samples = 24,
+                          double refine_above = 0.0);
+
 /// Smallest distance minus 2 half_width between non-neighbour links of the backbone with the tip
 /// at arc x (from path[0]; the FollowTheLeader::backbone at s = x - start_arc); +inf when
 /// there are no such pairs, NaN when the backbone would start before path[0].
