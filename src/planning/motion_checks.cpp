@@ -119,30 +119,9 @@ double max_trailing_joint(const FollowTheLeaderd& m, double x0, double x1, int s
     }
   }
   if (best > 1.5) return 0.0;  // no joint defined on the stretch
-  if (dx > 0 && std::acos(std::clamp(best, -1.0, 1.0)) >= refine_above) {
-    // Golden-section search for the minimum cosine in the two sample intervals around the best.
-    double a = std::max(x0, best_x - dx), b = std::min(x1, best_x + dx);
-    const double g = 0.6180339887498949;
-    auto f = [&](double x) { return trailing_joint_cos(m, x); };
-    double c = b - g * (b - a), d = a + g * (b - a);
-    double fc = f(c), fd = f(d);
-    for (int it = 0; it < 24; ++it) {
-      if (fc < fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - g * (b - a);
-        fc = f(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + g * (b - a);
-        fd = f(d);
-      }
-    }
-    best = std::min({best, fc, fd});
-  }
+  // Golden-section search for the minimum cosine in the two sample intervals around the best.
+  if (dx > 0 && std::acos(std::clamp(best, -1.0, 1.0)) >= refine_above)
+    best = refine_min([&](double x) { return trailing_joint_cos(m, x); }, x0, x1, dx, best_x, best);
   return std::acos(std::clamp(best, -1.0, 1.0));
 }
 
