@@ -175,6 +175,31 @@ TEST_CASE("arc distances match sampling", "[geometry]") {
   REQUIRE(contacts > 10);
 }
 
+TEST_CASE("segment-arc: a segment passing near a small arc is not a crossing (float and double)", "[geometry]") {
+  // The fuzz campaign's case: a horizontal segment 0.0017 below a point-like arc (radius 1e-30)
+  // at scale ~120. The crossing test B^2 - A (|f|^2 - r^2) cancelled in float and found a crossing.
+  using Vf = hrmplan::Vec2<float>;
+  const Vf af(-125.44497680664062f, -117.41372680664062f), bf(-117.41372680664062f, -117.41372680664062f);
+  const Vf cf(-117.41372680664062f, -117.41202545166016f);
+  const auto gf = ArcGeometry<float>::from_angles(cf, 1e-30f, -4.6558265686035156f, -1.1232285499572754f);
+  const double truth = double(cf.y()) - double(af.y());  // the centre's height above the segment's line
+  CHECK(double(hrmplan::segment_arc<float>(af, bf, gf).distance) == Approx(truth).epsilon(1e-3));
+  // The same family in double and float: a segment at height h under a circle of radius r, with
+  // h - r from 1e-1 down to 1e-6 of the scale; the distance is h - r, never 0.
+  for (double gap : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+    const double r = 10.0, h = r + gap * 100;
+    const auto gd = ArcGeometry<double>::from_angles(V(0, h), r, 0.0, 7.0);
+    const auto d = hrmplan::segment_arc<double>(V(-100, 0), V(100, 0), gd);
+    CAPTURE(gap);
+    CHECK(d.distance == Approx(h - r).epsilon(1e-9));
+    if (gap >= 1e-4) {  // float resolves a gap of 1e-2 and more (h - r >= 64 eps_f x 100)
+      const auto gf2 = ArcGeometry<float>::from_angles(Vf(0, float(h)), float(r), 0.0f, 7.0f);
+      const auto f = hrmplan::segment_arc<float>(Vf(-100, 0), Vf(100, 0), gf2);
+      CHECK(double(f.distance) == Approx(h - r).margin(64 * 1.2e-7 * 100));
+    }
+  }
+}
+
 TEST_CASE("arc angle conventions follow formats.md", "[geometry]") {
   const V o(0, 0);
   // A negative end - start wraps counter-clockwise.

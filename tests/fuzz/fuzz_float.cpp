@@ -131,7 +131,11 @@ void fuzz_distance(FuzzedDataProvider& in) {
     }
   }
   if (!ok) return;  // unchecked templates: anything goes outside the range, but no crash / UB
-  if (verbose()) std::fprintf(stderr, "%s: float %.9g double %.17g scale %g\n", what, df, dd, scale);
+  if (verbose()) {
+    std::fprintf(stderr, "%s: float %.9g double %.17g scale %g\n", what, df, dd, scale);
+    for (int i = 0; i < 4; ++i) std::fprintf(stderr, "  p[%d] = (%.17g, %.17g)\n", i, p[i].x(), p[i].y());
+    std::fprintf(stderr, "  r = %.17g, a0 = %.17g, a1 = %.17g\n", r, a0, a1);
+  }
   FUZZ_CHECK(std::isfinite(df), std::string(what) + ": non-finite float result from in-range input");
   // Plus an absolute floor: float squares of lengths below ~1e-19 underflow (FLT_MIN ~ 1.2e-38),
   // so distances that small are resolved only to about sqrt(FLT_MIN).

@@ -244,8 +244,12 @@ Closest2<Scalar> segment_arc(const Vec2<Scalar>& a, const Vec2<Scalar>& b, const
   const Vec2<Scalar> d = b - a, f = a - arc.center;
   const Scalar A = d.squaredNorm();
   if (A > Scalar(0)) {
-    const Scalar B = f.dot(d), C = f.squaredNorm() - arc.radius * arc.radius;
-    const Scalar disc = B * B - A * C;
+    // disc = B^2 - A (|f|^2 - r^2) = A r^2 - (d x f)^2 (Lagrange's identity), written so that it
+    // does not cancel: B^2 - A |f|^2 lost the sign of disc when the segment passed within
+    // sqrt(eps) |f| of the circle (float called a segment 0.0017 from a point-like arc crossing;
+    // found by the fuzz campaign).
+    const Scalar B = f.dot(d), cr = d.x() * f.y() - d.y() * f.x();
+    const Scalar disc = A * (arc.radius * arc.radius) - cr * cr;
     if (disc >= Scalar(0)) {
       const Scalar s = sqrt(disc);
       for (Scalar t : {(-B - s) / A, (-B + s) / A}) {
