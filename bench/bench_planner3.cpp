@@ -37,14 +37,27 @@ void BM_local3_strut_gate(benchmark::State& state) {
 }
 BENCHMARK(BM_local3_strut_gate)->ArgName("verify")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+/// A bundled 3-D scene with its prepared world and its reference (planned once, seed 1).
+struct Bundled3 {
+  std::string name;
+  hrmplan::Scene3 scene;
+  hrmplan::CollisionWorld3 world;
+  hrmplan::ReferenceResult3 ref;
+  explicit Bundled3(int which)
+      : name(kBundled3[which]), scene(hrmplan::read_scene3(kScenes + "/" + name + ".scene.json")), world(scene) {
+    hrmplan::ReferenceOptions ro;
+    ro.seed = 1;
+    ref = hrmplan::reference_for_scene(scene, world, ro);
+  }
+};
+
 /// Local planning of a bundled 3-D scene on its reference (planned once, outside the timing).
 void BM_local3_bundled(benchmark::State& state) {
-  const std::string name = kBundled3[state.range(0)];
-  const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
-  const hrmplan::CollisionWorld3 world(scene);
-  hrmplan::ReferenceOptions ro;
-  ro.seed = 1;
-  const hrmplan::ReferenceResult3 ref = hrmplan::reference_for_scene(scene, world, ro);
+  const Bundled3 b(int(state.range(0)));
+  const std::string& name = b.name;
+  const hrmplan::Scene3& scene = b.scene;
+  const hrmplan::CollisionWorld3& world = b.world;
+  const hrmplan::ReferenceResult3& ref = b.ref;
   if (!ref) {
     state.SkipWithError(("no reference: " + ref.message).c_str());
     return;
@@ -69,12 +82,11 @@ BENCHMARK(BM_local3_bundled)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1,
 /// (optimize_moves = 0), without the final verification; the default planner adds the ranking by
 /// the objective and the post-optimisation (issue 15) on top of this.
 void BM_local3_first_fit(benchmark::State& state) {
-  const std::string name = kBundled3[state.range(0)];
-  const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
-  const hrmplan::CollisionWorld3 world(scene);
-  hrmplan::ReferenceOptions ro;
-  ro.seed = 1;
-  const hrmplan::ReferenceResult3 ref = hrmplan::reference_for_scene(scene, world, ro);
+  const Bundled3 b(int(state.range(0)));
+  const std::string& name = b.name;
+  const hrmplan::Scene3& scene = b.scene;
+  const hrmplan::CollisionWorld3& world = b.world;
+  const hrmplan::ReferenceResult3& ref = b.ref;
   if (!ref) {
     state.SkipWithError(("no reference: " + ref.message).c_str());
     return;

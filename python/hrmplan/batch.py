@@ -36,14 +36,13 @@ from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
 from . import _core
+# The default safety stops of one scene's planning are `hrmplan plan`'s.
+from .cli import DEFAULT_TIME_LIMIT, DEFAULT_TIME_LIMIT_3D, _scene_dimension
 
 #: Columns of summary.csv, in order (summary.json holds the same records).
 COLUMNS = ["scene", "plan", "method", "status", "message", "nodes", "iterations", "planning_time_ms", "wall_s",
            "min_clearance", "check", "check_min_clearance", "check_problems"]
 
-#: Default safety stops (seconds) of one scene's planning, as `hrmplan plan`.
-DEFAULT_TIME_LIMIT = 10.0
-DEFAULT_TIME_LIMIT_3D = 120.0
 
 
 @dataclass(frozen=True)
@@ -73,15 +72,6 @@ class BatchOptions:
                                                   or self.samples_per_link < 1):
             raise _core.InvalidArgument(f"[hrmplan] samples_per_link: expected an integer >= 1, got "
                                         f"{self.samples_per_link!r}")
-
-
-def _scene_dimension(path: str) -> int:
-    with open(path, encoding="utf-8") as f:
-        try:
-            d = json.load(f)
-        except json.JSONDecodeError:
-            return 2  # the planner's reader reports the error with its position
-    return int(d.get("dimension", 2)) if isinstance(d, dict) and isinstance(d.get("dimension", 2), int) else 2
 
 
 def plan_and_check(scene: str, options: BatchOptions) -> dict:

@@ -88,41 +88,38 @@ double refine_min(F&& f, double x0, double x1, double dx, double best_x, double 
 
 }  // namespace
 
-double max_backbone_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
-  samples = std::max(samples, 2);
-  double best = 2.0, best_x = x0;
-  const double dx = (x1 - x0) / (samples - 1);
-  for (int i = 0; i < samples; ++i) {
-    const double x = i == samples - 1 ? x1 : x0 + i * dx;
-    const double c = min_joint_cos(m, x);
-    if (c < best) {
-      best = c;
-      best_x = x;
-    }
-  }
-  if (best > 1.5) return 0.0;
-  if (dx > 0 && std::acos(std::clamp(best, -1.0, 1.0)) >= refine_above)
-    best = refine_min([&](double x) { return min_joint_cos(m, x); }, x0, x1, dx, best_x, best);
-  return std::acos(std::clamp(best, -1.0, 1.0));
-}
+namespace {
 
-double max_trailing_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
+/// The largest angle over tip arcs [x0, x1] from `cos_at(x)` (the cosine of the most bent joint
+/// there, 2 when undefined): `samples` uniform samples, then, when the largest sampled angle is
+/// at least `refine_above`, the golden-section refinement around it. 0 when nothing is defined.
+template <class CosAt>
+double max_joint_angle(CosAt&& cos_at, double x0, double x1, int samples, double refine_above) {
   samples = std::max(samples, 2);
   double best = 2.0, best_x = x0;
   const double dx = (x1 - x0) / (samples - 1);
   for (int i = 0; i < samples; ++i) {
     const double x = i == samples - 1 ? x1 : x0 + i * dx;
-    const double c = trailing_joint_cos(m, x);
+    const double c = cos_at(x);
     if (c < best) {
       best = c;
       best_x = x;
     }
   }
   if (best > 1.5) return 0.0;  // no joint defined on the stretch
-  // Golden-section search for the minimum cosine in the two sample intervals around the best.
   if (dx > 0 && std::acos(std::clamp(best, -1.0, 1.0)) >= refine_above)
-    best = refine_min([&](double x) { return trailing_joint_cos(m, x); }, x0, x1, dx, best_x, best);
+    best = refine_min(cos_at, x0, x1, dx, best_x, best);
   return std::acos(std::clamp(best, -1.0, 1.0));
+}
+
+}  // namespace
+
+double max_backbone_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
+  return max_joint_angle([&](double x) { return min_joint_cos(m, x); }, x0, x1, samples, refine_above);
+}
+
+double max_trailing_joint(const FollowTheLeaderd& m, double x0, double x1, int samples, double refine_above) {
+  return max_joint_angle([&](double x) { return trailing_joint_cos(m, x); }, x0, x1, samples, refine_above);
 }
 
 namespace {
