@@ -30,7 +30,7 @@ import math
 import os
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
@@ -221,8 +221,6 @@ def run_batch(scenes: Iterable[str], out_dir: str | os.PathLike, options: BatchO
             with ProcessPoolExecutor(max_workers=min(jobs or os.cpu_count() or 1, len(todo)),
                                      mp_context=multiprocessing.get_context("spawn")) as pool:
                 futures = {pool.submit(plan_and_check, scenes[i], options): i for i in todo}
-                from concurrent.futures import as_completed
-
                 for f in as_completed(futures):
                     finish(futures[f], f.result())
     final = [r for r in rows if r is not None]

@@ -86,10 +86,6 @@ double refine_min(F&& f, double x0, double x1, double dx, double best_x, double 
   return std::min({best, fc, fd});
 }
 
-}  // namespace
-
-namespace {
-
 /// The largest angle over tip arcs [x0, x1] from `cos_at(x)` (the cosine of the most bent joint
 /// there, 2 when undefined): `samples` uniform samples, then, when the largest sampled angle is
 /// at least `refine_above`, the golden-section refinement around it. 0 when nothing is defined.
