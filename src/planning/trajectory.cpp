@@ -3,6 +3,8 @@
 
 #include "hrmplan/core/error.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,16 +14,27 @@ namespace hrmplan {
 namespace detail {
 
 struct TrajectoryModel {
-  FollowTheLeaderd motion;
+  std::optional<FollowTheLeaderd> motion;   // a planar plan's motion
+  std::optional<FollowTheLeader3d> motion3; // a 3-D plan's motion
   Hrmd arm;
   CableKinematicsd cables;
   PlanarRobot robot;
   std::string units;
-  std::vector<int> pitch;  // pitch joint index of pair k
-  TrajectoryModel(FollowTheLeaderd m, Hrmd a, const PlanarRobot& r, std::string u)
-      : motion(std::move(m)), arm(std::move(a)), cables(arm.cables(), arm.universal_joints()), robot(r), units(std::move(u)) {
-    for (int k = 0; k < robot.links; ++k) pitch.push_back(arm.pitch_joint(k));
+  std::vector<int> pitch;   // pitch joint index of pair k
+  std::vector<int> active;  // the joints that move: the pitch joints (planar), all (3-D)
+  std::vector<Eigen::Vector3d> axis1, axis2;  // pair k's first and second axis at home
+  double z0 = 0;            // 3-D: the base plane
+  TrajectoryModel(Hrmd a, const PlanarRobot& r, std::string u)
+      : arm(std::move(a)), cables(arm.cables(), arm.universal_joints()), robot(r), units(std::move(u)) {
+    const Eigen::Vector3d z = Eigen::Vector3d::UnitZ(), my = -Eigen::Vector3d::UnitY();
+    for (int k = 0; k < robot.links; ++k) {
+      pitch.push_back(arm.pitch_joint(k));
+      const bool yaw_first = arm.pair_order(k) == PairOrder::yaw_pitch;
+      axis1.push_back(yaw_first ? z : my);
+      axis2.push_back(yaw_first ? my : z);
+    }
   }
+  int dimension() const { return motion3 ? 3 : 2; }
 };
 
 namespace {
@@ -55,6 +68,7 @@ void size_work(MotionWork& w, int links, int dim) {
   w.q.resize(2 * links);
   w.dq.resize(2 * links);
   w.ddq.resize(2 * links);
+  if (dim == 3 && w.local.rows() != p) w.local.resize(p, 3);
 }
 
 }  // namespace
@@ -146,9 +160,86 @@ void planar_joint_state(const TrajectoryModel& tm, double heading, MotionWork& w
   }
 }
 
-double heading_of(const FollowTheLeaderd& m, int seg) {
+template <class Motion>
+double heading_of(const Motion& m, int seg) {
   const auto d = m.direction(seg);
   return std::atan2(d[1], d[0]);
+}
+
+// Least squares of a1 x + a2 y = b (3 equations, consistent for a rigid link: the residual is
+// rounding); a pair at its gimbal lock (second angle +-90 degrees, a1 || a2) is regularised so the
+// rates stay finite and the timing slows down there.
+void solve_pair(const Eigen::Vector3d& a1, const Eigen::Vector3d& a2, const Eigen::Vector3d& b, double& x, double& y) {
+  const double g11 = a1.squaredNorm(), g12 = a1.dot(a2), g22 = a2.squaredNorm();
+  const double det = std::max(g11 * g22 - g12 * g12, 1e-12 * g11 * g22 + 1e-300);
+  const double r1 = a1.dot(b), r2 = a2.dot(b);
+  x = (g22 * r1 - g12 * r2) / det;
+  y = (g11 * r2 - g12 * r1) / det;
+}
+
+// Arm joints of a 3-D motion state and their first two derivatives (file comment, "Dimensions").
+// The joints are the model's backbone inverse of w.P in the base frame [Rz(heading), (P0.x,
+// P0.y, z0)]. Their derivatives follow link by link: link k+1 (e = P_{k+1} - P_k) turns with the
+// angular velocity Omega_k of its frame, de = Omega_k x e, and Omega_k = Omega_{k-1} + u1 q1' + u2
+// q2' with u1, u2 the world axes of pair k; so (u1 x e) q1' + (u2 x e) q2' = de - Omega_{k-1} x e,
+// and its derivative gives q''. Along s the base heading is constant (Omega_{-1} = 0) and de, dde
+// come from w.dP, w.ddP; for a turn in place (`turn`: derivatives with respect to the heading)
+// the backbone stays (de = dde = 0) and the base turns about +z (Omega_{-1} = z).
+void spatial_joint_state(const TrajectoryModel& tm, double heading, bool turn, MotionWork& w) {
+  const int n = tm.robot.links;
+  const double c = std::cos(heading), sn = std::sin(heading);
+  const double x0 = w.P(0, 0), y0 = w.P(0, 1);
+  for (int k = 0; k <= n; ++k) {
+    const double dx = w.P(k, 0) - x0, dy = w.P(k, 1) - y0;
+    w.local(k, 0) = c * dx + sn * dy;
+    w.local(k, 1) = -sn * dx + c * dy;
+    w.local(k, 2) = w.P(k, 2) - tm.z0;
+  }
+  tm.arm.joints_from_backbone(w.local, w.q);
+  Eigen::Matrix3d R = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Vector3d Om = Eigen::Vector3d::Zero();
+  if (turn) Om.z() = 1;
+  Eigen::Vector3d dOm = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const int j1 = 2 * k, j2 = 2 * k + 1;
+    const Eigen::Vector3d e = (w.P.row(k + 1) - w.P.row(k)).transpose();
+    Eigen::Vector3d de = Eigen::Vector3d::Zero(), dde = Eigen::Vector3d::Zero();
+    if (!turn) {
+      de = (w.dP.row(k + 1) - w.dP.row(k)).transpose();
+      dde = (w.ddP.row(k + 1) - w.ddP.row(k)).transpose();
+    }
+    const Eigen::Matrix3d R1 = R * Eigen::AngleAxisd(w.q[j1], tm.axis1[std::size_t(k)]).toRotationMatrix();
+    const Eigen::Vector3d u1 = R * tm.axis1[std::size_t(k)], u2 = R1 * tm.axis2[std::size_t(k)];
+    const Eigen::Vector3d c1 = u1.cross(e), c2 = u2.cross(e);
+    double d1, d2, dd1, dd2;
+    solve_pair(c1, c2, de - Om.cross(e), d1, d2);
+    const Eigen::Vector3d du1 = Om.cross(u1), du2 = (Om + u1 * d1).cross(u2);
+    const Eigen::Vector3d rhs = dde - dOm.cross(e) - Om.cross(de) - (du1.cross(e) + u1.cross(de)) * d1 -
+                                (du2.cross(e) + u2.cross(de)) * d2;
+    solve_pair(c1, c2, rhs, dd1, dd2);
+    dOm += du1 * d1 + u1 * dd1 + du2 * d2 + u2 * dd2;
+    Om += u1 * d1 + u2 * d2;
+    R = R1 * Eigen::AngleAxisd(w.q[j2], tm.axis2[std::size_t(k)]).toRotationMatrix();
+    w.dq[j1] = d1;
+    w.dq[j2] = d2;
+    w.ddq[j1] = dd1;
+    w.ddq[j2] = dd2;
+  }
+}
+
+// The motion's backbone derivatives at s and the arm joints with theirs (w), with the base on
+// `base_segment`; returns the base heading.
+double joint_state(const TrajectoryModel& tm, double s, int side, int base_segment, MotionWork& w) {
+  if (tm.motion3) {
+    motion_derivatives(*tm.motion3, s, side, base_segment, w);
+    const double h = heading_of(*tm.motion3, base_segment);
+    spatial_joint_state(tm, h, false, w);
+    return h;
+  }
+  motion_derivatives(*tm.motion, s, side, base_segment, w);
+  const double h = heading_of(*tm.motion, base_segment);
+  planar_joint_state(tm, h, w);
+  return h;
 }
 
 // The quantities a grid point carries, one side of it: for every accelerated quantity (tip,
@@ -181,25 +272,24 @@ struct Evaluator {
 
   // Fills `out` for the motion at s from one side, with the base on `base_segment`.
   void eval(double s, int side, int base_segment, Side& out) {
-    motion_derivatives(tm.motion, s, side, base_segment, w);
-    planar_joint_state(tm, heading_of(tm.motion, base_segment), w);
-    const int n = tm.robot.links;
-    out.fp.resize(2 + n);
-    out.fpp.resize(2 + n);
+    joint_state(tm, s, side, base_segment, w);
+    const int na = int(tm.active.size());
+    out.fp.resize(std::size_t(2 + na));
+    out.fpp.resize(std::size_t(2 + na));
     out.fp[0] = 1;
     out.fpp[0] = 0;
     out.fp[1] = w.lambda[0];
     out.fpp[1] = w.mu[0];
-    for (int k = 0; k < n; ++k) {
-      out.fp[2 + k] = w.dq[tm.pitch[k]];
-      out.fpp[2 + k] = w.ddq[tm.pitch[k]];
+    for (int k = 0; k < na; ++k) {
+      out.fp[std::size_t(2 + k)] = w.dq[tm.active[std::size_t(k)]];
+      out.fpp[std::size_t(2 + k)] = w.ddq[tm.active[std::size_t(k)]];
     }
     double xc = lim.v_tip * lim.v_tip;
     auto cap = [&xc](double v, double f) {
       if (std::isfinite(v) && f != 0) xc = std::min(xc, (v / f) * (v / f));
     };
     cap(lim.v_base, w.lambda[0]);
-    for (int k = 0; k < n; ++k) cap(lim.v_joint, out.fp[2 + k]);
+    for (int k = 0; k < na; ++k) cap(lim.v_joint, out.fp[std::size_t(2 + k)]);
     if (std::isfinite(lim.v_cable)) {
       tm.cables.jacobian(w.q, J, len);
       dlen.noalias() = J * w.dq;
@@ -350,7 +440,15 @@ const PlanarRobot& Trajectory::robot() const noexcept { return model_->robot; }
 const std::string& Trajectory::units() const noexcept { return model_->units; }
 int Trajectory::arm_joint_count() const noexcept { return 2 * model_->robot.links; }
 int Trajectory::cable_count() const noexcept { return model_->cables.cables(); }
-const FollowTheLeaderd& Trajectory::motion() const noexcept { return model_->motion; }
+int Trajectory::dimension() const noexcept { return model_->dimension(); }
+const FollowTheLeaderd& Trajectory::motion() const {
+  if (!model_->motion) detail::raise("Trajectory::motion: a 3-D plan's trajectory (use motion3())");
+  return *model_->motion;
+}
+const FollowTheLeader3d& Trajectory::motion3() const {
+  if (!model_->motion3) detail::raise("Trajectory::motion3: a planar plan's trajectory (use motion())");
+  return *model_->motion3;
+}
 
 // ------------------------------------------------------------------ sampling
 
@@ -370,7 +468,7 @@ void Trajectory::sample(double t, TrajectorySample& out) const {
                              [](double v, const detail::TrajectoryPiece& p) { return v < p.t0; });
   const std::size_t idx = it == pieces_.begin() ? 0 : std::size_t(it - pieces_.begin()) - 1;
   const detail::TrajectoryPiece& p = pieces_[idx];
-  const double s_end = idx + 1 < pieces_.size() ? pieces_[idx + 1].s0 : tm.motion.length();
+  const double s_end = idx + 1 < pieces_.size() ? pieces_[idx + 1].s0 : (tm.motion3 ? tm.motion3->length() : tm.motion->length());
   const double tau = t - p.t0;
   out.t = t;
   detail::MotionWork& w = out.work;
@@ -381,19 +479,31 @@ void Trajectory::sample(double t, TrajectorySample& out) const {
     out.s = s;
     out.s_dot = sd;
     out.s_ddot = p.sdd;
-    detail::motion_derivatives(tm.motion, s, +1, p.base_segment, w);
-    const double h = detail::heading_of(tm.motion, p.base_segment);
-    detail::planar_joint_state(tm, h, w);
+    const double h = detail::joint_state(tm, s, +1, p.base_segment, w);
     out.base << w.P(0, 0), w.P(0, 1), h;
     out.base_velocity << w.lambda[0] * sd, 0.0;
     out.arm_joints = w.q;
     out.arm_joint_rates = w.dq * sd;
+  } else if (tm.motion3) {
+    // A turn in place in space: the joints of the (fixed) backbone in the turning base frame, their
+    // rates the heading derivatives times the yaw rate.
+    out.s = p.s0;
+    out.s_dot = 0;
+    out.s_ddot = 0;
+    detail::motion_derivatives(*tm.motion3, p.s0, +1, p.base_segment, w);
+    const double h = p.h0 + tau * (p.r0 + 0.5 * p.rdd * tau);
+    const double r = p.r0 + p.rdd * tau;
+    detail::spatial_joint_state(tm, h, true, w);
+    out.base << w.P(0, 0), w.P(0, 1), detail::wrap(h);
+    out.base_velocity << 0.0, r;
+    out.arm_joints = w.q;
+    out.arm_joint_rates = w.dq * r;
   } else {
     out.s = p.s0;
     out.s_dot = 0;
     out.s_ddot = 0;
-    detail::motion_derivatives(tm.motion, p.s0, +1, p.base_segment, w);
-    const double h_new = detail::heading_of(tm.motion, p.base_segment);
+    detail::motion_derivatives(*tm.motion, p.s0, +1, p.base_segment, w);
+    const double h_new = detail::heading_of(*tm.motion, p.base_segment);
     detail::planar_joint_state(tm, h_new, w);
     const double h = p.h0 + tau * (p.r0 + 0.5 * p.rdd * tau);
     const double r = p.r0 + p.rdd * tau;
@@ -455,11 +565,11 @@ struct Passage {
   int node;
 };
 
-}  // namespace
-
-Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, const TrajectoryOptions& options) {
-  using namespace detail;
-  const std::string units = plan.units.value_or("mm");
+// The checks both dimensions share, before the motion is built.
+template <class AnyPlan>
+void check_timing_input(const AnyPlan& plan, const std::string& units, const TrajectoryLimits& limits,
+                        const TrajectoryOptions& options) {
+  using detail::raise;
   if (plan.status != PlanStatus::reached)
     raise("time_parameterize: the plan has status \"failed\" (", plan.message.empty() ? "no message" : plan.message,
           "): only a reached plan can be timed");
@@ -472,12 +582,25 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
   if (plan.path.rows() <= n + 1)
     raise("time_parameterize: the plan's path has only the start backbone (", plan.path.rows(),
           " points, links + 1 = ", n + 1, "): a plan without motion cannot be timed");
-  FollowTheLeaderd motion(plan.path, n, plan.robot.link_length);
-  const double S = motion.length();
-  const double L = motion.link_length();
+}
+
+}  // namespace
+
+namespace detail {
+
+struct TrajectoryBuilder {
+  template <class Motion>
+  static Trajectory timing(std::shared_ptr<TrajectoryModel> model, const Motion& m, const TrajectoryLimits& limits,
+                           const TrajectoryOptions& options);
+};
+
+template <class Motion>
+Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, const Motion& m,
+                                     const TrajectoryLimits& limits, const TrajectoryOptions& options) {
+  const int n = model->robot.links;
+  const double S = m.length();
+  const double L = m.link_length();
   if (!(S > 1e-12 * L)) raise("time_parameterize: the plan's tip travel is ", S, ": a plan without motion cannot be timed");
-  auto model = std::make_shared<TrajectoryModel>(std::move(motion), arm_model_for(plan.robot, units), plan.robot, units);
-  const FollowTheLeaderd& m = model->motion;
 
   const double keep = 1 - options.margin;
   auto eff = [&](const std::optional<double>& v) { return v ? *v * keep : kInf; };
@@ -549,7 +672,7 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
   };
   std::vector<Window> windows;
   {
-    const int nqty = 2 + n;
+    const int nqty = 2 + int(model->active.size());
     std::vector<double> jump_sum(std::size_t(nqty), 0.0);
     double first = 0, last = 0, vcap = kInf;
     bool open = false;
@@ -662,6 +785,14 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
       ev.eval(s, -1, bl, g.left);
       ev.eval(s, +1, br, g.right);
       g.base_segment = br;
+    } else if (s >= S - tol || s <= tol) {
+      // The ends, one-sided: the motion's derivatives jump there when its points sit on bent
+      // nodes (a path that ends with its last links on bends), and only the inner side counts.
+      const int side = s <= tol ? +1 : -1;
+      const int b = side > 0 ? base_segment_right(s) : base_segment_left(s);
+      ev.eval(s, side, b, g.right);
+      g.left = g.right;
+      g.base_segment = b;
     } else {
       const int b = base_seg_hint >= 0 ? base_seg_hint : base_segment_right(s);
       ev.eval(s, 0, b, g.right);
@@ -711,12 +842,15 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
   };
   passes();
 
-  // --- midpoint refinement: split intervals whose midpoint breaks a limit.
+  // --- midpoint refinement: split intervals whose midpoint breaks a limit. In space the joint
+  // rates (the backbone inverse, coupled through the links' roll) bend sharply enough between
+  // the midpoint and the ends to need the thorough check below (eighth points, cap riding).
+  const bool thorough = model->dimension() == 3;
   for (int round = 0; round < options.max_refinements; ++round) {
     std::vector<GridPoint> next;
     next.reserve(grid.size() * 2);
     bool split = false;
-    Side mid;
+    Side mid, probe;
     for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
       next.push_back(grid[i]);
       const double a = grid[i].s, b = grid[i + 1].s;
@@ -725,12 +859,57 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
       const double sm = 0.5 * (a + b);
       const double xm = 0.5 * (x[i] + x[i + 1]);
       const double u = (x[i + 1] - x[i]) / (2 * D);
-      ev.eval(sm, 0, grid[i].base_segment, mid);
-      bool bad = xm > mid.xcap / (keep * keep) * (1 + 1e-9);
       const double scale = grid[i].half_after ? 0.5 : 1.0;
-      for (std::size_t q = 0; q < mid.fp.size() && !bad; ++q) {
-        const double A = ev.accel_limit(int(q)) * scale / keep;
-        if (std::isfinite(A) && std::abs(mid.fp[q] * u + mid.fpp[q] * xm) > A * (1 + 1e-9)) bad = true;
+      // The checks flag a state halfway into the margin (the profile rides the margined limits),
+      // so that a peak between the checked points has half the margin to stay within the limit.
+      const double check = (1 - 0.5 * options.margin) / keep + 1e-12;
+      // Does the evaluated state `sd` at x = s_dot^2 = xq break a limit (beyond the margin)?
+      auto breaks = [&](const Side& sd, double xq) {
+        if (xq > sd.xcap * (check * check)) return true;
+        for (std::size_t q = 0; q < sd.fp.size(); ++q) {
+          const double A = ev.accel_limit(int(q)) * scale * check;
+          if (std::isfinite(A) && std::abs(sd.fp[q] * u + sd.fpp[q] * xq) > A) return true;
+        }
+        return false;
+      };
+      ev.eval(sm, 0, grid[i].base_segment, mid);
+      bool bad = breaks(mid, xm);
+      // Between the midpoint and the ends a rate can peak where neither shows it (a joint rate
+      // that rises steeply near a sharp corner in space). In space, on a long interval (over
+      // L / 256) the eighth points are evaluated too; on every interval the cubic Hermite of each f' from its
+      // values and slopes (f'') at the two ends, and that Hermite's derivative for f'', must keep
+      // the eighth points within the base and joint limits.
+      if (!bad && thorough && D > L / 256) {
+        // (A long interval that rides a rate cap at one of them is split as well: x is linear
+        // in s on it, the cap curved, and between the points the chord can cross the cap.)
+        const double riding = 0.998 * check * check;
+        bool rides = xm >= mid.xcap * riding;
+        for (double tq : {0.25, 0.75, 0.125, 0.375, 0.625, 0.875}) {
+          const double xq = x[i] + tq * (x[i + 1] - x[i]);
+          ev.eval(a + tq * D, 0, grid[i].base_segment, probe);
+          rides |= xq >= probe.xcap * riding;
+          if ((bad = breaks(probe, xq))) break;
+        }
+        bad |= rides;
+      }
+      for (double tq : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
+        if (bad) break;
+        const double xq = x[i] + tq * (x[i + 1] - x[i]);
+        const double t2 = tq * tq, t3 = t2 * tq;
+        const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + tq, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+        const double g00 = 6 * t2 - 6 * tq, g10 = 3 * t2 - 4 * tq + 1, g01 = -6 * t2 + 6 * tq, g11 = 3 * t2 - 2 * tq;
+        const Side& l = grid[i].right;
+        const Side& r = grid[i + 1].left;
+        for (std::size_t q = 1; q < l.fp.size() && !bad; ++q) {
+          const double V = (q == 1 ? lim.v_base : lim.v_joint) * check;
+          const double f = h00 * l.fp[q] + h10 * D * l.fpp[q] + h01 * r.fp[q] + h11 * D * r.fpp[q];
+          if (std::isfinite(V)) bad = f * f * xq > V * V;
+          const double A = ev.accel_limit(int(q)) * scale * check;
+          if (!bad && std::isfinite(A)) {
+            const double fd = (g00 * l.fp[q] + g01 * r.fp[q]) / D + g10 * l.fpp[q] + g11 * r.fpp[q];
+            bad = std::abs(f * u + fd * xq) > A;
+          }
+        }
       }
       // Time-optimality: x is linear in s on an interval (constant s_ddot), so where the binding
       // limit changes inside it (an acceleration switch, a rate curve bending away) its middle
@@ -762,33 +941,68 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
   traj.model_ = model;
   traj.limits_ = limits;
   double t = 0;
-  const int j0 = model->pitch[0];
+  const int j0 = model->pitch[0];  // the planar turn's joint
   for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
     const GridPoint& g = grid[i];
     if (g.stop) {
       // Turn in place: from the heading of the segment before the node to the one after it.
       const int node = g.stop_node;
-      const double dh = m.deflection(node);
       const double h0 = heading_of(m, node - 1);
-      double rmax = std::min(lim.v_yaw, lim.v_joint);
-      if (std::isfinite(lim.v_cable)) {
-        // Largest |dL/dq_j0| over the turn (q_j0 sweeps from its value before to after).
-        MotionWork& w = ev.w;
-        motion_derivatives(m, g.s, +1, node, w);
-        planar_joint_state(*model, heading_of(m, node), w);
-        Eigen::VectorXd q = w.q;
-        const double qa = q[j0] + dh;  // before the turn (heading h0)
-        double jmax = 0;
-        for (int k = 0; k <= 64; ++k) {
-          q[j0] = qa - dh * k / 64.0;
-          model->cables.jacobian(q, ev.J, ev.len);
-          jmax = std::max(jmax, ev.J.col(j0).cwiseAbs().maxCoeff());
+      double dh = 0, rmax = std::min(lim.v_yaw, lim.v_joint), a = lim.a_joint;
+      if (model->dimension() == 2) {
+        dh = m.deflection(node);
+        if (std::isfinite(lim.v_cable)) {
+          // Largest |dL/dq_j0| over the turn (q_j0 sweeps from its value before to after).
+          MotionWork& w = ev.w;
+          joint_state(*model, g.s, +1, node, w);
+          Eigen::VectorXd q = w.q;
+          const double qa = q[j0] + dh;  // before the turn (heading h0)
+          double jmax = 0;
+          for (int k = 0; k <= 64; ++k) {
+            q[j0] = qa - dh * k / 64.0;
+            model->cables.jacobian(q, ev.J, ev.len);
+            jmax = std::max(jmax, ev.J.col(j0).cwiseAbs().maxCoeff());
+          }
+          if (jmax > 0) rmax = std::min(rmax, lim.v_cable / (jmax * 1.01));
         }
-        if (jmax > 0) rmax = std::min(rmax, lim.v_cable / (jmax * 1.01));
+      } else {
+        // In space every joint may turn back (how pair 0's bend splits between its angles
+        // changes with the heading, and with it the roll of every later link). Over 65 headings of
+        // the turn, the largest |dq/dh| (G1), |d2q/dh2| (G2) and |dL/dh| (C1), each raised by how
+        // far it can grow between two samples (step x the next derivative's bound, or the largest
+        // change between neighbours), bound the joint rates G1 r, the cable rates C1 r and the
+        // joint accelerations G1 |r_dot| + G2 r^2. (An arm in its base plane: G1 = 1, G2 = 0.)
+        dh = wrap(heading_of(m, node) - h0);
+        MotionWork& w = ev.w;
+        double G1 = 0, G2 = 0, C1 = 0, dG2 = 0, dC1 = 0;
+        Eigen::VectorXd prev_ddq, prev_dlen;
+        for (int k = 0; k <= 64; ++k) {
+          motion_derivatives(m, g.s, +1, node, w);
+          spatial_joint_state(*model, h0 + dh * k / 64.0, true, w);
+          G1 = std::max(G1, w.dq.cwiseAbs().maxCoeff());
+          G2 = std::max(G2, w.ddq.cwiseAbs().maxCoeff());
+          if (k > 0) dG2 = std::max(dG2, (w.ddq - prev_ddq).cwiseAbs().maxCoeff());
+          prev_ddq = w.ddq;
+          if (std::isfinite(lim.v_cable)) {
+            model->cables.jacobian(w.q, ev.J, ev.len);
+            ev.dlen.noalias() = ev.J * w.dq;
+            C1 = std::max(C1, ev.dlen.cwiseAbs().maxCoeff());
+            if (k > 0) dC1 = std::max(dC1, (ev.dlen - prev_dlen).cwiseAbs().maxCoeff());
+            prev_dlen = ev.dlen;
+          }
+        }
+        G1 += std::abs(dh) / 64 * G2;
+        G2 += dG2;
+        C1 += dC1;
+        rmax = std::min(lim.v_yaw, G1 > 0 ? lim.v_joint / G1 : kInf);
+        if (C1 > 0) rmax = std::min(rmax, lim.v_cable / C1);
+        if (std::isfinite(a)) {
+          if (G2 > 0) rmax = std::min(rmax, std::sqrt(0.5 * a / G2));
+          a = G1 > 0 ? (a - G2 * rmax * rmax) / G1 : kInf;
+        }
       }
       const double D = std::abs(dh);
       const double sg = dh >= 0 ? 1.0 : -1.0;
-      const double a = lim.a_joint;
       auto push_turn = [&](double dur, double hs, double r0, double rdd) {
         if (!(dur > 0)) return;
         TrajectoryPiece p;
@@ -842,6 +1056,39 @@ Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, c
   return traj;
 }
 
+}  // namespace detail
+
+Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits, const TrajectoryOptions& options) {
+  const std::string units = plan.units.value_or("mm");
+  check_timing_input(plan, units, limits, options);
+  auto model = std::make_shared<detail::TrajectoryModel>(arm_model_for(plan.robot, units), plan.robot, units);
+  model->motion.emplace(plan.path, plan.robot.links, plan.robot.link_length);
+  for (int k = 0; k < plan.robot.links; ++k) model->active.push_back(model->pitch[std::size_t(k)]);
+  return detail::TrajectoryBuilder::timing(model, *model->motion, limits, options);
+}
+
+Trajectory time_parameterize(const Plan3& plan, const TrajectoryLimits& limits, const TrajectoryOptions& options) {
+  const std::string units = plan.units.value_or("mm");
+  check_timing_input(plan, units, limits, options);
+  auto model = std::make_shared<detail::TrajectoryModel>(arm_model_for(plan.robot, units), plan.robot, units);
+  model->motion3.emplace(plan.path, plan.robot.links, plan.robot.link_length);
+  model->z0 = plan.path(0, 2);
+  {
+    // formats.md: every segment the base point travels lies in the base plane.
+    const FollowTheLeader3d& m = *model->motion3;
+    const double L = m.link_length(), xb = m.backbone_arcs(m.end_arc())[0];
+    for (int j = 0; j + 1 < m.nodes() && m.node_arc(j) < xb - 1e-9 * L; ++j) {
+      const double dz = plan.path(j + 1, 2) - model->z0;
+      if (std::abs(dz) > 1e-6 * L)
+        detail::raise("time_parameterize: path[", j + 1, "] is ", dz, " off the base plane z = ", model->z0,
+                      " but the base travels the segment to it (the path may leave the base plane only where the base never goes)");
+    }
+  }
+  for (int j = 0; j < 2 * plan.robot.links; ++j) model->active.push_back(j);
+  return detail::TrajectoryBuilder::timing(model, *model->motion3, limits, options);
+}
+
 template void detail::motion_derivatives<FollowTheLeaderd>(const FollowTheLeaderd&, double, int, int, detail::MotionWork&);
+template void detail::motion_derivatives<FollowTheLeader3d>(const FollowTheLeader3d&, double, int, int, detail::MotionWork&);
 
 }  // namespace hrmplan

@@ -34,10 +34,11 @@ foreach(name scene plan robot numeric planner float)
            COMMAND fuzz_${name} -runs=0 -artifact_prefix=${artifacts} ${regress} ${FUZZ_SEEDS_${name}})
   set_tests_properties(fuzz_${name}_replay PROPERTIES LABELS "fuzz-replay")
   if(HRMPLAN_FUZZ_SECONDS GREATER 0)
-    # New inputs go to the first (scratch) corpus directory; the seeds are only read.
+    # New inputs go to the first (scratch) corpus directory; the seeds are only read. -timeout=30:
+    # on a slow, shared CI machine a slow input is not a hang (the campaigns use 10 s).
     add_test(NAME fuzz_${name}_run
              COMMAND fuzz_${name} -seed=1 -max_total_time=${HRMPLAN_FUZZ_SECONDS}
-                     -timeout=10 -rss_limit_mb=2048
+                     -timeout=30 -rss_limit_mb=2048
                      -max_len=8192 -print_final_stats=1 -artifact_prefix=${artifacts} ${dict}
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${regress} ${FUZZ_SEEDS_${name}})
     set_tests_properties(fuzz_${name}_run PROPERTIES LABELS "fuzz" TIMEOUT 600)

@@ -17,6 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hrmplan::HrmParameters p;
   if (!FUZZ_TRY(p = hrmplan::parse_robot_json(text, "fuzz.robot.json"))) return 0;
 
+  // The text of a big arm (up to 100000 joints is valid) takes seconds to write and read back
+  // under the sanitizers; its round trip is the same code as for 1024 joints.
+  if (p.universal_joints > 1024) return 0;
   std::string t1, t2;
   FUZZ_NOTHROW(t1 = hrmplan::robot_json_text(p));
   hrmplan::HrmParameters again;

@@ -41,9 +41,13 @@
 ///   cable_rate, r_dot within joint_acceleration.
 ///
 /// ## Dimensions
-/// The s-derivative machinery (detail::MotionDerivatives) is written on the motion's public API and
-/// its point type, so it serves a 3-D motion as is; the planar joint map (planar angles on the pitch
-/// joints, Hrm::arm_joints_from_planar) is the only planar-only step.
+/// The s-derivative machinery (detail::motion_derivatives) is written on the motion's public API
+/// and its point type, so it serves a 3-D motion as is. The joint maps differ: in the plane the
+/// planar angles go on the pitch joints (Hrm::arm_joints_from_planar); in space the joints are
+/// the model's backbone inverse, and their s-derivatives follow link by link from the link
+/// directions' derivatives: link k+1 turns with its frame's angular velocity Omega_k, which is
+/// Omega_{k-1} plus pair k's two axis rates, so each pair's two rates solve (u1 x e) q1' +
+/// (u2 x e) q2' = e' - Omega_{k-1} x e (and its derivative gives q''), in O(links).
 ///
 /// Units: lengths in the plan's unit, time s, angles rad.
 
@@ -104,6 +108,7 @@ struct MotionWork {
   Eigen::VectorXi seg;             ///< the segment each point is on (one-sided at nodes)
   Eigen::VectorXd dphi, ddphi;     ///< planar link angle derivatives (links)
   Eigen::VectorXd q, dq, ddq;      ///< arm joints and their d/ds, d2/ds2 (2 links)
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> local;  ///< 3-D: the backbone in the base frame
 };
 }  // namespace detail
 
@@ -142,7 +147,8 @@ struct TrajectoryPiece {
   bool turn = false;                        ///< a turn in place
   double h0 = 0, r0 = 0, rdd = 0;           ///< turn: heading, yaw rate, yaw acceleration at t0
 };
-struct TrajectoryModel;  // the motion, the arm and the cables (shared, immutable)
+struct TrajectoryModel;    // the motion, the arm and the cables (shared, immutable)
+struct TrajectoryBuilder;  // time_parameterize()'s timing, for both dimensions
 
 /// The exact s-derivatives of a follow-the-leader motion's backbone at tip arc s (file comment):
 /// fills w.P, w.dP, w.ddP (points and d/ds, d2/ds2), w.arc, w.lambda, w.mu, w.seg. `side` > 0
@@ -169,8 +175,12 @@ public:
   const std::vector<detail::TrajectoryPiece>& pieces() const noexcept { return pieces_; }  ///< the timing
   /// Tip arc lengths s (sorted) where a backbone point passes a node: the derivatives jump there.
   const std::vector<double>& passages() const noexcept { return passages_; }
-  /// The motion (FollowTheLeader of the plan's path).
-  const FollowTheLeaderd& motion() const noexcept;
+  /// 2 for a planar plan's trajectory, 3 for a 3-D plan's.
+  int dimension() const noexcept;
+  /// A planar plan's motion (FollowTheLeader of its path). \throws InvalidArgument for a 3-D one.
+  const FollowTheLeaderd& motion() const;
+  /// A 3-D plan's motion. \throws InvalidArgument for a planar one.
+  const FollowTheLeader3d& motion3() const;
 
   /// The motion at time t (clamped to [0, duration()]). Rates are exact derivatives (from the
   /// right where a link end passes a node). No allocation once `out` has its sizes.
@@ -183,7 +193,7 @@ public:
   TrajectoryRecord record() const;
 
 private:
-  friend Trajectory time_parameterize(const Plan&, const TrajectoryLimits&, const TrajectoryOptions&);
+  friend struct detail::TrajectoryBuilder;
   std::shared_ptr<const detail::TrajectoryModel> model_;
   std::vector<detail::TrajectoryPiece> pieces_;
   std::vector<double> passages_;
@@ -196,6 +206,14 @@ private:
 /// \throws InvalidArgument for a failed plan, a plan without motion, or bad limits/options
 ///   (naming the value).
 Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits = TrajectoryLimits::defaults(),
+                             const TrajectoryOptions& options = {});
+
+/// Times a 3-D plan's motion: the same timing, with the arm joints of formats.md ("3-D scenes and
+/// plans": the model's backbone inverse in the base frame [Rz(heading), (x, y, z0)]) and all 2
+/// links of them limited. Where the base passes a node it turns in place about +z while the
+/// joints keep the backbone where it is (in space every joint may change during the turn).
+/// \throws InvalidArgument as the planar overload, and where the motion leaves the base plane.
+Trajectory time_parameterize(const Plan3& plan, const TrajectoryLimits& limits = TrajectoryLimits::defaults(),
                              const TrajectoryOptions& options = {});
 
 /// The arm model of a planar plan's robot (one universal joint per link, Table II's axis orders,
