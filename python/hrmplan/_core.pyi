@@ -2172,6 +2172,11 @@ class Trajectory:
         The samples at the control period (TrajectoryRecord; .arrays() gives numpy arrays).
         """
     @property
+    def dimension(self) -> int:
+        """
+        2 for a planar plan's trajectory, 3 for a 3-D plan's
+        """
+    @property
     def duration(self) -> float:
         """
         total time (s)
@@ -2504,9 +2509,15 @@ def swept_region(alpha: typing.SupportsFloat | typing.SupportsIndex, link_length
     is the centreline sweep between the path and E1. The corner arc of E3 uses arc_segments circumscribed
     chords (0: 16 per 90 degrees). Same frame and units as safety_envelope.
     """
+@typing.overload
 def time_parameterize(plan: Plan, limits: typing.Any = None, grid_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_refinements: typing.SupportsInt | typing.SupportsIndex = 12, margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001) -> Trajectory:
     """
     Times a reached planar plan's motion, time-optimally under `limits` (a TrajectoryLimits, a dict of its keyword arguments, or None: TrajectoryLimits.defaults(plan units)). Returns a Trajectory. Raises InvalidArgument for a failed plan, a plan without motion or bad limits.
+    """
+@typing.overload
+def time_parameterize(plan: Plan3, limits: typing.Any = None, grid_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_refinements: typing.SupportsInt | typing.SupportsIndex = 12, margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001) -> Trajectory:
+    """
+    Times a reached 3-D plan's motion (all 2 links arm joints limited; the base turns in place about +z where it passes a node while every joint keeps the backbone still). Raises InvalidArgument as for a planar plan, and for a path that lifts the base off its plane.
     """
 def universal_joint_cable_length(theta_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], theta_n: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], phi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rho: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """

@@ -17,6 +17,12 @@ using namespace pybind11::literals;
 
 namespace {
 
+// A type passed as a value (to bind one function for several argument types).
+template <class T>
+struct TypeTag {
+  using type = T;
+};
+
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // The samples of a record (or of sample() at many t) as a dict of numpy arrays.
@@ -146,6 +152,7 @@ void bind_trajectory(py::module_& m) {
       .def_property_readonly("limits", &Trajectory::limits, "the limits it was made under")
       .def_property_readonly("units", &Trajectory::units, "the plan's length unit")
       .def_property_readonly("robot", &Trajectory::robot, "the plan's robot")
+      .def_property_readonly("dimension", &Trajectory::dimension, "2 for a planar plan's trajectory, 3 for a 3-D plan's")
       .def_property_readonly("passages", [](const Trajectory& t) { return t.passages(); },
                              "tip arc lengths s where a backbone point passes a node (the derivatives jump there)")
       .def_property_readonly("sample_times", &Trajectory::sample_times, "0, T, 2T, ... and duration (s)")
@@ -179,23 +186,33 @@ void bind_trajectory(py::module_& m) {
         return os.str();
       });
 
-  m.def("time_parameterize",
-        [m](const Plan& plan, const py::object& limits_in, double grid_step, int max_refinements, double margin) {
-          std::optional<TrajectoryLimits> limits;
-          if (py::isinstance<py::dict>(limits_in))
-            limits = m.attr("TrajectoryLimits")(**limits_in.cast<py::dict>()).cast<TrajectoryLimits>();
-          else if (!limits_in.is_none())
-            limits = limits_in.cast<TrajectoryLimits>();
-          TrajectoryOptions o;
-          o.grid_step = grid_step;
-          o.max_refinements = max_refinements;
-          o.margin = margin;
-          py::gil_scoped_release release;
-          return time_parameterize(plan, limits ? *limits : TrajectoryLimits::defaults(plan.units.value_or("mm")), o);
-        },
-        "plan"_a, "limits"_a = py::none(), "grid_step"_a = 0.0, "max_refinements"_a = 12, "margin"_a = 1e-4,
-        "Times a reached planar plan's motion, time-optimally under `limits` (a TrajectoryLimits, a dict of its "
-        "keyword arguments, or None: TrajectoryLimits.defaults(plan units)). Returns a Trajectory. Raises InvalidArgument for a failed plan, a plan without motion or bad limits.");
+  // One binding per plan type (Plan, Plan3): the same arguments and defaults.
+  auto bind_time_parameterize = [&m](auto plan_tag, const char* doc) {
+    using AnyPlan = typename decltype(plan_tag)::type;
+    m.def("time_parameterize",
+          [m](const AnyPlan& plan, const py::object& limits_in, double grid_step, int max_refinements, double margin) {
+            std::optional<TrajectoryLimits> limits;
+            if (py::isinstance<py::dict>(limits_in))
+              limits = m.attr("TrajectoryLimits")(**limits_in.cast<py::dict>()).cast<TrajectoryLimits>();
+            else if (!limits_in.is_none())
+              limits = limits_in.cast<TrajectoryLimits>();
+            TrajectoryOptions o;
+            o.grid_step = grid_step;
+            o.max_refinements = max_refinements;
+            o.margin = margin;
+            py::gil_scoped_release release;
+            return time_parameterize(plan, limits ? *limits : TrajectoryLimits::defaults(plan.units.value_or("mm")), o);
+          },
+          "plan"_a, "limits"_a = py::none(), "grid_step"_a = 0.0, "max_refinements"_a = 12, "margin"_a = 1e-4, doc);
+  };
+  bind_time_parameterize(TypeTag<Plan>{},
+                         "Times a reached planar plan's motion, time-optimally under `limits` (a TrajectoryLimits, a dict of its "
+                         "keyword arguments, or None: TrajectoryLimits.defaults(plan units)). Returns a Trajectory. Raises "
+                         "InvalidArgument for a failed plan, a plan without motion or bad limits.");
+  bind_time_parameterize(TypeTag<Plan3>{},
+                         "Times a reached 3-D plan's motion (all 2 links arm joints limited; the base turns in place about +z "
+                         "where it passes a node while every joint keeps the backbone still). Raises InvalidArgument as for a "
+                         "planar plan, and for a path that lifts the base off its plane.");
 
   m.def("read_trajectory", [](const std::filesystem::path& p) { return read_trajectory(p.string()); }, "path"_a,
         py::call_guard<py::gil_scoped_release>(), "Reads a trajectory file (hrmplan-trajectory/1); FormatError names the key path.");

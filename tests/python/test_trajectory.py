@@ -223,3 +223,68 @@ def test_cli_retime(tmp_path, capsys):
     lim.write_text(json.dumps({"joint_rte": 1}))
     assert main(["retime", str(PLAN), "-o", str(tmp_path / "x.json"), "--limits", str(lim)]) == 2
     assert "unknown limit" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def cavity3d(tmp_path_factory):
+    """The bundled 3-D cavity planned by the CLI, and its trajectory under the default limits."""
+    out = tmp_path_factory.mktemp("traj3") / "cavity3d.plan.json"
+    scene = pathlib.Path(hrmplan.__file__).parent / "data" / "scenes" / "cavity3d.scene.json"
+    assert main(["plan", str(scene), "-o", str(out)]) == 0
+    plan = hrmplan.read_plan(out)
+    assert isinstance(plan, hrmplan.Plan3)
+    lim = hrmplan.TrajectoryLimits.defaults()
+    tr = hrmplan.time_parameterize(plan, lim)
+    return plan, lim, tr, tr.samples().arrays(), out
+
+
+def test_3d_plan_every_limit_at_every_sample(cavity3d):
+    _, lim, tr, a, _ = cavity3d
+    assert tr.dimension == 3
+    tol, T = 1 + 1e-9, lim.control_period
+    assert a["arm_joints"].shape[1] == 16
+    assert np.all(np.abs(a["arm_joint_rates"]) <= lim.joint_rate * tol)
+    assert np.all(np.abs(a["cable_rates"]) <= lim.cable_rate * tol)
+    assert np.all(np.abs(a["base_velocity"][:, 0]) <= lim.base_speed * tol)
+    assert np.all(np.abs(a["base_velocity"][:, 1]) <= lim.base_yaw_rate * tol)
+    assert np.all(a["s_dot"] <= lim.tip_speed * tol)
+    assert np.all(np.abs(np.diff(a["arm_joint_rates"], axis=0)) <= lim.joint_acceleration * T * tol)
+    assert np.all(np.abs(np.diff(a["base_velocity"][:, 0])) <= lim.base_acceleration * T * tol)
+    assert np.all(np.abs(np.diff(a["s_dot"])) <= lim.tip_acceleration * T * tol)
+    # the base turns only in place, and both angles of some pairs move (a motion in space)
+    turning = a["base_velocity"][:, 1] != 0
+    assert np.all(a["s_dot"][turning] == 0)
+    moved = np.ptp(a["arm_joints"], axis=0)
+    assert np.all(moved[0::2] > 1e-3) or np.all(moved[1::2] > 1e-3)
+
+
+def test_3d_plan_joints_rebuild_the_motion_and_rates_match_differences(cavity3d):
+    plan, _, tr, a, _ = cavity3d
+    arm = hrmplan.plan_arm(plan.robot)
+    z0 = plan.path[0, 2]
+    motion = hrmplan.FollowTheLeader3(plan.path, plan.robot.links, plan.robot.link_length)
+    for i in range(0, len(a["t"]), 211):
+        bb = hrmplan.backbone_of_arm_joints(arm, a["base"][i], z0, a["arm_joints"][i])
+        np.testing.assert_allclose(bb, motion.backbone(a["s"][i]), atol=1e-6 * plan.robot.link_length)
+    passages = np.array(tr.passages)
+    h, checked = 1e-6, 0
+    for t in np.linspace(0.01, tr.duration - 0.01, 300):
+        lo, mid, hi = tr.sample(t - h), tr.sample(t), tr.sample(t + h)
+        if np.min(np.abs(passages - mid["s"])) < 1e-3 * L or (lo["s_dot"] == 0) != (hi["s_dot"] == 0):
+            continue
+        if lo["base"][2] != hi["base"][2] and mid["s_dot"] > 0:
+            continue
+        fd = (hi["arm_joints"] - lo["arm_joints"]) / (2 * h)
+        np.testing.assert_allclose(fd, mid["arm_joint_rates"], atol=2e-5 * (1 + np.abs(mid["arm_joint_rates"]).max()))
+        checked += 1
+    assert checked > 200
+
+
+def test_cli_retime_3d_plan(cavity3d, tmp_path, capsys):
+    _, _, tr, _, plan_file = cavity3d
+    out = tmp_path / "c3.trajectory.json"
+    assert main(["retime", str(plan_file), "-o", str(out), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["duration_s"] == pytest.approx(tr.duration, rel=1e-12)
+    rec = hrmplan.read_trajectory(out)
+    assert len(rec) == len(tr.sample_times) and len(rec.arrays()["arm_joints"][0]) == 16

@@ -22,7 +22,12 @@
 /// On a grid over s (every passage a grid point, the pieces between refined where a limit's
 /// midpoint check fails, or where the midpoint keeps more than 2 % below every limit: an
 /// acceleration switch inside the interval; down to L / 256), x = s_dot^2 is piecewise linear (s_ddot constant per interval, the
-/// scheme of toppra). Every rate limit caps x at the grid points (and, refined, at the midpoints);
+/// scheme of toppra). The checks also look between the midpoint and the ends: the cubic Hermite
+/// of every rate's f' from its values and slopes at the two ends, at the eighth points; and in
+/// space, where the joint rates bend more sharply, the evaluated eighth points of intervals
+/// longer than L / 256, which are split while they ride a rate cap. A check flags a state halfway
+/// into `margin`, so a peak between checked points has the other half to stay within the limit.
+/// The ends of the motion are evaluated from the inside (one-sided). Every rate limit caps x at the grid points (and, refined, at the midpoints);
 /// every acceleration limit, f_ddot = f' s_ddot + f'' s_dot^2, is imposed at both ends of each
 /// interval (from the inside, so the one-sided derivatives at passages both count). A backward
 /// pass gives the largest x from which the end (at rest) is still reachable, a forward pass the
