@@ -98,7 +98,8 @@ void BM_max_arm_joint_whole(benchmark::State& st) {
   hrmplan::ArmJointPeak pk;
   for (auto _ : st) {
     pk = hrmplan::max_arm_joint(arm, m, 0.0, m.length());
-    benchmark::DoNotOptimize(pk.angle);
+    benchmark::DoNotOptimize(&pk);  // not the double itself (see bench_trajectory.cpp)
+    benchmark::ClobberMemory();
   }
   st.counters["peak_rad"] = pk.angle;
 }

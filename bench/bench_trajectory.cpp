@@ -36,7 +36,10 @@ void BM_retime(benchmark::State& state) {
     const hrmplan::Trajectory t = hrmplan::time_parameterize(plan);
     duration = t.duration();
     pieces = t.pieces().size();
-    benchmark::DoNotOptimize(duration);
+    // Not DoNotOptimize(duration): benchmark 1.7's "+m,r" constraint on a double lvalue makes
+    // GCC -O3 report garbage (the counter showed the tip travel); a pointer is safe.
+    benchmark::DoNotOptimize(&duration);
+    benchmark::ClobberMemory();
   }
   state.counters["duration_s"] = duration;
   state.counters["pieces"] = double(pieces);
