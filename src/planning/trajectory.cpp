@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -310,6 +311,10 @@ struct GridPoint {
   bool stop = false;  // the base passes a node here: s_dot = 0, then the turn
   int stop_node = -1;
   bool half_after = false;  // the interval that starts here lies in a jump window
+  // The refinement's evaluations inside the interval that starts here, at s + k D / 8 (k = 1..7),
+  // kept across rounds: x changes from round to round, the motion's state does not, and when
+  // the interval is split its halves inherit the states at their own eighth points.
+  std::shared_ptr<std::array<std::optional<Side>, 7>> probes;
 };
 
 // A linear constraint alpha x + beta u <= c on (x = s_dot^2 at the interval start, u = s_ddot).
@@ -775,7 +780,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     return c;
   };
 
-  auto make_point = [&](double s, bool passage, int stop_node, int base_seg_hint) {
+  auto make_point = [&](double s, bool passage, int stop_node, int base_seg_hint, const Side* known = nullptr) {
     GridPoint g;
     g.s = s;
     g.stop = stop_node >= 0;
@@ -795,7 +800,10 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       g.base_segment = b;
     } else {
       const int b = base_seg_hint >= 0 ? base_seg_hint : base_segment_right(s);
-      ev.eval(s, 0, b, g.right);
+      if (known)
+        g.right = *known;
+      else
+        ev.eval(s, 0, b, g.right);
       g.left = g.right;
       g.base_segment = b;
     }
@@ -850,13 +858,22 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     std::vector<GridPoint> next;
     next.reserve(grid.size() * 2);
     bool split = false;
-    Side mid, probe;
     for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
-      next.push_back(grid[i]);
-      const double a = grid[i].s, b = grid[i + 1].s;
+      GridPoint& gi = grid[i];
+      const double a = gi.s, b = grid[i + 1].s;
       const double D = b - a;
-      if (D <= 1e-9 * L) continue;
-      const double sm = 0.5 * (a + b);
+      if (D <= 1e-9 * L) {
+        next.push_back(std::move(gi));
+        continue;
+      }
+      if (!gi.probes) gi.probes = std::make_shared<std::array<std::optional<Side>, 7>>();
+      auto& probes = *gi.probes;
+      auto probe_at = [&](int k) -> const Side& {
+        std::optional<Side>& o = probes[std::size_t(k - 1)];
+        if (!o) ev.eval(a + k * D / 8, 0, gi.base_segment, o.emplace());
+        return *o;
+      };
+      const double sm = a + 4 * D / 8;
       const double xm = 0.5 * (x[i] + x[i + 1]);
       const double u = (x[i + 1] - x[i]) / (2 * D);
       const double scale = grid[i].half_after ? 0.5 : 1.0;
@@ -872,7 +889,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         }
         return false;
       };
-      ev.eval(sm, 0, grid[i].base_segment, mid);
+      const Side& mid = probe_at(4);
       bool bad = breaks(mid, xm);
       // Between the midpoint and the ends a rate can peak where neither shows it (a joint rate
       // that rises steeply near a sharp corner in space). In space, on a long interval (over
@@ -884,9 +901,9 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         // in s on it, the cap curved, and between the points the chord can cross the cap.)
         const double riding = 0.998 * check * check;
         bool rides = xm >= mid.xcap * riding;
-        for (double tq : {0.25, 0.75, 0.125, 0.375, 0.625, 0.875}) {
-          const double xq = x[i] + tq * (x[i + 1] - x[i]);
-          ev.eval(a + tq * D, 0, grid[i].base_segment, probe);
+        for (int k : {2, 6, 1, 3, 5, 7}) {
+          const double xq = x[i] + k * (x[i + 1] - x[i]) / 8;
+          const Side& probe = probe_at(k);
           rides |= xq >= probe.xcap * riding;
           if ((bad = breaks(probe, xq))) break;
         }
@@ -898,7 +915,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         const double t2 = tq * tq, t3 = t2 * tq;
         const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + tq, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
         const double g00 = 6 * t2 - 6 * tq, g10 = 3 * t2 - 4 * tq + 1, g01 = -6 * t2 + 6 * tq, g11 = 3 * t2 - 2 * tq;
-        const Side& l = grid[i].right;
+        const Side& l = gi.right;
         const Side& r = grid[i + 1].left;
         for (std::size_t q = 1; q < l.fp.size() && !bad; ++q) {
           const double V = (q == 1 ? lim.v_base : lim.v_joint) * check;
@@ -925,14 +942,25 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       }
       if (bad) {
         split = true;
-        GridPoint g = make_point(sm, false, -1, grid[i].base_segment);
-        g.half_after = grid[i].half_after;
+        GridPoint g = make_point(sm, false, -1, gi.base_segment, &mid);
+        g.half_after = gi.half_after;
+        auto left = std::make_shared<std::array<std::optional<Side>, 7>>();
+        auto right = std::make_shared<std::array<std::optional<Side>, 7>>();
+        for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
+          (*left)[2 * j - 1] = std::move(probes[j - 1]);
+          (*right)[2 * j - 1] = std::move(probes[4 + j - 1]);
+        }
+        g.probes = std::move(right);
+        gi.probes = std::move(left);
+        next.push_back(std::move(gi));
         next.push_back(std::move(g));
+      } else {
+        next.push_back(std::move(gi));
       }
     }
-    next.push_back(grid.back());
+    next.push_back(std::move(grid.back()));
+    grid.swap(next);  // (the points were moved: the grid is `next` now, split or not)
     if (!split) break;
-    grid.swap(next);
     passes();
   }
 
