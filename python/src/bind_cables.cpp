@@ -186,6 +186,39 @@ Returns (m,) or (N, m) lengths in the layout's unit. Frames and hole angles: see
 q: (2n,) or (N, 2n) joint angles (rad). Returns (m, 2n) or (N, m, 2n) (length unit per rad);
 entry (c, i) is 0 unless cable c crosses joint i // 2.)doc");
 
+  m.def("cable_length_rates",
+        [](const CableLayout& layout, py::object q_obj, py::object qd_obj) -> py::tuple {
+          Array q = as_real_array(q_obj, "q"), qd = as_real_array(qd_obj, "q_dot");
+          check_ndim(q, "q", "(2n,) or (N, 2n)");
+          if (qd.ndim() != q.ndim() || qd.shape(0) != q.shape(0) || (q.ndim() == 2 && qd.shape(1) != q.shape(1)))
+            detail::raise<InvalidArgument>("q_dot: expected the shape of q ", shape_str(q), ", got ", shape_str(qd));
+          const int n = joints_from_last(layout, q, q.shape(q.ndim() - 1), "q");
+          check_finite_1d(q, "q");
+          check_finite_1d(qd, "q_dot");
+          const K ck(layout, n);
+          const auto Q = rows_of(q);
+          const auto QD = rows_of(qd);
+          const py::ssize_t mm = ck.cables();
+          Array L = q.ndim() == 1 ? Array({mm}) : Array({q.shape(0), mm});
+          Array R = q.ndim() == 1 ? Array({mm}) : Array({q.shape(0), mm});
+          Eigen::Map<RowMatrix> Lm(L.mutable_data(), Q.rows(), mm), Rm(R.mutable_data(), Q.rows(), mm);
+          {
+            py::gil_scoped_release release;
+            typename K::Vector l(mm), r(mm);
+            for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+              ck.length_rates(Q.row(i).transpose(), QD.row(i).transpose(), l, r);
+              Lm.row(i) = l.transpose();
+              Rm.row(i) = r.transpose();
+            }
+          }
+          return py::make_tuple(L, R);
+        },
+        py::arg("layout"), py::arg("q"), py::arg("q_dot"),
+        R"doc(Cable lengths at q and their rates J_L_q q_dot, crossing by crossing (no Jacobian formed).
+
+q, q_dot: (2n,) or (N, 2n) joint angles (rad) and rates (rad/s). Returns (lengths, rates), each
+(m,) or (N, m) (length unit, length unit / s).)doc");
+
   m.def("joints_from_cable_lengths",
         [](const CableLayout& layout, py::object lengths_obj, py::object q0_obj, int max_iterations,
            double residual_tolerance, double initial_damping, double max_step) -> py::tuple {

@@ -292,8 +292,7 @@ struct Evaluator {
     cap(lim.v_base, w.lambda[0]);
     for (int k = 0; k < na; ++k) cap(lim.v_joint, out.fp[std::size_t(2 + k)]);
     if (std::isfinite(lim.v_cable)) {
-      tm.cables.jacobian(w.q, J, len);
-      dlen.noalias() = J * w.dq;
+      tm.cables.length_rates(w.q, w.dq, len, dlen);
       for (Eigen::Index c = 0; c < dlen.size(); ++c) cap(lim.v_cable, dlen[c]);
     }
     out.xcap = xc;
@@ -465,7 +464,6 @@ void Trajectory::sample(double t, TrajectorySample& out) const {
   if (out.arm_joint_rates.size() != nq) out.arm_joint_rates.resize(nq);
   if (out.cable_lengths.size() != m) out.cable_lengths.resize(m);
   if (out.cable_rates.size() != m) out.cable_rates.resize(m);
-  if (out.cable_jacobian.rows() != m || out.cable_jacobian.cols() != nq) out.cable_jacobian.resize(m, nq);
   if (!(t >= 0)) t = 0;  // NaN too
   if (t > duration_) t = duration_;
   // The last piece starting at or before t.
@@ -520,8 +518,7 @@ void Trajectory::sample(double t, TrajectorySample& out) const {
     out.arm_joint_rates.setZero();
     out.arm_joint_rates[j0] = -r;
   }
-  tm.cables.jacobian(out.arm_joints, out.cable_jacobian, out.cable_lengths);
-  out.cable_rates.noalias() = out.cable_jacobian * out.arm_joint_rates;
+  tm.cables.length_rates(out.arm_joints, out.arm_joint_rates, out.cable_lengths, out.cable_rates);
 }
 
 TrajectorySample Trajectory::sample(double t) const {
@@ -554,7 +551,6 @@ TrajectoryRecord Trajectory::record() const {
   for (std::size_t i = 0; i < ts.size(); ++i) {
     sample(ts[i], work);
     r.samples[i] = work;
-    r.samples[i].cable_jacobian.resize(0, 0);
     r.samples[i].work = detail::MotionWork{};
   }
   return r;
@@ -1012,8 +1008,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
           if (k > 0) dG2 = std::max(dG2, (w.ddq - prev_ddq).cwiseAbs().maxCoeff());
           prev_ddq = w.ddq;
           if (std::isfinite(lim.v_cable)) {
-            model->cables.jacobian(w.q, ev.J, ev.len);
-            ev.dlen.noalias() = ev.J * w.dq;
+            model->cables.length_rates(w.q, w.dq, ev.len, ev.dlen);
             C1 = std::max(C1, ev.dlen.cwiseAbs().maxCoeff());
             if (k > 0) dC1 = std::max(dC1, (ev.dlen - prev_dlen).cwiseAbs().maxCoeff());
             prev_dlen = ev.dlen;

@@ -246,6 +246,31 @@ TEMPLATE_TEST_CASE("cable Jacobian matches central differences and is sparse", "
   }
 }
 
+TEMPLATE_TEST_CASE("length_rates equals the lengths and J_L_q q_dot", "[cables]", float, double) {
+  using S = TestType;
+  using Vec = typename CableKinematics<S>::Vector;
+  using Mat = typename CableKinematics<S>::Matrix;
+  const CableKinematics<S> ck(CableLayout::paper(), 8);
+  std::mt19937 rng(43);
+  for (int t = 0; t < 50; ++t) {
+    const Vec q = random_q(rng, 16, 0.9).cast<S>(), qd = random_q(rng, 16, 0.5).cast<S>();
+    Mat J(24, 16);
+    ck.jacobian(q, J);
+    const Vec want = J * qd;
+    Vec L(24), rate(24);
+    ck.length_rates(q, qd, L, rate);
+    const S tol = std::is_same_v<S, float> ? S(1e-4) : S(1e-12);
+    CAPTURE(t);
+    REQUIRE((L - ck.lengths(q)).cwiseAbs().maxCoeff() <= S(len_tol<S>(320.0)));
+    REQUIRE((rate - want).cwiseAbs().maxCoeff() <= tol * (1 + want.cwiseAbs().maxCoeff()));
+  }
+  Vec L(24), rate(24), bad = Vec::Zero(16);
+  bad[5] = std::numeric_limits<S>::quiet_NaN();
+  CHECK_THROWS_WITH(ck.length_rates(Vec::Zero(16), bad, L, rate), Catch::Contains("q_dot[5]"));
+  Vec short_out(3);
+  CHECK_THROWS_WITH(ck.length_rates(Vec::Zero(16), Vec::Zero(16), short_out, rate), Catch::Contains("24"));
+}
+
 TEMPLATE_TEST_CASE("cable length rates never exceed the holes' speed sqrt(rho^2 + h^2)", "[cables]", float, double) {
   // The bound holds for the exact derivative everywhere (checked in double by central differences
   // over the whole angle range, bends far beyond the physical range included); the kernel clamps

@@ -107,6 +107,20 @@ def test_lengths_equal_sum_of_eq4_with_the_documented_mapping(layout):
         assert L[c] == pytest.approx(hrmplan.universal_joint_cable_length(tm, tn, phi, RHO, H).sum(), abs=1e-10)
 
 
+def test_length_rates_are_lengths_and_jacobian_times_rates(layout):
+    rng = np.random.default_rng(6)
+    q, qd = rng.uniform(-0.7, 0.7, (5, 16)), rng.uniform(-0.5, 0.5, (5, 16))
+    L, rate = hrmplan.cable_length_rates(layout, q, qd)
+    assert L.shape == rate.shape == (5, 24)
+    np.testing.assert_allclose(L, hrmplan.cable_lengths(layout, q), atol=1e-12)
+    np.testing.assert_allclose(rate, np.einsum("ncj,nj->nc", hrmplan.cable_jacobian(layout, q), qd), atol=1e-12)
+    l1, r1 = hrmplan.cable_length_rates(layout, q[2], qd[2])
+    np.testing.assert_array_equal(l1, L[2])
+    np.testing.assert_array_equal(r1, rate[2])
+    with pytest.raises(hrmplan.InvalidArgument, match="q_dot"):
+        hrmplan.cable_length_rates(layout, q, qd[:, :8])
+
+
 def test_jacobian_matches_finite_differences(layout):
     rng = np.random.default_rng(5)
     q = rng.uniform(-0.7, 0.7, (3, 16))

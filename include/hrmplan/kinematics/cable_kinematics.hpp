@@ -143,6 +143,12 @@ public:
   /// order (entry (c, j) at column c 2n + j), so an (N, m, 2n) C-order array maps onto it.
   /// \param q (N, 2n); \param[out] J (N, m 2n) row-major.
   void jacobian_batch(Eigen::Ref<const RowMatrix> q, Eigen::Ref<RowMatrix> J) const;
+  /// The cable lengths at q and their rates J_L_q q_dot for joints moving at q_dot, crossing by
+  /// crossing (no Jacobian is formed: what a control loop needs per sample). No allocation.
+  /// \param q, q_dot (2n,); \param[out] lengths, rates (m,).
+  /// \throws InvalidArgument for a wrong size or a non-finite entry (naming it).
+  void length_rates(Eigen::Ref<const Vector> q, Eigen::Ref<const Vector> q_dot, Eigen::Ref<Vector> lengths,
+                    Eigen::Ref<Vector> rates) const;
 
   /// Joint angles that give the target cable lengths (inverse cable kinematics): damped
   /// Gauss-Newton (Levenberg-Marquardt) least squares on the analytic Jacobian, with steps
@@ -169,6 +175,7 @@ private:
   // Kernels on raw pointers (sizes already checked). J at J[c * rs + i * cs].
   void lengths_kernel(const Scalar* q, Scalar* out) const;
   void jacobian_kernel(const Scalar* q, Scalar* J, Eigen::Index rs, Eigen::Index cs, Scalar* len) const;
+  void length_rates_kernel(const Scalar* q, const Scalar* q_dot, Scalar* len, Scalar* rate) const;
   struct Workspace;
   Report solve(const Scalar* target, Scalar* q, const CableInverseOptions& o, Workspace& w) const;
 

@@ -130,7 +130,6 @@ struct TrajectorySample {
   Eigen::VectorXd arm_joint_rates;  ///< their rates (rad/s)
   Eigen::VectorXd cable_lengths;    ///< the model's cable lengths (plan unit)
   Eigen::VectorXd cable_rates;      ///< their rates (plan unit / s)
-  Eigen::MatrixXd cable_jacobian;   ///< workspace: J_L_q at the sample (m x 2 links)
   detail::MotionWork work;          ///< workspace of the motion's derivatives
 };
 

@@ -239,6 +239,48 @@ void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen:
 }
 
 template <class Scalar>
+void CableKinematics<Scalar>::length_rates_kernel(const Scalar* q, const Scalar* qd, Scalar* len, Scalar* rate) const {
+  using std::sqrt;
+  for (int c = 0; c < m_; ++c) len[c] = rate[c] = Scalar(0);
+  detail::CableJointCoeffs<Scalar> co;
+  const Scalar bound = sqrt(rho_ * rho_ + h_ * h_);  // as in jacobian_kernel
+  auto clamp_rate = [bound](Scalar v) { return std::clamp(v, -bound, bound); };
+  for (int k = 0; k < n_; ++k) {
+    Eigen::Array<Scalar, 2, 1> ang(q[2 * k], q[2 * k + 1]), s, c;
+    detail::sincos_block(ang, s, c);
+    detail::cable_joint_coeffs(k, s[0], c[0], s[1], c[1], rho_, h_, true, co);
+    const Scalar w1 = qd[2 * k], w2 = qd[2 * k + 1];
+    for (int r = run_offset_[k]; r < run_offset_[k + 1]; ++r)
+      for (int cb = run_begin_[r]; cb < run_end_[r]; ++cb) {
+        const Scalar t[5] = {Scalar(1), cpsi_[cb], spsi_[cb], c2psi_[cb], s2psi_[cb]};
+        Scalar L2 = 0, dm = 0, dn = 0;
+        for (int i = 0; i < 5; ++i) {
+          L2 += co.c[i] * t[i];
+          dm += co.dm[i] * t[i];
+          dn += co.dn[i] * t[i];
+        }
+        const Scalar Lk = sqrt(std::max(L2, Scalar(0)));
+        len[cb] += Lk;
+        if (Lk > Scalar(0)) {
+          const Scalar inv = Scalar(1) / (Scalar(2) * Lk);
+          rate[cb] += clamp_rate(dm * inv) * w1 + clamp_rate(dn * inv) * w2;
+        }
+      }
+  }
+}
+
+template <class Scalar>
+void CableKinematics<Scalar>::length_rates(Eigen::Ref<const Vector> q, Eigen::Ref<const Vector> q_dot,
+                                           Eigen::Ref<Vector> len, Eigen::Ref<Vector> rate) const {
+  check_q(q.data(), q.size(), "q", -1);
+  check_q(q_dot.data(), q_dot.size(), "q_dot", -1);
+  if (len.size() != m_ || rate.size() != m_)
+    detail::raise<InvalidArgument>("length_rates (outputs): expected ", m_, " entries each, got ", len.size(), " and ",
+                                   rate.size());
+  length_rates_kernel(q.data(), q_dot.data(), len.data(), rate.data());
+}
+
+template <class Scalar>
 void CableKinematics<Scalar>::lengths(Eigen::Ref<const Vector> q, Eigen::Ref<Vector> out) const {
   check_q(q.data(), q.size(), "q", -1);
   if (out.size() != m_)
