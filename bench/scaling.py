@@ -6,6 +6,10 @@ Families (each added to the bundled cavity, whose own obstacles stay what the ar
   polygon_near  one smooth n-vertex outline of radius ~985 just inside the inner wall: near the
                 whole path, every query meets it
   circles_far   n small circles scattered over a square beside the cavity, away from the arm
+  mesh_far      3-D: the bundled cavity3d plus one open n-triangle mesh (a wavy plate 1 m square)
+                beside the duct, away from the arm
+  casing_fine   3-D: cavity3d with its casings, floor and ceiling faceted into n triangles in all
+                (the bundled scene has 1600): the same duct, every query meets the bigger mesh
 
 Each point runs in a fresh process (peak RSS via getrusage): the scene file is written, read with
 hrmplan.read_scene() (C++ parse + validation) and planned with hrmplan.plan_file() (C++: read,
@@ -29,7 +33,8 @@ import time
 
 import numpy as np
 
-FAMILIES = ("polygon_far", "polygon_near", "circles_far")
+FAMILIES = ("polygon_far", "polygon_near", "circles_far", "mesh_far", "casing_fine")
+FAMILIES3 = ("mesh_far", "casing_fine")
 
 CHILD = r"""
 import json, resource, sys, time
@@ -72,11 +77,34 @@ def scene(family: str, n: int) -> dict:
     return {"format": "hrmplan-scene/1", **d}
 
 
+def scene3(family: str, n: int) -> dict:
+    """A 3-D family's scene dict (with its ``_meshes``, written by write_scene_dict)."""
+    from hrmplan.scenes import build_cavity3d
+
+    if family == "casing_fine":
+        return build_cavity3d(duct_step=math.radians(100.0) / max(1, round(n / 8)))
+    d = build_cavity3d()
+    k = max(1, round(math.sqrt(n / 2)))  # k x k cells, 2 triangles each
+    x, y = np.meshgrid(np.linspace(3000.0, 4000.0, k + 1), np.linspace(-2000.0, -1000.0, k + 1), indexing="ij")
+    z = 100.0 + 20.0 * np.sin(x / 37.0) * np.cos(y / 53.0)
+    idx = np.arange((k + 1) ** 2).reshape(k + 1, k + 1)
+    a, b, c, e = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    tris = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, e], -1)])
+    d["_meshes"]["meshes/far_plate.stl"] = (np.stack([x.ravel(), y.ravel(), z.ravel()], -1), tris)
+    d["obstacles"].append({"type": "mesh", "file": "meshes/far_plate.stl", "tag": "far plate"})
+    return d
+
+
 def measure(family: str, n: int, repeat: int) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "s.scene.json")
-        with open(path, "w") as f:
-            json.dump(scene(family, n), f)
+        if family in FAMILIES3:
+            from hrmplan.scenes import write_scene_dict
+
+            write_scene_dict(scene3(family, n), path)
+        else:
+            with open(path, "w") as f:
+                json.dump(scene(family, n), f)
         out = os.path.join(tmp, "p.plan.json")
         r = subprocess.run([sys.executable, "-c", CHILD, path, out, str(repeat)], capture_output=True, text=True,
                            check=True)
@@ -110,7 +138,8 @@ def main() -> None:
     families = a.families.split(",")
     rows = []
     for fam in families:
-        for k in range(1 if fam == "circles_far" else 2, a.max_exp + 1):
+        for k in range(1 if fam == "circles_far" else 2 if fam not in FAMILIES3 else 3 if fam == "casing_fine" else 2,
+                       a.max_exp + 1):
             r = measure(fam, 10**k, a.repeat)
             rows.append(r)
             print(f"{fam:13s} n=1e{k}: read {r['read_s'] * 1e3:9.1f} ms  plan+read {r['plan_s'] * 1e3:9.1f} ms  "
@@ -138,7 +167,7 @@ def main() -> None:
             ns = [r["n"] for r in fr]
             ax.loglog(ns, [r["read_s"] * 1e3 for r in fr], "o--", label=f"{fam}: read")
             ax.loglog(ns, [r["plan_s"] * 1e3 for r in fr], "s-", label=f"{fam}: read + plan")
-        ax.set_xlabel("scene size n (vertices or circles)")
+        ax.set_xlabel("scene size n (vertices, circles or triangles)")
         ax.set_ylabel("time (ms, median)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)

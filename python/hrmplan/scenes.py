@@ -262,15 +262,15 @@ class _Scene3Builder:
 
 
 def _duct(b: _Scene3Builder, inner: float, outer: float, lo: float, hi: float, z_floor: float, z_ceiling: float,
-          wall_margin: float = 0.0) -> None:
+          wall_margin: float = 0.0, step: float = math.radians(0.5)) -> None:
     """The casings of an annular duct about the z axis, open at angle ``hi``: inner and outer
     casing (open cylindrical shells from z_floor to z_ceiling; the outer one circumscribed, so
     that its facets lie outside r = outer), a floor and a ceiling (annulus sectors whose edges
     are the casings' edges) and the end wall at angle ``lo`` (a rectangle from ``wall_margin``
-    inside the inner casing to ``wall_margin`` outside the outer one)."""
+    inside the inner casing to ``wall_margin`` outside the outer one), faceted every ``step``
+    radians (8 triangles per step)."""
     from .meshes import annulus_sector, cylindrical_shell, quad
 
-    step = math.radians(0.5)
     n = max(1, math.ceil((hi - lo) / step - 1e-12))
     out_scale = 1.0 / math.cos(0.5 * (hi - lo) / n)
     b.mesh("inner_casing", cylindrical_shell(inner, lo, hi, z_floor, z_ceiling, max_step=step), "inner casing")
@@ -295,7 +295,7 @@ CAVITY3D_SLOT = (65.0, 185.0)
 CAVITY3D_TARGET = (18.0, 125.0)
 
 
-def build_cavity3d() -> dict:
+def build_cavity3d(duct_step: float = math.radians(0.5)) -> dict:
     """``cavity3d``: the paper's aircraft-engine annular cavity (Sec. 5.1, Fig. 11) made 3-D.
 
     The engine axis is the z axis; the base drives in the plane z = 0 (the start backbone's),
@@ -330,12 +330,16 @@ def build_cavity3d() -> dict:
       level is closed at the vanes), and only near its end: from the last in-plane gate (46
       degrees) to the target the tip travels about 0.6 m, within the 8 x 128.5 = 1028 mm that
       formats.md lets a path leave the base plane from its end.
+
+    ``duct_step`` (radians) facets the casings, floor and ceiling (8 triangles per step; the
+    bundled scene's 0.5 degrees give 1600): a finer one is the same duct as a bigger mesh (the
+    scaling benchmark's ``casing_fine``).
     """
     b = _Scene3Builder("cavity3d")
     inner, outer = 1000.0, 1500.0
     lo, hi = math.radians(-10.0), math.radians(90.0)
     zf, zc = CAVITY3D_FLOOR, CAVITY3D_CEILING
-    _duct(b, inner, outer, lo, hi, zf, zc)
+    _duct(b, inner, outer, lo, hi, zf, zc, step=duct_step)
     planar = build_cavity(CAVITY3D_GATES, inner=inner, outer=outer)
     for o in planar["obstacles"]:
         x, y = o["center"]
