@@ -106,11 +106,12 @@ void motion_derivatives(const Motion& m, double s, int side, int base_segment, M
   w.lambda[n] = 1;
   w.mu[n] = 0;
   for (int k = n; k >= 1; --k) {
-    const double xb = m.chord_behind(w.arc[k]);
+    double xb;
+    Point q;
+    if (!m.chord_behind_point(w.arc[k], xb, q)) m.chord_behind(w.arc[k]);  // throws the motion's message
     w.arc[k - 1] = xb;
     const int sg = (k == 1 && base_segment >= 0) ? base_segment : pick(xb);
     w.seg[k - 1] = sg;
-    const Point q = m.point_at(xb);
     const Point d = m.direction(sg);
     const Point p = w.P.row(k).transpose();
     const Point dp = w.dP.row(k).transpose();
