@@ -302,6 +302,11 @@ struct Evaluator {
   double accel_limit(int i) const { return i == 0 ? lim.a_tip : i == 1 ? lim.a_base : lim.a_joint; }
 };
 
+// A linear constraint alpha x + beta u <= c on (x = s_dot^2 at the interval start, u = s_ddot).
+struct Lin {
+  double alpha, beta, c;
+};
+
 // One grid point of the timing.
 struct GridPoint {
   double s;
@@ -315,12 +320,12 @@ struct GridPoint {
   // kept across rounds: x changes from round to round, the motion's state does not, and when
   // the interval is split its halves inherit the states at their own eighth points.
   std::shared_ptr<std::array<std::optional<Side>, 7>> probes;
+  // The interval's constraints (interval_constraints()), kept while the interval stays: only
+  // the bound K of the next point (the second last line's c) changes between passes.
+  std::vector<Lin> cons;
+  bool cons_valid = false;
 };
 
-// A linear constraint alpha x + beta u <= c on (x = s_dot^2 at the interval start, u = s_ddot).
-struct Lin {
-  double alpha, beta, c;
-};
 
 // Largest x in [0, xmax] for which some u satisfies all constraints (a 2-variable LP whose
 // feasible x set is an interval from 0: g(x) = hi(x) - lo(x) is concave piecewise linear, so
@@ -823,19 +828,24 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   set_half();
 
   std::vector<double> K, x;
-  std::vector<Lin> cs;
+  auto constraints_of = [&](std::size_t i, double Kn) -> const std::vector<Lin>& {
+    GridPoint& g = grid[i];
+    if (!g.cons_valid) {
+      interval_constraints(g, grid[i + 1], Kn, ev, g.cons);
+      g.cons_valid = true;
+    }
+    g.cons[g.cons.size() - 2].c = Kn;  // x + 2 D u <= K
+    return g.cons;
+  };
   auto passes = [&]() {
     const std::size_t N = grid.size();
     K.assign(N, 0.0);
     x.assign(N, 0.0);
     K[N - 1] = 0;
-    for (std::size_t i = N - 1; i-- > 0;) {
-      interval_constraints(grid[i], grid[i + 1], K[i + 1], ev, cs);
-      K[i] = max_feasible_x(cs, grid[i].xcap);
-    }
+    for (std::size_t i = N - 1; i-- > 0;) K[i] = max_feasible_x(constraints_of(i, K[i + 1]), grid[i].xcap);
     x[0] = 0;
     for (std::size_t i = 0; i + 1 < N; ++i) {
-      interval_constraints(grid[i], grid[i + 1], K[i + 1], ev, cs);
+      const std::vector<Lin>& cs = constraints_of(i, K[i + 1]);
       double hi = kInf;
       for (const Lin& l : cs)
         if (l.beta > 0) hi = std::min(hi, (l.c - l.alpha * x[i]) / l.beta);
@@ -949,6 +959,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         }
         g.probes = std::move(right);
         gi.probes = std::move(left);
+        gi.cons_valid = false;  // the interval is [a, sm] now
         next.push_back(std::move(gi));
         next.push_back(std::move(g));
       } else {
@@ -981,12 +992,13 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
           MotionWork& w = ev.w;
           joint_state(*model, g.s, +1, node, w);
           Eigen::VectorXd q = w.q;
+          const Eigen::VectorXd unit = Eigen::VectorXd::Unit(q.size(), j0);  // dL/dq_j0 as a rate
           const double qa = q[j0] + dh;  // before the turn (heading h0)
           double jmax = 0;
           for (int k = 0; k <= 64; ++k) {
             q[j0] = qa - dh * k / 64.0;
-            model->cables.jacobian(q, ev.J, ev.len);
-            jmax = std::max(jmax, ev.J.col(j0).cwiseAbs().maxCoeff());
+            model->cables.length_rates(q, unit, ev.len, ev.dlen);
+            jmax = std::max(jmax, ev.dlen.cwiseAbs().maxCoeff());
           }
           if (jmax > 0) rmax = std::min(rmax, lim.v_cable / (jmax * 1.01));
         }
