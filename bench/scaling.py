@@ -8,8 +8,9 @@ Families (each added to the bundled cavity, whose own obstacles stay what the ar
   circles_far   n small circles scattered over a square beside the cavity, away from the arm
   mesh_far      3-D: the bundled cavity3d plus one open n-triangle mesh (a wavy plate 1 m square)
                 beside the duct, away from the arm
-  casing_fine   3-D: cavity3d with its casings, floor and ceiling faceted into n triangles in all
-                (the bundled scene has 1600): the same duct, every query meets the bigger mesh
+  casing_fine   3-D: cavity3d with its casings, floor and ceiling faceted into about n near-square
+                triangles in all (the bundled scene has 1600 long thin ones): the same duct,
+                every query meets the bigger mesh
 
 Each point runs in a fresh process (peak RSS via getrusage): the scene file is written, read with
 hrmplan.read_scene() (C++ parse + validation) and planned with hrmplan.plan_file() (C++: read,
@@ -82,7 +83,10 @@ def scene3(family: str, n: int) -> dict:
     from hrmplan.scenes import build_cavity3d
 
     if family == "casing_fine":
-        return build_cavity3d(duct_step=math.radians(100.0) / max(1, round(n / 8)))
+        # The duct's surfaces: the two casings (r 1000 and 1500, 100 degrees, 373 mm high), the
+        # floor and the ceiling: about 3.8 m^2; n triangles of two per square cell of side h.
+        h = math.sqrt(2 * 3.8e6 / n)
+        return build_cavity3d(duct_step=h / 1250.0, duct_facet=h)
     d = build_cavity3d()
     k = max(1, round(math.sqrt(n / 2)))  # k x k cells, 2 triangles each
     x, y = np.meshgrid(np.linspace(3000.0, 4000.0, k + 1), np.linspace(-2000.0, -1000.0, k + 1), indexing="ij")
@@ -101,7 +105,9 @@ def measure(family: str, n: int, repeat: int) -> dict:
         if family in FAMILIES3:
             from hrmplan.scenes import write_scene_dict
 
-            write_scene_dict(scene3(family, n), path)
+            d = scene3(family, n)
+            n = sum(len(t) for _, t in d["_meshes"].values())  # the triangles actually written
+            write_scene_dict(d, path)
         else:
             with open(path, "w") as f:
                 json.dump(scene(family, n), f)

@@ -46,33 +46,39 @@ def _steps(span: float, max_step: float) -> int:
 
 def cylindrical_shell(radius: float, theta0: float, theta1: float, z0: float, z1: float, *,
                       top_radius: float | None = None, max_step: float = math.radians(0.5),
-                      circumscribed: bool = False, center=(0.0, 0.0)):
+                      circumscribed: bool = False, center=(0.0, 0.0), max_height_step: float | None = None):
     """The surface r = radius (up to ``top_radius`` at z1: a conical shell) about the vertical
     axis through ``center``, for angles theta0..theta1 and heights z0..z1: open (four boundary
-    edges; a full turn when theta1 - theta0 >= 2 pi, then two)."""
+    edges; a full turn when theta1 - theta0 >= 2 pi, then two). One row of facets from z0 to z1,
+    or rows at most ``max_height_step`` high (near-square facets, as a CAD export has them)."""
     full = theta1 - theta0 >= 2 * math.pi - 1e-12
     n = _steps(theta1 - theta0, max_step)
     th = theta0 + (theta1 - theta0) * np.arange(n + (0 if full else 1)) / n
     scale = 1.0 / math.cos(0.5 * (theta1 - theta0) / n) if circumscribed else 1.0
-    r = np.array([radius, radius if top_radius is None else top_radius]) * scale
-    z = np.array([z0, z1])
+    rows = 1 if max_height_step is None else _steps(z1 - z0, max_height_step)
+    f = np.arange(rows + 1) / rows
+    r = (radius + f * ((radius if top_radius is None else top_radius) - radius)) * scale
+    z = z0 + f * (z1 - z0)
     g = np.stack([np.stack([center[0] + r[i] * np.cos(th), center[1] + r[i] * np.sin(th), np.full_like(th, z[i])], -1)
-                  for i in range(2)])
+                  for i in range(rows + 1)])
     return _grid(g, wrap=full)
 
 
 def annulus_sector(r_in: float, r_out: float, theta0: float, theta1: float, z: float, *,
                    max_step: float = math.radians(0.5), r_in_scale: float = 1.0, r_out_scale: float = 1.0,
-                   center=(0.0, 0.0)):
+                   center=(0.0, 0.0), max_radial_step: float | None = None):
     """The flat plate r_in <= r <= r_out, theta0 <= theta <= theta1 at height z (open). The
     scales multiply the inner and outer radius of the vertices (use the casings' faceting,
     e.g. ``1 / cos(step / 2)`` for a circumscribed outer casing, so that the plate's edges are
-    the casings' edges)."""
+    the casings' edges). One ring of facets from r_in to r_out, or rings at most
+    ``max_radial_step`` wide."""
     n = _steps(theta1 - theta0, max_step)
     th = theta0 + (theta1 - theta0) * np.arange(n + 1) / n
-    r = np.array([r_in * r_in_scale, r_out * r_out_scale])
+    rings = 1 if max_radial_step is None else _steps(r_out - r_in, max_radial_step)
+    r = r_in * r_in_scale + np.arange(rings + 1) / rings * (r_out * r_out_scale - r_in * r_in_scale)
+    r[-1] = r_out * r_out_scale  # the outer edge exactly the casing's
     g = np.stack([np.stack([center[0] + r[i] * np.cos(th), center[1] + r[i] * np.sin(th), np.full_like(th, z)], -1)
-                  for i in range(2)])
+                  for i in range(rings + 1)])
     return _grid(g)
 
 

@@ -262,22 +262,25 @@ class _Scene3Builder:
 
 
 def _duct(b: _Scene3Builder, inner: float, outer: float, lo: float, hi: float, z_floor: float, z_ceiling: float,
-          wall_margin: float = 0.0, step: float = math.radians(0.5)) -> None:
+          wall_margin: float = 0.0, step: float = math.radians(0.5), facet: float | None = None) -> None:
     """The casings of an annular duct about the z axis, open at angle ``hi``: inner and outer
     casing (open cylindrical shells from z_floor to z_ceiling; the outer one circumscribed, so
     that its facets lie outside r = outer), a floor and a ceiling (annulus sectors whose edges
     are the casings' edges) and the end wall at angle ``lo`` (a rectangle from ``wall_margin``
     inside the inner casing to ``wall_margin`` outside the outer one), faceted every ``step``
-    radians (8 triangles per step)."""
+    radians (8 triangles per step), and with ``facet`` also in rows and rings at most that long
+    (near-square facets)."""
     from .meshes import annulus_sector, cylindrical_shell, quad
 
     n = max(1, math.ceil((hi - lo) / step - 1e-12))
     out_scale = 1.0 / math.cos(0.5 * (hi - lo) / n)
-    b.mesh("inner_casing", cylindrical_shell(inner, lo, hi, z_floor, z_ceiling, max_step=step), "inner casing")
-    b.mesh("outer_casing", cylindrical_shell(outer, lo, hi, z_floor, z_ceiling, max_step=step, circumscribed=True),
-           "outer casing")
+    b.mesh("inner_casing", cylindrical_shell(inner, lo, hi, z_floor, z_ceiling, max_step=step, max_height_step=facet),
+           "inner casing")
+    b.mesh("outer_casing", cylindrical_shell(outer, lo, hi, z_floor, z_ceiling, max_step=step, circumscribed=True,
+                                             max_height_step=facet), "outer casing")
     for part, z in (("floor", z_floor), ("ceiling", z_ceiling)):
-        b.mesh(part, annulus_sector(inner, outer, lo, hi, z, max_step=step, r_out_scale=out_scale), part)
+        b.mesh(part, annulus_sector(inner, outer, lo, hi, z, max_step=step, r_out_scale=out_scale,
+                                    max_radial_step=facet), part)
     c, s = np.cos(np.array([lo])), np.sin(np.array([lo]))  # as the shells compute their vertices
     r0, r1 = inner - wall_margin, outer * out_scale + wall_margin
     b.mesh("end_wall", quad((r0 * c[0], r0 * s[0], z_floor), (r1 * c[0], r1 * s[0], z_floor),
@@ -295,7 +298,7 @@ CAVITY3D_SLOT = (65.0, 185.0)
 CAVITY3D_TARGET = (18.0, 125.0)
 
 
-def build_cavity3d(duct_step: float = math.radians(0.5)) -> dict:
+def build_cavity3d(duct_step: float = math.radians(0.5), duct_facet: float | None = None) -> dict:
     """``cavity3d``: the paper's aircraft-engine annular cavity (Sec. 5.1, Fig. 11) made 3-D.
 
     The engine axis is the z axis; the base drives in the plane z = 0 (the start backbone's),
@@ -332,14 +335,15 @@ def build_cavity3d(duct_step: float = math.radians(0.5)) -> dict:
       formats.md lets a path leave the base plane from its end.
 
     ``duct_step`` (radians) facets the casings, floor and ceiling (8 triangles per step; the
-    bundled scene's 0.5 degrees give 1600): a finer one is the same duct as a bigger mesh (the
-    scaling benchmark's ``casing_fine``).
+    bundled scene's 0.5 degrees give 1600), ``duct_facet`` (mm) also splits them in height and
+    radius: finer, they are the same duct as a bigger mesh (the scaling benchmark's
+    ``casing_fine``).
     """
     b = _Scene3Builder("cavity3d")
     inner, outer = 1000.0, 1500.0
     lo, hi = math.radians(-10.0), math.radians(90.0)
     zf, zc = CAVITY3D_FLOOR, CAVITY3D_CEILING
-    _duct(b, inner, outer, lo, hi, zf, zc, step=duct_step)
+    _duct(b, inner, outer, lo, hi, zf, zc, step=duct_step, facet=duct_facet)
     planar = build_cavity(CAVITY3D_GATES, inner=inner, outer=outer)
     for o in planar["obstacles"]:
         x, y = o["center"]
