@@ -13,7 +13,7 @@ Families (each added to the bundled cavity, whose own obstacles stay what the ar
                 every query meets the bigger mesh
 
 Each point runs in a fresh process (peak RSS via getrusage): the scene file is written, read with
-hrmplan.read_scene() (C++ parse + validation) and planned with hrmplan.plan_file() (C++: read,
+hrmplan.read_scene() (C++ parse + validation; a 3-D scene's meshes with hrmplan.read_mesh()) and planned with hrmplan.plan_file() (C++: read,
 plan, write; the GIL is released), `--repeat` times; then `python -m hrmplan plan` (the CLI,
 start-up included) as often; the medians are reported. The exponent is
 the least-squares slope of log(time) against log(n) over n >= 10^3.
@@ -43,7 +43,11 @@ import hrmplan
 path, out, repeat = sys.argv[1], sys.argv[2], int(sys.argv[3])
 reads, plans, status = [], [], ""
 for _ in range(repeat):
-    t = time.perf_counter(); hrmplan.read_scene(path); reads.append(time.perf_counter() - t)
+    t = time.perf_counter(); sc = hrmplan.read_scene(path)
+    # a 3-D scene names its meshes; reading them is part of reading the scene
+    for o in (sc.obstacles if sc.dimension == 3 else []):
+        if isinstance(o, hrmplan.Mesh): hrmplan.read_mesh(o.resolved_path)
+    reads.append(time.perf_counter() - t)
     t = time.perf_counter()
     p = hrmplan.plan_file(path, out, time_limit=120.0)
     plans.append(time.perf_counter() - t)

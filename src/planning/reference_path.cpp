@@ -693,24 +693,47 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
   }
   const V w1 = tip + lead * u;
 
-  // Region of the grid and of the optimiser: everything in the scene, padded.
-  Aabb region = world.bounds;
+  // Region of the grid and of the optimiser: the start and the target grown by the obstacles
+  // near them (detail::ref::grow_region), padded; everything in the scene when that region has
+  // no grid path.
+  const double pad = std::max(2 * L, 4 * r);
+  Aabb full = world.bounds;
+  for (Eigen::Index k = 0; k < scene.start_backbone.rows(); ++k) full.add(V(scene.start_backbone.row(k).transpose()));
+  full.add(scene.target);
+  full.lo -= V(pad, pad);
+  full.hi += V(pad, pad);
+  Aabb region;
   for (Eigen::Index k = 0; k < scene.start_backbone.rows(); ++k) region.add(V(scene.start_backbone.row(k).transpose()));
   region.add(scene.target);
-  const double pad = std::max(2 * L, 4 * r);
-  region.lo -= V(pad, pad);
-  region.hi += V(pad, pad);
+  bool partial = false;
+  {
+    std::vector<std::pair<V, V>> boxes;  // one per obstacle and per wall
+    std::vector<int> group(2 * (scene.obstacles.size() + scene.walls.size()) + 2, -1);
+    for (const Prim& p : world.prims) {
+      int& g = group[std::size_t(2 * p.source + (p.wall ? 1 : 0))];
+      if (g < 0) {
+        g = int(boxes.size());
+        boxes.push_back({p.box.lo, p.box.hi});
+      } else {
+        boxes[std::size_t(g)].first = boxes[std::size_t(g)].first.cwiseMin(p.box.lo);
+        boxes[std::size_t(g)].second = boxes[std::size_t(g)].second.cwiseMax(p.box.hi);
+      }
+    }
+    partial = detail::ref::grow_region<2>(boxes, region.lo, region.hi, pad);
+  }
 
   // ---- grid planner
   std::vector<V> grid_path;
   std::string grid_message;
-  {
-    const V ext = region.hi - region.lo;
+  auto grid_search = [&](const Aabb& box) {
+    grid_path.clear();
+    grid_message.clear();
+    const V ext = box.hi - box.lo;
     double h = options.grid_resolution > 0 ? options.grid_resolution : std::max(r, 0.05 * L) / 2;
     h = grid_cell_size(ext, h, options.max_grid_cells);
     for (int level = 0; level < 2; ++level) {
       const Clock::time_point tl = Clock::now();
-      GridPlanner gp(world, region, h, r, cp.band, deadline);
+      GridPlanner gp(world, box, h, r, cp.band, deadline);
       GridOutcome go = gp.search(w1, end, deadline);
       if (go.found) {
         // Post-processing stops improving at the deadline; the path it returns is free either way.
@@ -745,6 +768,11 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
       }
       h = hf;
     }
+  };
+  grid_search(region);
+  if (grid_path.empty() && partial && Clock::now() <= deadline) {
+    region = full;
+    grid_search(region);
   }
   ReferenceCost grid_cost;
   if (!grid_path.empty()) {

@@ -719,14 +719,9 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   if (rule.start_on_floor) w1.z() = rule.z0;
   const double air_budget = rule.start_on_floor ? rule.budget : rule.budget - lead;
 
-  // Region: every obstacle's box, the start, the target, padded.
+  // Region: the start and the target grown by the obstacles near them
+  // (detail::ref::grow_region), padded; every obstacle's box when that region has no grid path.
   V lo = V::Constant(kInf), hi = V::Constant(-kInf);
-  for (int i = 0; i < cworld.size(); ++i) {
-    V a, b;
-    cworld.obstacle_bounds(i, a, b);
-    lo = lo.cwiseMin(a);
-    hi = hi.cwiseMax(b);
-  }
   for (Eigen::Index k = 0; k < scene.start_backbone.rows(); ++k) {
     lo = lo.cwiseMin(V(scene.start_backbone.row(k).transpose()));
     hi = hi.cwiseMax(V(scene.start_backbone.row(k).transpose()));
@@ -734,13 +729,23 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   lo = lo.cwiseMin(end);
   hi = hi.cwiseMax(end);
   const double pad = std::max(2 * L, 4 * r);
-  lo -= V::Constant(pad);
-  hi += V::Constant(pad);
+  std::vector<std::pair<V, V>> boxes(std::size_t(cworld.size()));
+  V full_lo = lo, full_hi = hi;
+  for (int i = 0; i < cworld.size(); ++i) {
+    cworld.obstacle_bounds(i, boxes[std::size_t(i)].first, boxes[std::size_t(i)].second);
+    full_lo = full_lo.cwiseMin(boxes[std::size_t(i)].first);
+    full_hi = full_hi.cwiseMax(boxes[std::size_t(i)].second);
+  }
+  full_lo -= V::Constant(pad);
+  full_hi += V::Constant(pad);
+  const bool partial = detail::ref::grow_region<3>(boxes, lo, hi, pad);
 
   // ---- grid planner
   Path3 grid_path;
   std::string grid_message;
-  {
+  auto grid_search = [&]() {
+    grid_path.clear();
+    grid_message.clear();
     double h = options.grid_resolution > 0 ? options.grid_resolution : std::max(r, 0.05 * L) / 2;
     for (int level = 0; level < 2 && grid_path.empty(); ++level) {
       const Clock::time_point tl = Clock::now();
@@ -830,6 +835,12 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
       }
       h /= 2;
     }
+  };
+  grid_search();
+  if (grid_path.empty() && partial && Clock::now() <= deadline) {
+    lo = full_lo;
+    hi = full_hi;
+    grid_search();
   }
 
   ReferenceCost best_cost;

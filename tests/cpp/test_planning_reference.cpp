@@ -363,3 +363,23 @@ TEST_CASE("bad scenes and options are rejected with named values", "[reference]"
   REQUIRE_THROWS_WITH(hrmplan::reference_method_from_string("astar"), Catch::Contains("\"astar\""));
   REQUIRE(hrmplan::reference_method_from_string("auto") == ReferenceMethod::automatic);
 }
+
+TEST_CASE("far obstacles leave the grid region and the reference path unchanged", "[reference]") {
+  // The grid spans the start, the target and the obstacles near them (grown repeatedly), not
+  // every obstacle of the scene: obstacles that nothing near the way touches, however many,
+  // change neither the grid nor the path (before, they stretched the grid, which then took
+  // other cells and could give another path).
+  const Scene base = hrmplan::test::cavity_scene();
+  const ReferenceResult r0 = hrmplan::plan_reference_path(base, options(ReferenceMethod::grid));
+  REQUIRE(r0.found);
+  Scene far = base;
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 300; ++i)
+    far.obstacles.push_back(
+        hrmplan::Circle{Eigen::Vector2d(hrmplan::test::uniform(rng, 6000, 8000), hrmplan::test::uniform(rng, -3000, -1000)), 20.0});
+  const ReferenceResult r1 = hrmplan::plan_reference_path(far, options(ReferenceMethod::grid));
+  REQUIRE(r1.found);
+  CHECK(r1.waypoints == r0.waypoints);
+  CHECK(r1.cost == r0.cost);
+  check_valid(far, r1, kTip);
+}

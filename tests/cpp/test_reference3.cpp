@@ -372,3 +372,24 @@ TEST_CASE("3-D reference: bad input is rejected with named values", "[reference3
   check_path(scene, world, r);
   CHECK(r.floor_arc == Approx(r.length));
 }
+
+TEST_CASE("far obstacles leave the 3-D grid and the reference path unchanged", "[reference3]") {
+  // As in the plane: the grid spans what lies near the way, so 200 spheres far beside the
+  // extruded cavity change neither the cells the grid touches nor the path.
+  auto [scene, shapes] = extruded(test::cavity_scene(), 600.0);
+  ReferenceOptions o;
+  o.time_limit = kSafetyStop;
+  o.method = ReferenceMethod::grid;
+  const CollisionWorld3 world(shapes);
+  const ReferenceResult3 r0 = plan_reference_path(scene, world, o);
+  REQUIRE(r0.found);
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 200; ++i)
+    shapes.push_back(Sphere{V3(test::uniform(rng, 5000, 7000), test::uniform(rng, 5000, 7000), test::uniform(rng, -500, 500)), 30.0});
+  const CollisionWorld3 far_world(shapes);
+  const ReferenceResult3 r1 = plan_reference_path(scene, far_world, o);
+  REQUIRE(r1.found);
+  CHECK(r1.waypoints == r0.waypoints);
+  CHECK(r1.grid_cells == r0.grid_cells);
+  check_path(scene, far_world, r1);
+}

@@ -45,6 +45,42 @@ inline Clock::time_point after(Clock::time_point t0, double seconds) {
   return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
+/// The box of the reference grid: the box [lo, hi] of the start backbone and the target, grown
+/// by every obstacle box (boxes[i] = {lo, hi}, one per obstacle or wall) that comes within `pad`
+/// of it, again and again (a chain of obstacles that touch joins whole), then padded by `pad`.
+/// What nothing near the way touches (a far part of a big scene) stays out, so it does not
+/// enlarge the grid; the caller falls back to every box when the grid finds no path in it.
+/// After `max_passes` growth passes (a long chain), every box joins. Returns whether some box
+/// stayed out.
+template <int N>
+bool grow_region(const std::vector<std::pair<Vec<N>, Vec<N>>>& boxes, Vec<N>& lo, Vec<N>& hi, double pad,
+                 int max_passes = 64) {
+  std::vector<char> in(boxes.size(), 0);
+  bool changed = true;
+  for (int pass = 0; changed; ++pass) {
+    changed = false;
+    const bool all = pass >= max_passes;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      if (in[i]) continue;
+      const Vec<N>& a = boxes[i].first;
+      const Vec<N>& b = boxes[i].second;
+      // the gap between the boxes, per axis (0 where they overlap)
+      const Vec<N> gap = (a - hi).cwiseMax(lo - b).cwiseMax(Vec<N>::Zero());
+      if (all || gap.squaredNorm() <= pad * pad) {
+        in[i] = 1;
+        lo = lo.cwiseMin(a);
+        hi = hi.cwiseMax(b);
+        changed = true;
+      }
+    }
+  }
+  lo -= Vec<N>::Constant(pad);
+  hi += Vec<N>::Constant(pad);
+  for (char c : in)
+    if (!c) return true;
+  return false;
+}
+
 /// Checks every field of the options (names the bad one). Defined in reference_path.cpp.
 void validate_options(const ReferenceOptions& o);
 
