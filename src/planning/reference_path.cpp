@@ -503,7 +503,8 @@ void check_finite(const V& p, const std::string& name) {
 void check_points(const Points2& pts, const std::string& name, Eigen::Index min_rows) {
   if (pts.rows() < min_rows)
     detail::raise<InvalidArgument>(name, ": expected at least ", min_rows, " points, got ", pts.rows());
-  for (Eigen::Index k = 0; k < pts.rows(); ++k) check_finite(pts.row(k).transpose(), detail::concat(name, "[", k, "]"));
+  for (Eigen::Index k = 0; k < pts.rows(); ++k)  // the key path is formatted only for a bad point
+    if (!pts.row(k).allFinite()) check_finite(pts.row(k).transpose(), detail::concat(name, "[", k, "]"));
 }
 
 }  // namespace
