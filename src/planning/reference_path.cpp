@@ -3,6 +3,7 @@
 #include "hrmplan/planning/reference_path.hpp"
 
 #include "hrmplan/core/error.hpp"
+#include "hrmplan/geometry/box_tree.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/geometry/indexed_polygon.hpp"
 
@@ -166,41 +167,46 @@ public:
         }
       }
     }
-    for (const Prim& p : prims) bounds.add(p.box);
+    std::vector<Box2> boxes;
+    boxes.reserve(prims.size());
+    for (const Prim& p : prims) {
+      bounds.add(p.box);
+      Box2 b;
+      b.lo = p.box.lo;
+      b.hi = p.box.hi;
+      boxes.push_back(b);
+    }
+    tree = BoxTree(std::move(boxes));
   }
 
-  /// Exact (signed for solids) distance from p to the nearest primitive; `which` gets its index.
+  /// Exact (signed for solids) distance from p to the nearest primitive; `which` gets its index
+  /// (the first in scene order among equals). Branch and bound over the primitives' boxes
+  /// (BoxTree): the cost grows with what lies near p, not with the scene.
   double point_distance(const V& p, int* which = nullptr) const {
-    double best = kInf;
-    for (std::size_t i = 0; i < prims.size(); ++i) {
-      if (prims[i].box.bound(p, p) >= best) continue;
-      const double d = prims[i].point(p);
-      if (d < best) {
-        best = d;
-        if (which) *which = int(i);
-      }
-    }
-    return best;
+    return tree.nearest([&](const Box2& b) { return bound(b, p, p); },
+                        [&](int i) { return prims[std::size_t(i)].point(p); }, kInf, which);
   }
 
   /// Exact distance from segment [p, q] to the nearest primitive, when it is below `cutoff`
-  /// (otherwise some value >= cutoff): primitives whose boxes lie farther are skipped.
+  /// (otherwise `cutoff`): primitives whose boxes lie farther are skipped.
   double segment_distance(const V& p, const V& q, double cutoff = kInf, int* which = nullptr) const {
     const V lo = p.cwiseMin(q), hi = p.cwiseMax(q);
-    double best = cutoff;
-    for (std::size_t i = 0; i < prims.size(); ++i) {
-      if (prims[i].box.bound(lo, hi) >= best) continue;
-      const double d = prims[i].seg(p, q);
-      if (d < best) {
-        best = d;
-        if (which) *which = int(i);
-      }
-    }
-    return best;
+    return tree.nearest([&](const Box2& b) { return bound(b, lo, hi); },
+                        [&](int i) { return prims[std::size_t(i)].seg(p, q); }, cutoff, which);
   }
 
   std::vector<Prim> prims;
   Aabb bounds;
+  BoxTree tree;  // over the primitives' boxes
+
+private:
+  // Aabb::bound of a tree box: the gap, or -inf where the boxes overlap (signed distances).
+  static double bound(const Box2& b, const V& qlo, const V& qhi) {
+    Aabb a;
+    a.lo = b.lo;
+    a.hi = b.hi;
+    return a.bound(qlo, qhi);
+  }
 };
 
 /// Exact feasibility and the cost J of a polyline (see the header).
@@ -216,6 +222,7 @@ public:
     const double d0 = world_.point_distance(pts.front());
     const double thr0 = std::min(r, d0);
     double violation = 0.0, clear_int = 0.0, min_d = kInf;
+    std::vector<int> near;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
       const V& a = pts[k];
       const V& b = pts[k + 1];
@@ -223,7 +230,16 @@ public:
       c.length += len;
       const double thr = k == 0 ? thr0 : r;
       const V lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-      for (const Prim& prim : world_.prims) {
+      // The primitives whose boxes come within reach, found through the tree and taken in scene
+      // order (the sums then have the bits of a scan over all primitives).
+      Box2 q;
+      q.lo = lo;
+      q.hi = hi;
+      near.clear();
+      world_.tree.descend([&](const Box2& bx) { return bx.gap(q) < reach; }, [&](int i) { near.push_back(i); });
+      std::sort(near.begin(), near.end());
+      for (const int pi : near) {
+        const Prim& prim = world_.prims[std::size_t(pi)];
         if (prim.box.gap(lo, hi) >= reach) continue;
         const double d = prim.seg(a, b);
         min_d = std::min(min_d, d);
