@@ -235,6 +235,43 @@ TEST_CASE("scene clearance picks the nearest obstacle or wall", "[envelope]") {
   REQUIRE(res.kind != hrmplan::SceneClearance::Kind::None);
 }
 
+TEST_CASE("scene_clearance through the shape tree equals nearest_shape's scan bit for bit", "[envelope]") {
+  // A scene of many shapes takes its candidates from the BoxTree; distance, shape, witnesses
+  // and piece must be the scan's exactly, with and without a cutoff, also with equal shapes
+  // (ties go to the first, as in the scan).
+  auto rng = make_rng(83);
+  const double L = 128.5;
+  for (int t = 0; t < 40; ++t) {
+    hrmplan::Scene scene;
+    const int n = 40 + int(uniform(rng, 0, 400));
+    for (int i = 0; i < n; ++i)
+      scene.obstacles.push_back(hrmplan::Circle{V2(uniform(rng, -800, 1600), uniform(rng, -900, 900)), uniform(rng, 5, 40)});
+    for (int i = 0; i < 5; ++i) scene.obstacles.push_back(hrmplan::Polygon{random_convex(rng, V2(uniform(rng, 0, 900), uniform(rng, -300, 300)), 40)});
+    scene.obstacles.push_back(scene.obstacles[3]);  // a twin: a tie
+    scene.walls.push_back(hrmplan::Arc{V2(400, 0), 1100, -0.7, 2.0});
+    const hrmplan::PreparedScene ps(scene);
+    REQUIRE(ps.shapes().size() >= 32);
+    const P2 path = make_chain(4, L, {uniform(rng, -0.8, 0.8), uniform(rng, -0.8, 0.8), uniform(rng, -0.8, 0.8)});
+    const hrmplan::FollowTheLeaderd m(path, 4, L, hrmplan::NodeSpacing::any);
+    const hrmplan::LinkSweep sweep(m, 25, 1e-3);
+    for (const double cutoff : {double(INFINITY), 50.0, 5.0}) {
+      hrmplan::ClearanceOptions<double> o;
+      o.cutoff = cutoff;
+      const auto res = hrmplan::scene_clearance(sweep.region(), ps, o);
+      const auto want = hrmplan::nearest_shape(sweep.region(), ps.shapes(), o);
+      CAPTURE(t, cutoff, res.distance, want.distance);
+      CHECK(res.distance == want.distance);
+      const int idx = want.index < 0 ? -1 : (want.index < ps.obstacle_count() ? want.index : want.index - ps.obstacle_count());
+      CHECK(res.index == idx);
+      if (want.index >= 0) {
+        CHECK(res.on_body == want.on_body);
+        CHECK(res.on_other == want.on_other);
+        CHECK(res.piece == want.piece);
+      }
+    }
+  }
+}
+
 TEST_CASE("the bundled two-pillars plan clears by about 3 mm", "[envelope]") {
   using nlohmann::json;
   std::ifstream fs(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.scene.json"),

@@ -5,6 +5,7 @@
 /// one call a planner or checker needs for a candidate node chain (chain_clearance).
 
 #include "hrmplan/collision/planar_clearance.hpp"
+#include "hrmplan/geometry/box_tree.hpp"
 #include "hrmplan/envelope/link_sweep.hpp"
 #include "hrmplan/scene/scene.hpp"
 
@@ -21,10 +22,12 @@ public:
   explicit PreparedScene(const Scene& scene);
   const std::vector<PreparedShape<double>>& shapes() const { return shapes_; }  ///< obstacles first, then walls
   int obstacle_count() const { return obstacles_; }                              ///< number of obstacles
+  const BoxTree& tree() const { return tree_; }  ///< over the shapes' boxes (the broad phase of scene_clearance)
 
 private:
   std::vector<PreparedShape<double>> shapes_;
   int obstacles_ = 0;
+  BoxTree tree_;
 };
 
 /// The nearest thing in a scene.
@@ -38,7 +41,9 @@ struct SceneClearance {
   int piece = -1;               ///< sweep piece index
 };
 
-/// Nearest obstacle or wall of `scene` to the swept body `region`.
+/// Nearest obstacle or wall of `scene` to the swept body `region`: the result of nearest_shape()
+/// over scene.shapes(), bit for bit; in a scene of many shapes the candidates come from the
+/// scene's BoxTree, so the cost grows with the shapes near the body.
 SceneClearance scene_clearance(const SweepRegion<double>& region, const PreparedScene& scene,
                                const ClearanceOptions<double>& opt = {});
 
