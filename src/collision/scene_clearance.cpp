@@ -57,16 +57,7 @@ NearestClearance<double> nearest_of(const SweepRegion<double>& region, const Pre
                        std::numeric_limits<double>::infinity(), &first);
   NearestClearance<double> best;
   ClearanceOptions<double> o = opt;
-  auto consider = [&](std::size_t i) {
-    const Clearance<double> c = shape_clearance(region, shapes[i], o);
-    if (c.piece >= 0 && (best.index < 0 || c.distance < best.distance)) {
-      static_cast<Clearance<double>&>(best) = c;
-      best.index = int(i);
-      o.cutoff = std::min(o.cutoff, c.distance);
-    } else if (best.index < 0 && c.distance < best.distance) {
-      best.distance = c.distance;  // lower bound only (nothing within the cutoff yet)
-    }
-  };
+  auto consider = [&](std::size_t i) { detail::consider_shape(region, shapes[i], int(i), best, o); };
   if (first < 0) return nearest_shape(region, shapes, opt);  // (boxes with NaN: the scan decides)
   consider(std::size_t(first));
   const double hw = region.half_width(), cut = o.cutoff;

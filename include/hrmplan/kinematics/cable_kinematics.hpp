@@ -176,6 +176,11 @@ private:
   void lengths_kernel(const Scalar* q, Scalar* out) const;
   void jacobian_kernel(const Scalar* q, Scalar* J, Eigen::Index rs, Eigen::Index cs, Scalar* len) const;
   void length_rates_kernel(const Scalar* q, const Scalar* q_dot, Scalar* len, Scalar* rate) const;
+  // Calls f(k, c, L, dL/dq_2k, dL/dq_2k+1, has_rates) for every crossing of cable c over joint
+  // k at q: the crossing's length and its two angle derivatives (clamped to the holes' speed;
+  // has_rates is false where the length is 0 and there is no derivative).
+  template <class F>
+  void for_each_crossing(const Scalar* q, F&& f) const;
   struct Workspace;
   Report solve(const Scalar* target, Scalar* q, const CableInverseOptions& o, Workspace& w) const;
 

@@ -400,6 +400,24 @@ Clearance<Scalar> arc_clearance(const SweepRegion<Scalar>& region, const ArcGeom
   return shape_clearance(region, PreparedShape<Scalar>::arc_wall(arc), opt);
 }
 
+namespace detail {
+/// One step of nearest_shape(): the shape's clearance within o.cutoff; a nearer one than `best`
+/// becomes it (index i) and lowers the cutoff; while none is within the cutoff, `best.distance`
+/// keeps the smallest lower bound seen.
+template <class Scalar>
+void consider_shape(const SweepRegion<Scalar>& region, const PreparedShape<Scalar>& shape, int i,
+                    NearestClearance<Scalar>& best, ClearanceOptions<Scalar>& o) {
+  const Clearance<Scalar> c = shape_clearance(region, shape, o);
+  if (c.piece >= 0 && (best.index < 0 || c.distance < best.distance)) {
+    static_cast<Clearance<Scalar>&>(best) = c;
+    best.index = i;
+    o.cutoff = std::min(o.cutoff, c.distance);
+  } else if (best.index < 0 && c.distance < best.distance) {
+    best.distance = c.distance;  // lower bound only (nothing within the cutoff yet)
+  }
+}
+}  // namespace detail
+
 template <class Scalar>
 NearestClearance<Scalar> nearest_shape(const SweepRegion<Scalar>& region, const std::vector<PreparedShape<Scalar>>& shapes,
                                        const ClearanceOptions<Scalar>& opt) {
@@ -413,16 +431,7 @@ NearestClearance<Scalar> nearest_shape(const SweepRegion<Scalar>& region, const 
     if (lb < first_lb) { first_lb = lb; first = i; }
   }
   ClearanceOptions<Scalar> o = opt;
-  auto consider = [&](size_t i) {
-    const Clearance<Scalar> c = shape_clearance(region, shapes[i], o);
-    if (c.piece >= 0 && (best.index < 0 || c.distance < best.distance)) {
-      static_cast<Clearance<Scalar>&>(best) = c;
-      best.index = int(i);
-      o.cutoff = std::min(o.cutoff, c.distance);
-    } else if (best.index < 0 && c.distance < best.distance) {
-      best.distance = c.distance;  // lower bound only (nothing within the cutoff yet)
-    }
-  };
+  auto consider = [&](size_t i) { detail::consider_shape(region, shapes[i], int(i), best, o); };
   consider(first);
   for (size_t i = 0; i < shapes.size(); ++i) {
     if (i == first) continue;

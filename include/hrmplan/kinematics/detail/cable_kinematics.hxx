@@ -200,13 +200,9 @@ void CableKinematics<Scalar>::lengths_kernel(const Scalar* q, Scalar* out) const
 }
 
 template <class Scalar>
-void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen::Index rs,
-                                              Eigen::Index cs, Scalar* len) const {
+template <class F>
+void CableKinematics<Scalar>::for_each_crossing(const Scalar* q, F&& f) const {
   using std::sqrt;
-  for (int c = 0; c < m_; ++c)
-    for (int i = 0; i < 2 * n_; ++i) J[c * rs + i * cs] = Scalar(0);
-  if (len)
-    for (int c = 0; c < m_; ++c) len[c] = Scalar(0);
   detail::CableJointCoeffs<Scalar> co;
   // |dL/dq| <= sqrt(rho^2 + h^2): a joint angle turns the upper hole about an axis through the
   // joint centre, at distance sqrt(rho^2 + h^2) from it, and a distance changes no faster than
@@ -229,44 +225,37 @@ void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen:
           dn += co.dn[i] * t[i];
         }
         const Scalar Lk = sqrt(std::max(L2, Scalar(0)));
-        if (len) len[cb] += Lk;
-        if (Lk > Scalar(0)) {  // dL = d(L^2) / (2 L); no derivative where the holes meet
-          J[cb * rs + (2 * k) * cs] = clamp_rate(dm / (Scalar(2) * Lk));
-          J[cb * rs + (2 * k + 1) * cs] = clamp_rate(dn / (Scalar(2) * Lk));
-        }
+        if (Lk > Scalar(0))  // dL = d(L^2) / (2 L); no derivative where the holes meet
+          f(k, cb, Lk, clamp_rate(dm / (Scalar(2) * Lk)), clamp_rate(dn / (Scalar(2) * Lk)), true);
+        else
+          f(k, cb, Lk, Scalar(0), Scalar(0), false);
       }
   }
 }
 
 template <class Scalar>
+void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen::Index rs,
+                                              Eigen::Index cs, Scalar* len) const {
+  for (int c = 0; c < m_; ++c)
+    for (int i = 0; i < 2 * n_; ++i) J[c * rs + i * cs] = Scalar(0);
+  if (len)
+    for (int c = 0; c < m_; ++c) len[c] = Scalar(0);
+  for_each_crossing(q, [&](int k, int cb, Scalar Lk, Scalar d1, Scalar d2, bool has) {
+    if (len) len[cb] += Lk;
+    if (has) {
+      J[cb * rs + (2 * k) * cs] = d1;
+      J[cb * rs + (2 * k + 1) * cs] = d2;
+    }
+  });
+}
+
+template <class Scalar>
 void CableKinematics<Scalar>::length_rates_kernel(const Scalar* q, const Scalar* qd, Scalar* len, Scalar* rate) const {
-  using std::sqrt;
   for (int c = 0; c < m_; ++c) len[c] = rate[c] = Scalar(0);
-  detail::CableJointCoeffs<Scalar> co;
-  const Scalar bound = sqrt(rho_ * rho_ + h_ * h_);  // as in jacobian_kernel
-  auto clamp_rate = [bound](Scalar v) { return std::clamp(v, -bound, bound); };
-  for (int k = 0; k < n_; ++k) {
-    Eigen::Array<Scalar, 2, 1> ang(q[2 * k], q[2 * k + 1]), s, c;
-    detail::sincos_block(ang, s, c);
-    detail::cable_joint_coeffs(k, s[0], c[0], s[1], c[1], rho_, h_, true, co);
-    const Scalar w1 = qd[2 * k], w2 = qd[2 * k + 1];
-    for (int r = run_offset_[k]; r < run_offset_[k + 1]; ++r)
-      for (int cb = run_begin_[r]; cb < run_end_[r]; ++cb) {
-        const Scalar t[5] = {Scalar(1), cpsi_[cb], spsi_[cb], c2psi_[cb], s2psi_[cb]};
-        Scalar L2 = 0, dm = 0, dn = 0;
-        for (int i = 0; i < 5; ++i) {
-          L2 += co.c[i] * t[i];
-          dm += co.dm[i] * t[i];
-          dn += co.dn[i] * t[i];
-        }
-        const Scalar Lk = sqrt(std::max(L2, Scalar(0)));
-        len[cb] += Lk;
-        if (Lk > Scalar(0)) {
-          const Scalar inv = Scalar(1) / (Scalar(2) * Lk);
-          rate[cb] += clamp_rate(dm * inv) * w1 + clamp_rate(dn * inv) * w2;
-        }
-      }
-  }
+  for_each_crossing(q, [&](int k, int cb, Scalar Lk, Scalar d1, Scalar d2, bool) {
+    len[cb] += Lk;
+    rate[cb] += d1 * qd[2 * k] + d2 * qd[2 * k + 1];
+  });
 }
 
 template <class Scalar>
