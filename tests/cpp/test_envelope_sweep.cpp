@@ -272,6 +272,48 @@ TEST_CASE("scene_clearance through the shape tree equals nearest_shape's scan bi
   }
 }
 
+TEST_CASE("a big polygon's clearance through its edge tree equals the all-edges scan bit for bit", "[envelope]") {
+  // Polygons of 64 edges or more get an edge BVH (PreparedShape::edge_tree); the clearance of a
+  // sweep through it must be the scan's exactly: distance, witnesses, piece, with and without a
+  // cutoff, for bodies clear of the outline, touching it and deep inside it.
+  auto rng = make_rng(89);
+  const double L = 128.5;
+  int inside = 0, clear = 0;
+  for (int t = 0; t < 60; ++t) {
+    const int n = 64 + int(uniform(rng, 0, 1500));
+    const V2 c(uniform(rng, 100, 700), uniform(rng, -300, 300));
+    const double r0 = uniform(rng, 60, 400);
+    P2 pts(n, 2);
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n, r = r0 * (1 + 0.25 * std::sin(7 * a + t) + uniform(rng, -0.02, 0.02));
+      pts.row(i) << c.x() + r * std::cos(a), c.y() + r * std::sin(a);
+    }
+    const auto tree_shape = hrmplan::PreparedShape<double>::polygon(pts);
+    REQUIRE(tree_shape.edge_tree);
+    auto scan_shape = tree_shape;
+    scan_shape.edge_tree.reset();
+    const P2 path = make_chain(4, L, {uniform(rng, -0.8, 0.8), uniform(rng, -0.8, 0.8), uniform(rng, -0.8, 0.8)});
+    const hrmplan::FollowTheLeaderd m(path, 4, L, hrmplan::NodeSpacing::any);
+    const hrmplan::LinkSweep sweep(m, 25, 1e-3);
+    for (const double cutoff : {double(INFINITY), 40.0, 1.0}) {
+      hrmplan::ClearanceOptions<double> o;
+      o.cutoff = cutoff;
+      const auto a = hrmplan::shape_clearance(sweep.region(), tree_shape, o);
+      const auto b = hrmplan::shape_clearance(sweep.region(), scan_shape, o);
+      CAPTURE(t, n, cutoff, a.distance, b.distance);
+      CHECK(a.distance == b.distance);
+      CHECK(a.piece == b.piece);
+      if (b.piece >= 0) {
+        CHECK(a.on_body == b.on_body);
+        CHECK(a.on_other == b.on_other);
+      }
+      if (std::isinf(cutoff)) (b.distance < 0 ? inside : clear) += 1;
+    }
+  }
+  CHECK(inside >= 5);  // both kinds of cases were met
+  CHECK(clear >= 5);
+}
+
 TEST_CASE("the bundled two-pillars plan clears by about 3 mm", "[envelope]") {
   using nlohmann::json;
   std::ifstream fs(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.scene.json"),

@@ -20,9 +20,11 @@
 /// `cutoff`; only then are the chord-polygon edges scanned, eight at a time.
 
 #include "hrmplan/collision/sweep_region.hpp"
+#include "hrmplan/geometry/box_tree.hpp"
 #include "hrmplan/geometry/distance2d.hpp"
 
 #include <limits>
+#include <memory>
 
 namespace hrmplan {
 
@@ -75,6 +77,10 @@ struct PreparedShape {
   ArcGeometry<Scalar> arc;                     ///< arc geometry
   SweepPiece<Scalar> shape;                    ///< polygon / polyline edges
   Vec2<Scalar> lo, hi;                         ///< bounding box
+  /// A polygon of kEdgeTreeFrom edges or more (double): a BVH over its edges' boxes, so that
+  /// the clearance of a sweep piece costs what lies near the piece, not the whole outline.
+  std::shared_ptr<const BoxTree> edge_tree;
+  static constexpr int kEdgeTreeFrom = 64;
 
   static PreparedShape circle(const Vec2<Scalar>& c, Scalar r);
   static PreparedShape polygon(const PointsX2<Scalar>& pts);

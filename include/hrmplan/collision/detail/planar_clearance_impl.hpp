@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 namespace hrmplan {
 namespace detail {
@@ -144,8 +146,8 @@ inline PieceHit<Scalar> piece_vs_edges(const SweepPiece<Scalar>& A, const SweepP
     const PieceHit<Scalar> h = piece_point_exact(A, v);
     if (h.dist <= Scalar(0)) {
       if (-h.dist > depth) { depth = -h.dist; wa = h.q; wb = v; }
-    } else if (h.dist < best) {
-      best = h.dist; wa = h.q; wb = v;
+    } else if (depth == -std::numeric_limits<Scalar>::infinity() && h.dist < best) {
+      best = h.dist; wa = h.q; wb = v;  // (once a vertex is inside, the witness is the deepest's)
     }
   }
   // Vertices of A against B.
@@ -194,6 +196,142 @@ inline PieceHit<Scalar> piece_vs_edges(const SweepPiece<Scalar>& A, const SweepP
   on_b = wb;
   if (depth != -std::numeric_limits<Scalar>::infinity()) return {-depth, wa, true};
   return {best, wa, true};
+}
+
+/// piece_vs_edges() for a solid polygon B with an edge BVH (PreparedShape::edge_tree): the same
+/// values from the same formulas, the candidates from the tree. Vertex i of B starts edge i, so
+/// it lies in that edge's box: B's vertices against A are a nearest query (bound: the boxes'
+/// gap, -inf where they overlap, as points inside A count negative); A's vertices against B take
+/// the nearest edge (squared point-segment distance, as piece_point_exact) and the parity of
+/// the crossings of a ray to +x (only edges whose boxes meet the ray can cross it); crossing
+/// edges are only among B's edges whose boxes overlap A's, taken in order.
+inline PieceHit<double> piece_vs_polygon_tree(const SweepPiece<double>& A, const SweepPiece<double>& Bs,
+                                             const BoxTree& tree, double bound, bool use_bounds, Vec2<double>& on_b) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (use_bounds) {
+    const double lb = box_box_distance(A.lo, A.hi, Bs.lo, Bs.hi);
+    if (lb >= bound) return {lb, Vec2<double>::Zero(), false};
+  }
+  double best = kInf, depth = -kInf;
+  Vec2<double> wa = Vec2<double>::Zero(), wb = Vec2<double>::Zero();
+  // Vertices of B against A: the smallest signed distance (the deepest inside, else the nearest).
+  {
+    int vi = -1;
+    PieceHit<double> hv;
+    auto value = [&](int i) { return piece_point_exact(A, Vec2<double>(Bs.ax[i], Bs.ay[i])).dist; };
+    auto gap = [&](const Box2& b) {
+      const double g = box_box_distance(b.lo, b.hi, A.lo, A.hi);
+      return g > 0 ? g : -kInf;
+    };
+    const double v = tree.nearest(gap, value, kInf, &vi);
+    if (vi >= 0) {
+      const Vec2<double> p(Bs.ax[vi], Bs.ay[vi]);
+      hv = piece_point_exact(A, p);
+      if (v <= 0) {
+        depth = -v;
+      } else {
+        best = v;
+      }
+      wa = hv.q;
+      wb = p;
+    }
+  }
+  // Signed distance from w to B and its nearest point (piece_point_exact(Bs, w), through the tree).
+  auto polygon_point = [&](const Vec2<double>& w) {
+    const double px = w.x(), py = w.y();
+    auto d2 = [&](int i) {
+      const double rx = px - Bs.ax[i], ry = py - Bs.ay[i];
+      const double t = std::min(std::max((rx * Bs.ex[i] + ry * Bs.ey[i]) * Bs.inv_ee[i], 0.0), 1.0);
+      const double dx = t * Bs.ex[i] - rx, dy = t * Bs.ey[i] - ry;
+      return dx * dx + dy * dy;
+    };
+    auto box2 = [&](const Box2& b) {
+      const double bx = std::max({b.lo.x() - px, 0.0, px - b.hi.x()}), by = std::max({b.lo.y() - py, 0.0, py - b.hi.y()});
+      return bx * bx + by * by;
+    };
+    int bi = 0;
+    const double m = tree.nearest(box2, d2, kInf, &bi);
+    Eigen::Index crossings = 0;
+    Box2 ray;
+    ray.lo = Vec2<double>(px, py);
+    ray.hi = Vec2<double>(kInf, py);
+    tree.overlapping(ray, [&](int i) {
+      const double ay = Bs.ay[i], by = ay + Bs.ey[i];
+      if (((ay > py) != (by > py)) && (px < Bs.ax[i] + (py - ay) * Bs.ex[i] / Bs.ey[i])) ++crossings;
+    });
+    PieceHit<double> h;
+    const Vec2<double> a(Bs.ax[bi], Bs.ay[bi]), e(Bs.ex[bi], Bs.ey[bi]);
+    const double t = std::clamp(((w - a).dot(e)) * Bs.inv_ee[bi], 0.0, 1.0);
+    h.q = a + t * e;
+    const double d = std::sqrt(m);
+    h.dist = (crossings & 1) ? -d : d;
+    h.exact = true;
+    return h;
+  };
+  // Vertices of A against B.
+  for (Eigen::Index i = 0; i < A.points.rows(); ++i) {
+    const Vec2<double> w = A.points.row(i).transpose();
+    const PieceHit<double> h = polygon_point(w);
+    if (h.dist <= 0) {
+      if (-h.dist > depth) { depth = -h.dist; wa = w; wb = h.q; }
+    } else if (depth == -kInf && h.dist < best) {
+      best = h.dist; wa = w; wb = h.q;
+    }
+  }
+  if (depth == -kInf) {
+    // No vertex inside the other set: overlap only through crossing edges, among B's edges whose
+    // boxes meet A's box, in order.
+    Box2 abox;
+    abox.lo = A.lo;
+    abox.hi = A.hi;
+    std::vector<int> cand;
+    tree.overlapping(abox, [&](int i) { cand.push_back(i); });
+    std::sort(cand.begin(), cand.end());
+    constexpr int Bk = SweepPiece<double>::kBlock;
+    using Ar = Eigen::Array<double, Bk, 1>;
+    const int padded = int(A.ax.size());
+    for (const int k : cand) {
+      if (depth != -kInf) break;
+      const double ax0 = Bs.ax[k], ay0 = Bs.ay[k], bx0 = ax0 + Bs.ex[k], by0 = ay0 + Bs.ey[k];
+      const double fx = Bs.ex[k], fy = Bs.ey[k];
+      for (int o = 0; o < padded; o += Bk) {
+        const Eigen::Map<const Ar> px(A.ax.data() + o), py(A.ay.data() + o), ex(A.ex.data() + o), ey(A.ey.data() + o);
+        const Ar qx = px + ex, qy = py + ey;
+        const Ar o1 = fx * (py - ay0) - fy * (px - ax0);
+        const Ar o2 = fx * (qy - ay0) - fy * (qx - ax0);
+        const Ar o3 = ex * (ay0 - py) - ey * (ax0 - px);
+        const Ar o4 = ex * (by0 - py) - ey * (bx0 - px);
+        Ar idx;
+        for (int j = 0; j < Bk; ++j) idx[j] = double(o + j);
+        const auto hit = ((o1 * o2 <= 0.0) && (o3 * o4 <= 0.0) && (idx < double(A.edges)));
+        if (hit.any()) {
+          for (int j = 0; j < Bk; ++j)
+            if (hit[j]) {
+              const Vec2<double> a0(px[j], py[j]), a1(qx[j], qy[j]);
+              const Closest2<double> c = segment_segment(a0, a1, Vec2<double>(ax0, ay0), Vec2<double>(bx0, by0));
+              depth = 0.0;
+              wa = c.on_first;
+              wb = c.on_second;
+              break;
+            }
+        }
+        if (depth != -kInf) break;
+      }
+    }
+  }
+  on_b = wb;
+  if (depth != -kInf) return {-depth, wa, true};
+  return {best, wa, true};
+}
+
+/// piece_vs_edges() of a prepared polygon or polyline: through its edge tree when it has one.
+template <class Scalar>
+inline PieceHit<Scalar> piece_vs_shape_edges(const SweepPiece<Scalar>& A, const PreparedShape<Scalar>& shape,
+                                             Scalar bound, bool use_bounds, Vec2<Scalar>& on_b) {
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (shape.edge_tree) return piece_vs_polygon_tree(A, shape.shape, *shape.edge_tree, bound, use_bounds, on_b);
+  }
+  return piece_vs_edges(A, shape.shape, bound, use_bounds, on_b);
 }
 
 /// Cover-level result between a piece and an arc wall.
@@ -315,6 +453,16 @@ PreparedShape<Scalar> PreparedShape<Scalar>::polygon(const PointsX2<Scalar>& pts
   s.shape = SweepPiece<Scalar>::make(pts, true, SweepPieceKind::Hull, Scalar(0), -1);
   s.lo = s.shape.lo;
   s.hi = s.shape.hi;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (s.shape.edges >= kEdgeTreeFrom) {
+      std::vector<Box2> boxes(std::size_t(s.shape.edges));
+      for (int i = 0; i < s.shape.edges; ++i) {
+        const Vec2<double> a(s.shape.ax[i], s.shape.ay[i]), b = a + Vec2<double>(s.shape.ex[i], s.shape.ey[i]);
+        boxes[std::size_t(i)] = segment_box(a, b);
+      }
+      s.edge_tree = std::make_shared<const BoxTree>(std::move(boxes));
+    }
+  }
   return s;
 }
 
@@ -361,7 +509,7 @@ Clearance<Scalar> shape_clearance(const SweepRegion<Scalar>& region, const Prepa
     Vec2<Scalar> on_b;
     const detail::PieceHit<Scalar> h = shape.type == Type::Arc
                                            ? detail::piece_vs_arc(ps[i], shape.arc, bound, opt.use_bounds, on_b)
-                                           : detail::piece_vs_edges(ps[i], shape.shape, bound, opt.use_bounds, on_b);
+                                           : detail::piece_vs_shape_edges(ps[i], shape, bound, opt.use_bounds, on_b);
     if (!h.exact) {
       lower = std::min(lower, h.dist);
       continue;
