@@ -32,12 +32,12 @@ double IndexedPolygon::slack(const V& p) const {
   return 1e-9 * (scale_ + p.cwiseAbs().maxCoeff() + 1.0);
 }
 
-double IndexedPolygon::min_edge_distance(const V& p) const {
+double IndexedPolygon::min_edge_distance(const V& p, double cutoff) const {
   Box2 pb;
   pb.add(p);
   const double s = slack(p);
   return tree_.nearest([&](const Box2& bx) { return std::max(0.0, bx.gap(pb) - s); },
-                       [&](int k) { return point_segment(p, a(k), b(k)).distance; });
+                       [&](int k) { return point_segment(p, a(k), b(k)).distance; }, cutoff);
 }
 
 bool IndexedPolygon::odd_crossings(const V& p) const {
@@ -70,18 +70,24 @@ bool IndexedPolygon::contains(const V& p) const {
   return boundary || odd_crossings(p);
 }
 
-double IndexedPolygon::point_distance(const V& p) const {
-  const double d = min_edge_distance(p);
-  // d == 0 is the boundary, which point_in_polygon counts as inside.
-  return (d == 0.0 || odd_crossings(p)) ? -d : d;
+double IndexedPolygon::point_distance(const V& p, double cutoff) const {
+  if (!(cutoff > 0) || std::isinf(cutoff)) {
+    const double d = min_edge_distance(p);
+    // d == 0 is the boundary, which point_in_polygon counts as inside.
+    return (d == 0.0 || odd_crossings(p)) ? -d : d;
+  }
+  // Inside, the (negative) value is below any cutoff: exact; outside, the search stops at it.
+  if (odd_crossings(p)) return -min_edge_distance(p);
+  const double d = min_edge_distance(p, std::max(cutoff, 0.0));
+  return d == 0.0 ? -d : d;
 }
 
-double IndexedPolygon::segment_distance(const V& p, const V& q) const {
+double IndexedPolygon::segment_distance(const V& p, const V& q, double cutoff) const {
   if (contains(p)) return 0.0;
   const Box2 sb = segment_box(p, q);
   const double s = slack(V(p.cwiseAbs().cwiseMax(q.cwiseAbs())));
   return tree_.nearest([&](const Box2& bx) { return std::max(0.0, bx.gap(sb) - s); },
-                       [&](int k) { return segment_segment(p, q, a(k), b(k)).distance; });
+                       [&](int k) { return segment_segment(p, q, a(k), b(k)).distance; }, cutoff);
 }
 
 bool IndexedPolygon::fill_grid(int i0, int i1, int j0, int j1, double cap, const std::function<V(int, int)>& centre,

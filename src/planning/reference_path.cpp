@@ -87,19 +87,21 @@ struct Prim {
   IndexedPolygon poly;  // edges in a BVH: values of point_polygon / segment_polygon, near-edge cost
   Aabb box;
 
-  double point(const V& p) const {
+  /// Values at or above `cutoff` need not be exact (some value >= cutoff): a big polygon stops
+  /// its search there.
+  double point(const V& p, double cutoff = kInf) const {
     switch (kind) {
       case k_circle: return (p - a).norm() - r;
-      case k_polygon: return poly.point_distance(p);
+      case k_polygon: return poly.point_distance(p, cutoff);
       case k_arc: return point_arc(p, arcg).distance;
       case k_segment: return point_segment(p, a, b).distance;
     }
     return kInf;
   }
-  double seg(const V& p, const V& q) const {
+  double seg(const V& p, const V& q, double cutoff = kInf) const {
     switch (kind) {
       case k_circle: return segment_disc(p, q, a, r).distance;
-      case k_polygon: return poly.segment_distance(p, q);
+      case k_polygon: return poly.segment_distance(p, q, cutoff);
       case k_arc: return segment_arc(p, q, arcg).distance;
       case k_segment: return segment_segment(p, q, a, b).distance;
     }
@@ -192,7 +194,7 @@ public:
   double segment_distance(const V& p, const V& q, double cutoff = kInf, int* which = nullptr) const {
     const V lo = p.cwiseMin(q), hi = p.cwiseMax(q);
     return tree.nearest([&](const Box2& b) { return bound(b, lo, hi); },
-                        [&](int i) { return prims[std::size_t(i)].seg(p, q); }, cutoff, which);
+                        [&](int i) { return prims[std::size_t(i)].seg(p, q, cutoff); }, cutoff, which);
   }
 
   std::vector<Prim> prims;
@@ -241,7 +243,7 @@ public:
       for (const int pi : near) {
         const Prim& prim = world_.prims[std::size_t(pi)];
         if (prim.box.gap(lo, hi) >= reach) continue;
-        const double d = prim.seg(a, b);
+        const double d = prim.seg(a, b, reach);  // (at or beyond reach it adds nothing below)
         min_d = std::min(min_d, d);
         if (d >= reach) continue;
         if (d < thr || d <= 0.0) violation += thr - d + (d <= 0.0 ? r : 0.0);
@@ -256,7 +258,7 @@ public:
         const int n = int(std::clamp(std::ceil(sub / p_.step), 1.0, double(kMaxSamplesPerSegment)));
         double acc = 0.0, pen = 0.0;
         for (int i = 0; i <= n; ++i) {
-          const double dp = prim.point(a + (t0 + (t1 - t0) * double(i) / n) * (b - a));
+          const double dp = prim.point(a + (t0 + (t1 - t0) * double(i) / n) * (b - a), reach);
           const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
           const double deficit = std::max(0.0, reach - dp) / p_.band;
           acc += wgt * deficit * deficit;

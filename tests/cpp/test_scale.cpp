@@ -227,7 +227,19 @@ TEST_CASE("scale: IndexedPolygon queries and grid fill equal the all-edges scans
       const double got = ip.point_distance(x);
       REQUIRE(got == want);
       REQUIRE(std::signbit(got) == std::signbit(want));
-      REQUIRE(ip.segment_distance(x, y) == segment_polygon(x, y, p).distance);
+      const double want_seg = segment_polygon(x, y, p).distance;
+      REQUIRE(ip.segment_distance(x, y) == want_seg);
+      // With a cutoff: exact below it (bit for bit, the sign of a boundary point too), some
+      // value at or above it otherwise.
+      const double cut = test::uniform(rng, -1, 0.5 * ext);
+      const double gc = ip.point_distance(x, cut), sc = ip.segment_distance(x, y, cut);
+      if (want < cut) {
+        REQUIRE(gc == want);
+        REQUIRE(std::signbit(gc) == std::signbit(want));
+      } else {
+        REQUIRE(gc >= cut);
+      }
+      if (want_seg < cut) REQUIRE(sc == want_seg); else REQUIRE(sc >= cut);
       (want == 0 ? boundary : in ? inside : outside) += 1;
     }
     // The grid fill: every cell of a grid over the polygon's box grown by cap, starting at cap.

@@ -14,6 +14,7 @@
 #include "hrmplan/scene/scene.hpp"
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace hrmplan {
@@ -29,10 +30,14 @@ public:
 
   /// == point_in_polygon(p, points()): inside or on the boundary.
   bool contains(const Vec2<double>& p) const;
-  /// == point_polygon(p, points()).distance: signed (negative inside, -0 on the boundary).
-  double point_distance(const Vec2<double>& p) const;
-  /// == segment_polygon(a, b, points()).distance: 0 when the segment touches or enters.
-  double segment_distance(const Vec2<double>& a, const Vec2<double>& b) const;
+  /// == point_polygon(p, points()).distance: signed (negative inside, -0 on the boundary). With a
+  /// `cutoff`, a point outside at `cutoff` or farther gets some value >= cutoff instead (the
+  /// search stops there: a caller that only needs what is nearer pays for what is near).
+  double point_distance(const Vec2<double>& p, double cutoff = std::numeric_limits<double>::infinity()) const;
+  /// == segment_polygon(a, b, points()).distance: 0 when the segment touches or enters; with a
+  /// `cutoff`, some value >= cutoff where the distance is at least that.
+  double segment_distance(const Vec2<double>& a, const Vec2<double>& b,
+                          double cutoff = std::numeric_limits<double>::infinity()) const;
 
   /// The cells of a grid whose centre of cell (i, j) is `centre(i, j)` (the caller's own
   /// expression, so that the values match its point queries bit for bit), i in [i0, i1], j in
@@ -50,7 +55,7 @@ private:
   Vec2<double> a(int k) const;  // edge k runs a(k) -> b(k) = points[k-1] -> points[k]
   Vec2<double> b(int k) const { return points_.row(k).transpose(); }
   double slack(const Vec2<double>& p) const;  // rounding allowance of the pruning bounds near p
-  double min_edge_distance(const Vec2<double>& p) const;
+  double min_edge_distance(const Vec2<double>& p, double cutoff = std::numeric_limits<double>::infinity()) const;
   bool odd_crossings(const Vec2<double>& p) const;
 
   Points2 points_;
