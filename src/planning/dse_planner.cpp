@@ -88,8 +88,25 @@ struct PlanarSpace : SpaceValues {
   /// cleared). A shorter final segment (c = the target) gives the partial family, which
   /// LinkSweep covers too. The expanded baseline checks the centreline G_i c against the
   /// obstacles and walls grown by e.
+  ///
+  /// The expanded baseline is blind at one corner: the start tip's, whose incoming segment is
+  /// the start backbone's last link, never checked grown; the trailing links cut that corner on
+  /// the first step, so there it also takes the corner's exact envelope (found by fuzz_planner:
+  /// a short wall 0.026 L beside the start's last link was swept through).
   Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now) const {
-    if (opt.method == PlannerMethod::expanded) return segment_clearance(path.node(i), path.node(i + 1), expanded, cutoff);
+    if (opt.method == PlannerMethod::expanded) {
+      Hit<V> h = segment_clearance(path.node(i), path.node(i + 1), expanded, cutoff);
+      if (i == links) {
+        const Hit<V> c = corner_clearance(path, i, cutoff, tolerance_now);
+        if (c.distance < h.distance) h = c;
+      }
+      return h;
+    }
+    return corner_clearance(path, i, cutoff, tolerance_now);
+  }
+
+  /// The exact envelope of the step's last two links (the corners at G_i and G_{i-1}).
+  Hit<V> corner_clearance(const Path& path, int i, double cutoff, double tolerance_now) const {
     Points2 tail(4, 2);
     for (int k = 0; k < 3; ++k) tail.row(k) = path.node(i - 2 + k).transpose();
     tail.row(3) = path.node(i + 1).transpose();

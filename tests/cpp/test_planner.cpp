@@ -453,3 +453,55 @@ TEST_CASE("planner: bad options and scenes are rejected with named values", "[pl
   s3.target.x() = std::nan("");
   CHECK_THROWS_WITH(plan_dse(s3, {}), Catch::Contains("target"));
 }
+
+TEST_CASE("expanded baseline: the corner at the start tip is checked exactly (fuzz_planner)", "[planner]") {
+  // Found by CI's fuzz_planner run (regressions/planner/expanded-start-tip-corner-short-wall):
+  // a short wall 0.026 L beside the start's last link, on the inner side of the first corner.
+  // The expanded method checks only the new centrelines grown by e, so the trailing link that
+  // cuts the start tip's corner swept through the wall; without the final verification the
+  // plan came back "reached" with clearance -0.0024. Every reached plan must clear, with and
+  // without verification; with a real, longer wall piece too.
+  for (const double len : {0.0, 1e-3, 0.05}) {
+    Scene s;
+    s.robot.links = 2;
+    s.robot.link_length = 1;
+    s.robot.half_width = 0;
+    s.robot.joint_limit = 0.44803507067446657;
+    s.target = Eigen::Vector2d(6.9828674335726326, 2.4193550700708557);
+    s.tolerance = 0.5;
+    s.start_backbone.resize(3, 2);
+    s.start_backbone << -2.1950149536077337, -1, -1.1950149536077337, -1, -0.20026864117702903, -1.102370766850282;
+    s.obstacles.push_back(Circle{Eigen::Vector2d(3.3499686876798478, 1.2041859868378979), 1.1664705882352941});
+    Points2 w1(2, 2);
+    w1 << 3.326955841599295, 0.084222561468471735, 1.487740242348389, 2.2269018207409235;
+    s.walls.push_back(Polyline{w1});
+    Points2 w2(2, 2);
+    w2 << -0.57755704340135816, -1.0375832822052637, -0.57755704340135816 + len, -1.0375832822052637;
+    s.walls.push_back(Polyline{w2});
+    for (const bool verify : {false, true})
+      for (const int tries : {1, 60}) {
+        PlannerOptions po;
+        po.method = PlannerMethod::expanded;
+        po.time_limit = hrmplan::test::kGenerousSeconds;
+        po.max_iterations = tries == 1 ? 71 : 2000;
+        po.max_backtracks = 5;
+        po.tries = tries;
+        po.delta_theta = 0.005;
+        po.look_ahead = false;
+        po.verify = verify;
+        po.clearance_margin = 0;
+        po.sweep_tolerance = 1e-6;
+        po.reference.method = ReferenceMethod::psabc;
+        po.reference.max_iterations = 0;
+        po.reference.population = 2;
+        po.reference.max_grid_cells = 1278;
+        const PlannerResult r = plan_dse(s, po);
+        CAPTURE(len, verify, tries, r.message);
+        CHECK(r.message.find("internal verification") == std::string::npos);
+        if (r.status == PlanStatus::reached) {
+          const PreparedScene ps(s);
+          CHECK(chain_clearance(r.path, s.robot, ps, 1e-6).distance >= 0);
+        }
+      }
+  }
+}
