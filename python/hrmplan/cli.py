@@ -398,7 +398,7 @@ def _view(sub) -> None:
 def _retime(sub) -> None:
     p = sub.add_parser(
         "retime", help="time a plan: a time-optimal trajectory within the robot's limits",
-        description="Reads a reached plan (hrmplan-plan/1) and writes its time-optimal trajectory "
+        description="Reads a reached plan (hrmplan-plan/1, planar or 3-D) and writes its time-optimal trajectory "
                     "(hrmplan-trajectory/1 JSON, or CSV for a .csv output: one row per sample, a header naming "
                     "each column with its unit), sampled at the control period. Limits: the documented defaults "
                     "(TrajectoryLimits.defaults: base 800 mm/s, the paper's 0.8 m/s; base acceleration 400 mm/s^2; "
