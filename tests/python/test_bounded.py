@@ -178,28 +178,30 @@ class Counter:
 def assert_runs_during(f, min_seconds=0.03, prepare=None, attempts=3):
     """Runs f() while a thread counts; the counter must advance in the middle 60 % of the call.
     With `prepare`, the call is f(prepare(k)) (the input made outside the timed call), k doubled
-    until the call lasts min_seconds. A call that holds the GIL fails every attempt; up to
-    `attempts` calls are made because beside two CPU-bound processes on 2 cores (.ci/test) the
-    counter thread once got no time slice in a 0.1 s call's middle 60 ms."""
+    until a warm call (the second on that input: a first call can take three times as long,
+    touching fresh memory) lasts min_seconds. A call that holds the GIL fails every attempt; up
+    to `attempts` calls are made because beside two CPU-bound processes on 2 cores (.ci/test)
+    the counter thread once got no time slice in a 0.1 s call's middle 60 ms (and a calibration
+    on the cold first call once left 6 ms calls, too short for it)."""
     scale = 1
     while True:
         arg = prepare(scale) if prepare else None
-        with Counter() as c:
-            t0 = time.perf_counter()
-            out = f(arg) if prepare else f()
-            t1 = time.perf_counter()
-        dt = t1 - t0
+        call = (lambda: f(arg)) if prepare else f
+        if prepare:
+            call()  # warm-up
+        t0 = time.perf_counter()
+        call()
+        dt = time.perf_counter() - t0
         if dt > min_seconds or not prepare or scale >= 64:
             break
         scale *= 2
     assert dt > min_seconds, f"the call took {dt:.4f} s: too short to tell"
-    for attempt in range(attempts):
-        if attempt:
-            with Counter() as c:
-                t0 = time.perf_counter()
-                out = f(arg) if prepare else f()
-                t1 = time.perf_counter()
-            dt = t1 - t0
+    for _ in range(attempts):
+        with Counter() as c:
+            t0 = time.perf_counter()
+            out = call()
+            t1 = time.perf_counter()
+        dt = t1 - t0
         inside = [s for s in c.stamps if t0 + 0.2 * dt < s < t1 - 0.2 * dt]
         if inside:
             return out
