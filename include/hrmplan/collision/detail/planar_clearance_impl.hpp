@@ -127,6 +127,39 @@ inline Vec2<Scalar> unit_from(const Vec2<Scalar>& q, const Vec2<Scalar>& p) {
   return n > Scalar(0) ? Vec2<Scalar>(d / n) : Vec2<Scalar>(Scalar(1), Scalar(0));
 }
 
+/// Whether edge k of B crosses an edge of piece A (the first such edge of A, in order); then the
+/// witnesses get the crossing's closest points (on A, on B).
+template <class Scalar>
+inline bool edge_crosses_piece(const SweepPiece<Scalar>& A, const SweepPiece<Scalar>& Bs, int k, Vec2<Scalar>& wa,
+                               Vec2<Scalar>& wb) {
+  constexpr int Bk = SweepPiece<Scalar>::kBlock;
+  using Ar = Eigen::Array<Scalar, Bk, 1>;
+  const int padded = int(A.ax.size());
+  const Scalar ax0 = Bs.ax[k], ay0 = Bs.ay[k], bx0 = ax0 + Bs.ex[k], by0 = ay0 + Bs.ey[k];
+  const Scalar fx = Bs.ex[k], fy = Bs.ey[k];
+  for (int o = 0; o < padded; o += Bk) {
+    const Eigen::Map<const Ar> px(A.ax.data() + o), py(A.ay.data() + o), ex(A.ex.data() + o), ey(A.ey.data() + o);
+    const Ar qx = px + ex, qy = py + ey;
+    const Ar o1 = fx * (py - ay0) - fy * (px - ax0);
+    const Ar o2 = fx * (qy - ay0) - fy * (qx - ax0);
+    const Ar o3 = ex * (ay0 - py) - ey * (ax0 - px);
+    const Ar o4 = ex * (by0 - py) - ey * (bx0 - px);
+    Ar idx;
+    for (int j = 0; j < Bk; ++j) idx[j] = Scalar(o + j);
+    const auto hit = ((o1 * o2 <= Scalar(0)) && (o3 * o4 <= Scalar(0)) && (idx < Scalar(A.edges)));
+    if (!hit.any()) continue;
+    for (int j = 0; j < Bk; ++j)
+      if (hit[j]) {
+        const Vec2<Scalar> a0(px[j], py[j]), a1(qx[j], qy[j]);
+        const Closest2<Scalar> c = segment_segment(a0, a1, Vec2<Scalar>(ax0, ay0), Vec2<Scalar>(bx0, by0));
+        wa = c.on_first;
+        wb = c.on_second;
+        return true;
+      }
+  }
+  return false;
+}
+
 /// Cover-level result between a piece and another edge set `B` (polygon if B.solid, polyline
 /// otherwise): signed cover distance, witnesses (on piece, on B).
 template <class Scalar>
@@ -162,36 +195,11 @@ inline PieceHit<Scalar> piece_vs_edges(const SweepPiece<Scalar>& A, const SweepP
   }
   if (depth == -std::numeric_limits<Scalar>::infinity()) {
     // No vertex inside the other set: overlap only through crossing edges.
-    constexpr int Bk = SweepPiece<Scalar>::kBlock;
-    using Ar = Eigen::Array<Scalar, Bk, 1>;
-    const int padded = int(A.ax.size());
-    for (int k = 0; k < Bs.edges && depth == -std::numeric_limits<Scalar>::infinity(); ++k) {
-      const Scalar ax0 = Bs.ax[k], ay0 = Bs.ay[k], bx0 = ax0 + Bs.ex[k], by0 = ay0 + Bs.ey[k];
-      const Scalar fx = Bs.ex[k], fy = Bs.ey[k];
-      for (int o = 0; o < padded; o += Bk) {
-        const Eigen::Map<const Ar> px(A.ax.data() + o), py(A.ay.data() + o), ex(A.ex.data() + o), ey(A.ey.data() + o);
-        const Ar qx = px + ex, qy = py + ey;
-        const Ar o1 = fx * (py - ay0) - fy * (px - ax0);
-        const Ar o2 = fx * (qy - ay0) - fy * (qx - ax0);
-        const Ar o3 = ex * (ay0 - py) - ey * (ax0 - px);
-        const Ar o4 = ex * (by0 - py) - ey * (bx0 - px);
-        Ar idx;
-        for (int j = 0; j < Bk; ++j) idx[j] = Scalar(o + j);
-        const auto hit = ((o1 * o2 <= Scalar(0)) && (o3 * o4 <= Scalar(0)) && (idx < Scalar(A.edges)));
-        if (hit.any()) {
-          for (int j = 0; j < Bk; ++j)
-            if (hit[j]) {
-              const Vec2<Scalar> a0(px[j], py[j]), a1(qx[j], qy[j]);
-              const Closest2<Scalar> c = segment_segment(a0, a1, Vec2<Scalar>(ax0, ay0), Vec2<Scalar>(bx0, by0));
-              depth = Scalar(0);
-              wa = c.on_first;
-              wb = c.on_second;
-              break;
-            }
-        }
-        if (depth != -std::numeric_limits<Scalar>::infinity()) break;
+    for (int k = 0; k < Bs.edges; ++k)
+      if (edge_crosses_piece(A, Bs, k, wa, wb)) {
+        depth = Scalar(0);
+        break;
       }
-    }
   }
   on_b = wb;
   if (depth != -std::numeric_limits<Scalar>::infinity()) return {-depth, wa, true};
@@ -287,37 +295,11 @@ inline PieceHit<double> piece_vs_polygon_tree(const SweepPiece<double>& A, const
     std::vector<int> cand;
     tree.overlapping(abox, [&](int i) { cand.push_back(i); });
     std::sort(cand.begin(), cand.end());
-    constexpr int Bk = SweepPiece<double>::kBlock;
-    using Ar = Eigen::Array<double, Bk, 1>;
-    const int padded = int(A.ax.size());
-    for (const int k : cand) {
-      if (depth != -kInf) break;
-      const double ax0 = Bs.ax[k], ay0 = Bs.ay[k], bx0 = ax0 + Bs.ex[k], by0 = ay0 + Bs.ey[k];
-      const double fx = Bs.ex[k], fy = Bs.ey[k];
-      for (int o = 0; o < padded; o += Bk) {
-        const Eigen::Map<const Ar> px(A.ax.data() + o), py(A.ay.data() + o), ex(A.ex.data() + o), ey(A.ey.data() + o);
-        const Ar qx = px + ex, qy = py + ey;
-        const Ar o1 = fx * (py - ay0) - fy * (px - ax0);
-        const Ar o2 = fx * (qy - ay0) - fy * (qx - ax0);
-        const Ar o3 = ex * (ay0 - py) - ey * (ax0 - px);
-        const Ar o4 = ex * (by0 - py) - ey * (bx0 - px);
-        Ar idx;
-        for (int j = 0; j < Bk; ++j) idx[j] = double(o + j);
-        const auto hit = ((o1 * o2 <= 0.0) && (o3 * o4 <= 0.0) && (idx < double(A.edges)));
-        if (hit.any()) {
-          for (int j = 0; j < Bk; ++j)
-            if (hit[j]) {
-              const Vec2<double> a0(px[j], py[j]), a1(qx[j], qy[j]);
-              const Closest2<double> c = segment_segment(a0, a1, Vec2<double>(ax0, ay0), Vec2<double>(bx0, by0));
-              depth = 0.0;
-              wa = c.on_first;
-              wb = c.on_second;
-              break;
-            }
-        }
-        if (depth != -kInf) break;
+    for (const int k : cand)
+      if (edge_crosses_piece(A, Bs, k, wa, wb)) {
+        depth = 0.0;
+        break;
       }
-    }
   }
   on_b = wb;
   if (depth != -kInf) return {-depth, wa, true};
