@@ -261,13 +261,9 @@ struct Evaluator {
   const TrajectoryModel& tm;
   const Limits& lim;
   MotionWork w;
-  Eigen::MatrixXd J;
   Eigen::VectorXd len, dlen;
-  int nq;
 
   Evaluator(const TrajectoryModel& t, const Limits& l) : tm(t), lim(l) {
-    nq = 2 * tm.robot.links;
-    J.resize(tm.cables.cables(), nq);
     len.resize(tm.cables.cables());
     dlen.resize(tm.cables.cables());
   }
