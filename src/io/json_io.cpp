@@ -38,70 +38,21 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::object: return "object";
-    case json::value_t::array: return "array";
-    case json::value_t::string: return "string";
-    case json::value_t::boolean: return "boolean";
-    case json::value_t::null: return "null";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    default: return "unsupported value";
+std::string type_name(Kind k) {
+  switch (k) {
+    case Kind::object: return "object";
+    case Kind::array: return "array";
+    case Kind::string: return "string";
+    case Kind::boolean: return "boolean";
+    case Kind::null: return "null";
+    case Kind::number: return "number";
   }
+  return "unsupported value";
 }
 
 void fail(const std::string& file, const std::string& path, const std::string& message) {
   if (path.empty()) raise<FormatError>(file, ": ", message);
   raise<FormatError>(file, ": ", path, ": ", message);
-}
-
-json parse_text(const std::string& text, const std::string& file) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // Turn the byte offset into line and column; nlohmann's message repeats its own position.
-    std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    byte = std::min(byte, text.size());
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i < byte; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    std::string what = e.what();
-    const auto p = what.find("syntax error");
-    if (p != std::string::npos) what = what.substr(p);
-    raise<FormatError>(file, ": invalid JSON at line ", line, ", column ", col, ": ", what,
-                       " (NaN and Infinity are not JSON numbers)");
-  } catch (const json::out_of_range& e) {
-    // A literal beyond the double range (e.g. 1e999) would be infinite: name where it is.
-    std::string what = e.what();
-    const auto q0 = what.find('\'');
-    const auto q1 = q0 == std::string::npos ? q0 : what.find('\'', q0 + 1);
-    if (q1 != std::string::npos) {
-      const std::string token = what.substr(q0 + 1, q1 - q0 - 1);
-      const auto at = text.find(token);
-      std::size_t line = 1, col = 1;
-      for (std::size_t i = 0; i < at && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          col = 1;
-        } else {
-          ++col;
-        }
-      }
-      raise<FormatError>(file, ": number ", token, " at line ", line, ", column ", col,
-                         " is not finite as a double (numbers must be finite)");
-    }
-    raise<FormatError>(file, ": ", what);
-  } catch (const json::exception& e) {
-    raise<FormatError>(file, ": invalid JSON: ", e.what());
-  }
 }
 
 std::string read_file(const std::string& path) {
@@ -210,66 +161,78 @@ std::string dump(const ojson& j) {
 }
 
 void Node::expect_object() const {
-  if (!j_->is_object()) fail("expected an object, got " + type_name(*j_));
+  if (!is_object()) fail("expected an object, got " + type_name(kind()));
 }
 
 void Node::expect_array() const {
-  if (!j_->is_array()) fail("expected an array, got " + type_name(*j_));
+  if (!is_array()) fail("expected an array, got " + type_name(kind()));
 }
 
 bool Node::has(const std::string& key) const {
   expect_object();
-  auto it = j_->find(key);
-  return it != j_->end() && !it->is_null();
+  const std::uint32_t v = d_->find(v_, key);
+  return v != Document::kNone && d_->kind(v) != Kind::null;
 }
 
 Node Node::at(const std::string& key) const {
   expect_object();
-  auto it = j_->find(key);
-  if (it == j_->end() || it->is_null()) json_io::fail(*file_, child_path(key), "required key is missing");
-  return Node(*it, *file_, child_path(key));
+  const std::uint32_t v = d_->find(v_, key);
+  if (v == Document::kNone || d_->kind(v) == Kind::null) json_io::fail(*file_, child_path(key), "required key is missing");
+  return Node(*d_, v, *file_);
 }
 
 std::optional<Node> Node::get(const std::string& key) const {
   expect_object();
-  auto it = j_->find(key);
-  if (it == j_->end() || it->is_null()) return std::nullopt;
-  return Node(*it, *file_, child_path(key));
+  const std::uint32_t v = d_->find(v_, key);
+  if (v == Document::kNone || d_->kind(v) == Kind::null) return std::nullopt;
+  return Node(*d_, v, *file_);
+}
+
+std::optional<Node> Node::find(const std::string& key) const {
+  expect_object();
+  const std::uint32_t v = d_->find(v_, key);
+  if (v == Document::kNone) return std::nullopt;
+  return Node(*d_, v, *file_);
 }
 
 Node Node::operator[](std::size_t i) const {
   expect_array();
-  return Node((*j_)[i], *file_, index_path(i));
+  if (i >= d_->size(v_))
+    fail("index " + std::to_string(i) + " is past the end (" + std::to_string(d_->size(v_)) + " elements)");
+  return Node(*d_, d_->element(v_, std::uint32_t(i)), *file_);
 }
 
 std::size_t Node::size() const {
   expect_array();
-  return j_->size();
+  return d_->size(v_);
+}
+
+std::size_t Node::member_count() const {
+  expect_object();
+  return d_->size(v_);
 }
 
 double Node::number() const {
-  if (!j_->is_number()) fail("expected a number, got " + type_name(*j_));
-  const double v = j_->get<double>();
-  if (!std::isfinite(v)) fail("must be a finite number, got " + fmt(v));
-  return v;
+  if (!is_number()) fail("expected a number, got " + type_name(kind()));
+  return d_->number(v_);  // finite: the parser refuses numbers beyond the double range
 }
 
 long long Node::integer() const {
-  if (j_->is_number_integer()) return j_->get<long long>();
+  if (integral()) return d_->integer(v_);
   const double v = number();
   if (v != std::floor(v) || std::abs(v) > 9e15) fail("expected an integer, got " + fmt(v));
   return static_cast<long long>(v);
 }
 
 std::string Node::string() const {
-  if (!j_->is_string()) fail("expected a string, got " + type_name(*j_));
-  return j_->get<std::string>();
+  if (kind() != Kind::string) fail("expected a string, got " + type_name(kind()));
+  return std::string(d_->string(v_));
 }
 
 Eigen::VectorXd Node::vector(int dim) const {
-  if (!j_->is_array()) fail("expected a point [" + std::string(dim == 3 ? "x, y, z" : "x, y") + "], got " + type_name(*j_));
-  if (j_->size() != std::size_t(dim))
-    fail("expected " + std::to_string(dim) + " numbers, got " + std::to_string(j_->size()));
+  if (!is_array()) fail("expected a point [" + std::string(dim == 3 ? "x, y, z" : "x, y") + "], got " + type_name(kind()));
+  if (d_->size(v_) != std::uint32_t(dim))
+    fail("expected " + std::to_string(dim) + " numbers, got " + std::to_string(d_->size(v_)));
   Eigen::VectorXd v(dim);
   for (int k = 0; k < dim; ++k) v[k] = (*this)[std::size_t(k)].number();
   return v;
@@ -279,11 +242,21 @@ Eigen::Vector2d Node::vec2() const { return vector(2); }
 Eigen::Vector3d Node::vec3() const { return vector(3); }
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Node::points(int dim, std::size_t min_count) const {
-  if (!j_->is_array()) fail("expected an array of points, got " + type_name(*j_));
-  if (j_->size() < min_count)
-    fail("needs at least " + std::to_string(min_count) + " points, got " + std::to_string(j_->size()));
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(Eigen::Index(j_->size()), dim);
-  for (std::size_t i = 0; i < j_->size(); ++i) out.row(Eigen::Index(i)) = (*this)[i].vector(dim).transpose();
+  if (!is_array()) fail("expected an array of points, got " + type_name(kind()));
+  const std::size_t n = d_->size(v_);
+  if (n < min_count) fail("needs at least " + std::to_string(min_count) + " points, got " + std::to_string(n));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(Eigen::Index(n), dim);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t p = d_->element(v_, std::uint32_t(i));
+    // The common case reads the numbers directly; anything else goes the checked way for its message.
+    bool plain = d_->kind(p) == Kind::array && d_->size(p) == std::uint32_t(dim);
+    for (int k = 0; plain && k < dim; ++k) {
+      const std::uint32_t x = d_->element(p, std::uint32_t(k));
+      plain = d_->kind(x) == Kind::number;
+      if (plain) out(Eigen::Index(i), k) = d_->number(x);
+    }
+    if (!plain) out.row(Eigen::Index(i)) = (*this)[i].vector(dim).transpose();
+  }
   return out;
 }
 

@@ -14,7 +14,6 @@ namespace {
 
 using detail::json_io::fail;
 using detail::json_io::fmt;
-using detail::json_io::json;
 using detail::json_io::Node;
 using detail::json_io::ojson;
 using detail::json_io::to_json;
@@ -108,16 +107,17 @@ void parse_plan_head(const Node& root, P& p) {
 void parse_stats(const Node& root, PlanStats& stats) {
   if (auto st = root.get("stats")) {
     st->expect_object();
-    for (auto it = st->raw().begin(); it != st->raw().end(); ++it) {
-      const Node v(it.value(), st->file(), st->child_path(it.key()));
-      if (it.key() == "planning_time_ms") {
+    for (std::size_t i = 0; i < st->member_count(); ++i) {
+      const std::string key = st->key(i);
+      const Node v = st->member(i);
+      if (key == "planning_time_ms") {
         stats.planning_time_ms = v.number();
-      } else if (it.key() == "min_clearance") {
+      } else if (key == "min_clearance") {
         stats.min_clearance = v.number();
-      } else if (it.key() == "iterations") {
+      } else if (key == "iterations") {
         stats.iterations = v.integer();
-      } else if (it.value().is_number()) {
-        stats.extra[it.key()] = v.number();
+      } else if (v.is_number()) {
+        stats.extra[key] = v.number();
       }  // other extra entries (strings, objects) are allowed and ignored
     }
   }
@@ -167,8 +167,8 @@ ojson format_stats(const PlanStats& st) {
 // the problem).
 std::size_t path_dimension(const Node& root) {
   const auto path = root.get("path");
-  if (!path || !path->raw().is_array() || path->raw().empty() || !path->raw()[0].is_array()) return 0;
-  return path->raw()[0].size();
+  if (!path || !path->is_array() || path->size() == 0 || !(*path)[0].is_array()) return 0;
+  return (*path)[0].size();
 }
 
 void check_units_robot(const std::optional<std::string>& units, const PlanarRobot& robot, const std::string& scene_units,
@@ -259,8 +259,8 @@ Plan parse_plan_node(const Node& root) {
 }  // namespace
 
 Plan parse_plan(const std::string& text, const std::string& file) {
-  const json j = detail::json_io::parse_text(text, file);
-  return parse_plan_node(Node(j, file, ""));
+  const detail::json_io::Document doc(text, file);
+  return parse_plan_node(Node(doc, file));
 }
 
 Plan read_plan(const std::string& path) { return parse_plan(detail::json_io::read_file(path), path); }
@@ -453,8 +453,8 @@ void validate_plan(const Plan3& p, const std::string& file) {
 }
 
 Plan3 parse_plan3(const std::string& text, const std::string& file) {
-  const json j = detail::json_io::parse_text(text, file);
-  return parse_plan3_node(Node(j, file, ""));
+  const detail::json_io::Document doc(text, file);
+  return parse_plan3_node(Node(doc, file));
 }
 
 Plan3 read_plan3(const std::string& path) { return parse_plan3(detail::json_io::read_file(path), path); }
@@ -466,8 +466,8 @@ Plan3 read_plan3(const std::string& path, const Scene3& scene) {
 }
 
 AnyPlan parse_any_plan(const std::string& text, const std::string& file) {
-  const json j = detail::json_io::parse_text(text, file);
-  const Node root(j, file, "");
+  const detail::json_io::Document doc(text, file);
+  const Node root(doc, file);
   root.expect_object();
   if (path_dimension(root) == 3) return parse_plan3_node(root);
   return parse_plan_node(root);

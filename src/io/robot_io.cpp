@@ -3,15 +3,15 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "detail/json_io.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
 
 namespace hrmplan {
 namespace {
 
-using nlohmann::json;
+using detail::json_io::Kind;
+using detail::json_io::Node;
+using detail::json_io::type_name;
 constexpr const char* kFormat = "hrmplan-robot/1";
 
 class Reader {
@@ -22,54 +22,51 @@ public:
     detail::raise<FormatError>(source_, ": ", key, ": ", what);
   }
 
-  static std::string type_of(const json& v) { return v.type_name(); }
-
-  double number(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(key, "expected a number, got " + type_of(v));
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(key, detail::concat("expected a finite number, got ", x));
-    return x;
+  double number(const Node& v, const std::string& key) const {
+    if (!v.is_number()) fail(key, "expected a number, got " + type_name(v.kind()));
+    return v.number();  // finite: the parser refuses numbers beyond the double range
   }
 
-  int integer(const json& v, const std::string& key) const {
-    if (!v.is_number_integer()) {
-      if (v.is_number_float()) {
-        const double x = v.get<double>();
-        if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 2e9) return int(x);
+  int integer(const Node& v, const std::string& key) const {
+    if (!v.integral()) {
+      if (v.is_number()) {
+        const double x = v.number();
+        if (x == std::floor(x) && std::abs(x) < 2e9) return int(x);
         fail(key, detail::concat("expected an integer, got ", x));
       }
-      fail(key, "expected an integer, got " + type_of(v));
+      fail(key, "expected an integer, got " + type_name(v.kind()));
     }
-    const auto x = v.get<long long>();
+    const long long x = v.integer();
     if (x < -2000000000LL || x > 2000000000LL) fail(key, detail::concat("expected an integer in int range, got ", x));
     return int(x);
   }
 
-  std::string string(const json& v, const std::string& key) const {
-    if (!v.is_string()) fail(key, "expected a string, got " + type_of(v));
-    return v.get<std::string>();
+  std::string string(const Node& v, const std::string& key) const {
+    if (v.kind() != Kind::string) fail(key, "expected a string, got " + type_name(v.kind()));
+    return v.string();
   }
 
-  const json& array(const json& v, const std::string& key) const {
-    if (!v.is_array()) fail(key, "expected an array, got " + type_of(v));
+  Node array(const Node& v, const std::string& key) const {
+    if (!v.is_array()) fail(key, "expected an array, got " + type_name(v.kind()));
     return v;
   }
 
-  HrmParameters read(const json& j) const {
-    if (!j.is_object()) fail("(top level)", "expected an object, got " + type_of(j));
-    if (!j.contains("format")) fail("format", std::string("missing required key (expected \"") + kFormat + "\")");
-    const std::string format = string(j["format"], "format");
+  HrmParameters read(const Node& j) const {
+    if (!j.is_object()) fail("(top level)", "expected an object, got " + type_name(j.kind()));
+    const auto format_key = j.find("format");
+    if (!format_key) fail("format", std::string("missing required key (expected \"") + kFormat + "\")");
+    const std::string format = string(*format_key, "format");
     if (format != kFormat) fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"");
     HrmParameters p;
-    if (j.contains("units")) p.units = string(j["units"], "units");
-    if (j.contains("universal_joints")) p.universal_joints = integer(j["universal_joints"], "universal_joints");
-    if (j.contains("link_length")) p.link_length = number(j["link_length"], "link_length");
-    if (j.contains("tip_offset") && !j["tip_offset"].is_null()) p.tip_offset = number(j["tip_offset"], "tip_offset");
-    if (j.contains("pair_axes")) {
-      const json& a = array(j["pair_axes"], "pair_axes");
+    if (auto v = j.find("units")) p.units = string(*v, "units");
+    if (auto v = j.find("universal_joints")) p.universal_joints = integer(*v, "universal_joints");
+    if (auto v = j.find("link_length")) p.link_length = number(*v, "link_length");
+    if (auto v = j.get("tip_offset")) p.tip_offset = number(*v, "tip_offset");
+    if (auto v = j.find("pair_axes")) {
+      const Node a = array(*v, "pair_axes");
       for (std::size_t k = 0; k < a.size(); ++k) {
         const std::string key = detail::concat("pair_axes[", k, "]");
-        const json& pr = array(a[k], key);
+        const Node pr = array(a[k], key);
         if (pr.size() != 2) fail(key, detail::concat("expected 2 axis names, got ", pr.size()));
         const std::string a0 = string(pr[0], key + "[0]"), a1 = string(pr[1], key + "[1]");
         if (a0 == "z" && a1 == "-y") {
@@ -81,8 +78,8 @@ public:
         }
       }
     }
-    if (j.contains("base")) {
-      const std::string b = string(j["base"], "base");
+    if (auto v = j.find("base")) {
+      const std::string b = string(*v, "base");
       if (b == "fixed") {
         p.base = BaseType::fixed;
       } else if (b == "differential_drive") {
@@ -91,21 +88,21 @@ public:
         fail("base", "expected \"fixed\" or \"differential_drive\", got \"" + b + "\"");
       }
     }
-    if (j.contains("half_width")) p.half_width = number(j["half_width"], "half_width");
-    if (j.contains("joint_limit")) p.joint_limit = number(j["joint_limit"], "joint_limit");
-    if (j.contains("cables")) {
-      const json& c = j["cables"];
-      if (!c.is_object()) fail("cables", "expected an object, got " + type_of(c));
-      if (c.contains("rho")) p.cables.rho = number(c["rho"], "cables.rho");
-      if (c.contains("h")) p.cables.h = number(c["h"], "cables.h");
-      if (c.contains("hole_angles")) {
-        const json& a = array(c["hole_angles"], "cables.hole_angles");
+    if (auto v = j.find("half_width")) p.half_width = number(*v, "half_width");
+    if (auto v = j.find("joint_limit")) p.joint_limit = number(*v, "joint_limit");
+    if (auto cv = j.find("cables")) {
+      const Node& c = *cv;
+      if (!c.is_object()) fail("cables", "expected an object, got " + type_name(c.kind()));
+      if (auto v = c.find("rho")) p.cables.rho = number(*v, "cables.rho");
+      if (auto v = c.find("h")) p.cables.h = number(*v, "cables.h");
+      if (auto v = c.find("hole_angles")) {
+        const Node a = array(*v, "cables.hole_angles");
         p.cables.hole_angles.clear();
         for (std::size_t i = 0; i < a.size(); ++i)
           p.cables.hole_angles.push_back(number(a[i], detail::concat("cables.hole_angles[", i, "]")));
       }
-      if (c.contains("end_joint")) {
-        const json& a = array(c["end_joint"], "cables.end_joint");
+      if (auto v = c.find("end_joint")) {
+        const Node a = array(*v, "cables.end_joint");
         p.cables.end_joint.clear();
         for (std::size_t i = 0; i < a.size(); ++i)
           p.cables.end_joint.push_back(integer(a[i], detail::concat("cables.end_joint[", i, "]")));
@@ -124,10 +121,10 @@ private:
 }  // namespace
 
 HrmParameters parse_robot_json(const std::string& text, const std::string& source) {
-  // The shared parser turns every nlohmann exception (syntax errors, but also number overflow
-  // such as 1e999, which nlohmann reports as out_of_range) into a FormatError naming the place.
-  const json j = detail::json_io::parse_text(text, source);
-  return Reader(source).read(j);
+  // The shared parser reports syntax errors and numbers beyond the double range (1e999) as a
+  // FormatError naming the place.
+  const detail::json_io::Document doc(text, source);
+  return Reader(source).read(Node(doc, source));
 }
 
 HrmParameters read_robot_json(const std::string& path) {

@@ -22,7 +22,6 @@ namespace {
 
 using detail::json_io::fail;
 using detail::json_io::fmt;
-using detail::json_io::json;
 using detail::json_io::Node;
 using detail::json_io::ojson;
 using detail::json_io::to_json;
@@ -47,7 +46,8 @@ template <class Derived>
 void check_points_finite(const Eigen::MatrixBase<Derived>& p, const std::string& file, const std::string& path) {
   for (Eigen::Index i = 0; i < p.rows(); ++i)
     for (Eigen::Index k = 0; k < p.cols(); ++k)
-      check_finite(p(i, k), file, path + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
+      if (!std::isfinite(p(i, k)))  // the key path is only spelled out for a message
+        check_finite(p(i, k), file, path + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
 }
 
 void validate_polygon(const Points2& pts, const std::string& file, const std::string& path) {
@@ -55,7 +55,10 @@ void validate_polygon(const Points2& pts, const std::string& file, const std::st
   if (n < 3) fail(file, path, "a polygon needs at least 3 points, got " + std::to_string(n));
   check_points_finite(pts, file, path);
   using V = Vec2<double>;
-  auto pt = [&](Eigen::Index i) -> V { return pts.row(i % n).transpose(); };
+  auto pt = [&](Eigen::Index i) -> V {  // i in [0, n]: point n is point 0
+    const Eigen::Index k = i < n ? i : i - n;
+    return V(pts(k, 0), pts(k, 1));
+  };
   double scale = 0;
   for (Eigen::Index i = 0; i < n; ++i) scale = std::max(scale, pt(i).cwiseAbs().maxCoeff());
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -469,8 +472,8 @@ void validate_scene(const Scene3& sc, const std::string& file) {
 }
 
 Scene parse_scene(const std::string& text, const std::string& source_name) {
-  const json j = detail::json_io::parse_text(text, source_name);
-  const Node root(j, source_name, "");
+  const detail::json_io::Document doc(text, source_name);
+  const Node root(doc, source_name);
   check_format(root, kSceneFormat);
   if (parse_dimension(root) != 2)
     root.at("dimension").fail("this is a dimension 3 scene: read it with read_scene3 or read_any_scene");
@@ -478,8 +481,8 @@ Scene parse_scene(const std::string& text, const std::string& source_name) {
 }
 
 Scene3 parse_scene3(const std::string& text, const std::string& source_name) {
-  const json j = detail::json_io::parse_text(text, source_name);
-  const Node root(j, source_name, "");
+  const detail::json_io::Document doc(text, source_name);
+  const Node root(doc, source_name);
   check_format(root, kSceneFormat);
   if (parse_dimension(root) != 3) {
     if (root.has("dimension")) root.at("dimension").fail("this is a planar scene: read it with read_scene or read_any_scene");
@@ -489,8 +492,8 @@ Scene3 parse_scene3(const std::string& text, const std::string& source_name) {
 }
 
 AnyScene parse_any_scene(const std::string& text, const std::string& source_name) {
-  const json j = detail::json_io::parse_text(text, source_name);
-  return parse_any_node(Node(j, source_name, ""));
+  const detail::json_io::Document doc(text, source_name);
+  return parse_any_node(Node(doc, source_name));
 }
 
 Scene read_scene(const std::string& path) { return parse_scene(detail::json_io::read_file(path), path); }

@@ -13,7 +13,6 @@ namespace {
 
 using detail::json_io::fail;
 using detail::json_io::fmt;
-using detail::json_io::json;
 using detail::json_io::Node;
 using detail::json_io::ojson;
 using detail::json_io::to_json;
@@ -97,8 +96,8 @@ void validate_trajectory(const TrajectoryRecord& r, const std::string& file) {
 }
 
 TrajectoryRecord parse_trajectory(const std::string& text, const std::string& file) {
-  const json j = detail::json_io::parse_text(text, file);
-  const Node root(j, file, "");
+  const detail::json_io::Document doc(text, file);
+  const Node root(doc, file);
   root.expect_object();
   {
     const Node f = root.at("format");
@@ -161,19 +160,20 @@ TrajectoryRecord parse_trajectory(const std::string& text, const std::string& fi
 }
 
 TrajectoryLimits parse_limits(const std::string& text, const std::string& file) {
-  const json j = detail::json_io::parse_text(text, file);
-  const Node root(j, file, "");
+  const detail::json_io::Document doc(text, file);
+  const Node root(doc, file);
   root.expect_object();
   const std::optional<Node> nested = root.get("limits");
   const Node n = nested ? *nested : root;
   n.expect_object();
   TrajectoryLimits l;
-  for (auto it = n.raw().begin(); it != n.raw().end(); ++it) {
+  for (std::size_t i = 0; i < n.member_count(); ++i) {
     {
-      bool known = it.key() == "control_period";
-      for (const LimitKey& k : kLimitKeys) known |= it.key() == k.key;
-      if (!known && !(nested == std::nullopt && (it.key() == "format" || it.key() == "units")))
-        n.fail("unknown limit \"" + it.key() + "\" (known: base_speed, base_acceleration, base_yaw_rate, tip_speed, "
+      const std::string key = n.key(i);
+      bool known = key == "control_period";
+      for (const LimitKey& k : kLimitKeys) known |= key == k.key;
+      if (!known && !(nested == std::nullopt && (key == "format" || key == "units")))
+        n.fail("unknown limit \"" + key + "\" (known: base_speed, base_acceleration, base_yaw_rate, tip_speed, "
                "tip_acceleration, joint_rate, joint_acceleration, cable_rate, control_period)");
     }
   }
