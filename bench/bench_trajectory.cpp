@@ -7,6 +7,7 @@
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
 
 #include <string>
 
@@ -62,6 +63,37 @@ void BM_sample(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_sample)->Unit(benchmark::kNanosecond);
+
+// TrajectoryTable::sample(t) at the same times: what a control loop plays back.
+void BM_table_sample(benchmark::State& state) {
+  const hrmplan::Plan plan = bundled_plan(0);
+  const hrmplan::Trajectory t = hrmplan::time_parameterize(plan);
+  const hrmplan::TrajectoryTable table(t);
+  hrmplan::TrajectorySample s;
+  table.sample(0.0, s);
+  double x = 0.1234;
+  for (auto _ : state) {
+    x += 0.6180339887498949;
+    if (x >= 1) x -= 1;
+    table.sample(x * t.duration(), s);
+    benchmark::DoNotOptimize(s.cable_rates.data());
+  }
+  state.counters["segments"] = double(table.segments());
+  state.counters["max_angle_error"] = table.max_angle_error();
+  state.counters["max_length_error"] = table.max_length_error();
+}
+BENCHMARK(BM_table_sample)->Unit(benchmark::kNanosecond);
+
+// Building the table of the cavity's trajectory.
+void BM_table_build(benchmark::State& state) {
+  const hrmplan::Plan plan = bundled_plan(0);
+  const hrmplan::Trajectory t = hrmplan::time_parameterize(plan);
+  for (auto _ : state) {
+    const hrmplan::TrajectoryTable table(t);
+    benchmark::DoNotOptimize(&table);
+  }
+}
+BENCHMARK(BM_table_build)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -19,6 +19,7 @@
 #include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
 #include "hrmplan/scene/scene.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
 #include "hrmplan/kinematics/poe_chain.hpp"

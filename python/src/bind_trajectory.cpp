@@ -3,6 +3,7 @@
 
 #include "hrmplan/io/trajectory_io.hpp"
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -70,6 +71,26 @@ py::dict samples_dict(const std::vector<TrajectorySample>& ss, bool scalar) {
   d["cable_lengths"] = c;
   d["cable_rates"] = dc;
   return d;
+}
+
+// sample(t) of a Trajectory or a TrajectoryTable for a number or a 1-D array of times.
+template <class Source>
+py::dict sample_dict(const Source& src, const py::object& t) {
+  const bool scalar = !py::isinstance<py::array>(t) && !py::isinstance<py::list>(t) && !py::isinstance<py::tuple>(t);
+  const auto ts = py::cast<py::array_t<double, py::array::c_style | py::array::forcecast>>(t);
+  if (ts.ndim() > 1) throw InvalidArgument("[hrmplan] sample: t must be a number or a 1-D array, got ndim " + std::to_string(ts.ndim()));
+  const auto n = std::size_t(ts.size());
+  std::vector<TrajectorySample> out(n);
+  const double* p = ts.data();
+  {
+    py::gil_scoped_release release;
+    TrajectorySample work;
+    for (std::size_t i = 0; i < n; ++i) {
+      src.sample(p[i], work);
+      out[i] = work;
+    }
+  }
+  return samples_dict(out, scalar);
 }
 
 std::string limits_repr(const TrajectoryLimits& l) {
@@ -157,23 +178,7 @@ void bind_trajectory(py::module_& m) {
                              "tip arc lengths s where a backbone point passes a node (the derivatives jump there)")
       .def_property_readonly("sample_times", &Trajectory::sample_times, "0, T, 2T, ... and duration (s)")
       .def("sample",
-           [](const Trajectory& tr, const py::object& t) -> py::dict {
-             const bool scalar = !py::isinstance<py::array>(t) && !py::isinstance<py::list>(t) && !py::isinstance<py::tuple>(t);
-             const auto ts = py::cast<py::array_t<double, py::array::c_style | py::array::forcecast>>(t);
-             if (ts.ndim() > 1) throw InvalidArgument("[hrmplan] sample: t must be a number or a 1-D array, got ndim " + std::to_string(ts.ndim()));
-             const auto n = std::size_t(ts.size());
-             std::vector<TrajectorySample> out(n);
-             const double* p = ts.data();
-             {
-               py::gil_scoped_release release;
-               TrajectorySample work;
-               for (std::size_t i = 0; i < n; ++i) {
-                 tr.sample(p[i], work);
-                 out[i] = work;
-               }
-             }
-             return samples_dict(out, scalar);
-           },
+           [](const Trajectory& tr, const py::object& t) { return sample_dict(tr, t); },
            "t"_a,
            "The motion at time t (s; clamped to [0, duration]): a dict with t, s, s_dot, s_ddot, base [x, y, heading], "
            "base_velocity [u, r], arm_joints, arm_joint_rates, cable_lengths, cable_rates; for an array t every entry "
@@ -183,6 +188,27 @@ void bind_trajectory(py::module_& m) {
       .def("__repr__", [](const Trajectory& t) {
         std::ostringstream os;
         os << "Trajectory(duration=" << t.duration() << ", samples=" << t.sample_times().size() << ")";
+        return os.str();
+      });
+
+  py::class_<TrajectoryTable>(m, "TrajectoryTable",
+                              "A Trajectory tabulated for playback (planning/trajectory_table.hpp): quintic Hermite pieces "
+                              "of the exact motion, each checked at its midpoint; sample(t) about 10x faster than "
+                              "Trajectory.sample, within `tolerance` (rad, x L for lengths).")
+      .def(py::init<const Trajectory&, double>(), "trajectory"_a, "tolerance"_a = 1e-9,
+           py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("duration", &TrajectoryTable::duration, "total time (s)")
+      .def_property_readonly("segments", &TrajectoryTable::segments, "number of polynomial pieces")
+      .def_property_readonly("max_angle_error", &TrajectoryTable::max_angle_error,
+                             "largest midpoint deviation of an angle from Trajectory.sample (rad)")
+      .def_property_readonly("max_length_error", &TrajectoryTable::max_length_error,
+                             "largest midpoint deviation of a length (plan unit)")
+      .def("sample",
+           [](const TrajectoryTable& tab, const py::object& t) { return sample_dict(tab, t); },
+           "t"_a, "As Trajectory.sample, from the tables.")
+      .def("__repr__", [](const TrajectoryTable& t) {
+        std::ostringstream os;
+        os << "TrajectoryTable(duration=" << t.duration() << ", segments=" << t.segments() << ")";
         return os.str();
       });
 

@@ -1,5 +1,6 @@
 // Time-optimal trajectories from plans (planning/trajectory.hpp, formats.md "Trajectory").
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
 
 #include "hrmplan/core/error.hpp"
 
@@ -458,16 +459,21 @@ const FollowTheLeader3d& Trajectory::motion3() const {
 
 // ------------------------------------------------------------------ sampling
 
-void Trajectory::sample(double t, TrajectorySample& out) const {
-  const detail::TrajectoryModel& tm = *model_;
-  const int nq = 2 * tm.robot.links;
-  const int m = tm.cables.cables();
+namespace {
+// Sizes a sample (once) and returns t clamped to [0, duration] (NaN to 0).
+double prepare_sample(TrajectorySample& out, Eigen::Index nq, Eigen::Index m, double t, double duration) {
   if (out.arm_joints.size() != nq) out.arm_joints.resize(nq);
   if (out.arm_joint_rates.size() != nq) out.arm_joint_rates.resize(nq);
   if (out.cable_lengths.size() != m) out.cable_lengths.resize(m);
   if (out.cable_rates.size() != m) out.cable_rates.resize(m);
-  if (!(t >= 0)) t = 0;  // NaN too
-  if (t > duration_) t = duration_;
+  if (!(t >= 0)) return 0;
+  return std::min(t, duration);
+}
+}  // namespace
+
+void Trajectory::sample(double t, TrajectorySample& out) const {
+  const detail::TrajectoryModel& tm = *model_;
+  t = prepare_sample(out, 2 * tm.robot.links, tm.cables.cables(), t, duration_);
   // The last piece starting at or before t.
   auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t,
                              [](double v, const detail::TrajectoryPiece& p) { return v < p.t0; });
@@ -1118,6 +1124,313 @@ Trajectory time_parameterize(const Plan3& plan, const TrajectoryLimits& limits, 
   }
   for (int j = 0; j < 2 * plan.robot.links; ++j) model->active.push_back(j);
   return detail::TrajectoryBuilder::timing(model, *model->motion3, limits, options);
+}
+
+// ------------------------------------------------------------------ the playback table
+
+namespace detail {
+namespace {
+
+// The table's quantities at one parameter value (trajectory_table.hpp): values and their first
+// two derivatives in the piece's parameter (s on a path piece, the heading on a turn).
+struct TableState {
+  Eigen::VectorXd f, d1, d2;
+};
+
+struct TableEvaluator {
+  const TrajectoryModel& tm;
+  MotionWork w;
+  Eigen::VectorXd len, jq2, a, b, qs;
+  int nq, m;
+
+  explicit TableEvaluator(const TrajectoryModel& t)
+      : tm(t), len(t.cables.cables()), jq2(t.cables.cables()), a(t.cables.cables()), b(t.cables.cables()),
+        nq(2 * t.robot.links), m(t.cables.cables()) {}
+
+  void size(TableState& st) const {
+    const int n = 3 + nq + m;
+    st.f.resize(n);
+    st.d1.resize(n);
+    st.d2.resize(n);
+  }
+
+  // The cables from w.q, w.dq, w.ddq: L, L' = J q', L'' = J q'' + (d/de) J(q + e q') q'.
+  void cables(TableState& st) {
+    const int c0 = 3 + nq;
+    tm.cables.length_rates(w.q, w.dq, st.f.segment(c0, m), st.d1.segment(c0, m));
+    tm.cables.length_rates(w.q, w.ddq, len, jq2);
+    const double big = w.dq.cwiseAbs().maxCoeff();
+    if (big > 0) {
+      const double e = 1e-5 / big;  // 1e-5 rad of the fastest joint
+      qs = w.q + e * w.dq;
+      tm.cables.length_rates(qs, w.dq, len, a);
+      qs = w.q - e * w.dq;
+      tm.cables.length_rates(qs, w.dq, len, b);
+      st.d2.segment(c0, m) = jq2 + (a - b) / (2 * e);
+    } else {
+      st.d2.segment(c0, m) = jq2;
+    }
+  }
+
+  void joints_into(TableState& st) {
+    st.f.segment(3, nq) = w.q;
+    st.d1.segment(3, nq) = w.dq;
+    st.d2.segment(3, nq) = w.ddq;
+  }
+
+  // A path piece at s from one side, the base on base_segment.
+  void path(double s, int side, int base_segment, TableState& st) {
+    size(st);
+    joint_state(tm, s, side, base_segment, w);
+    for (int k = 0; k < 2; ++k) {
+      st.f[k] = w.P(0, k);
+      st.d1[k] = w.dP(0, k);
+      st.d2[k] = w.ddP(0, k);
+    }
+    st.f[2] = w.arc[0];
+    st.d1[2] = w.lambda[0];
+    st.d2[2] = w.mu[0];
+    joints_into(st);
+    cables(st);
+  }
+
+  // A turn in place at s0 (base on base_segment) at heading h.
+  void turn(double s0, int base_segment, double h, TableState& st) {
+    size(st);
+    if (tm.motion3) {
+      motion_derivatives(*tm.motion3, s0, +1, base_segment, w);
+      spatial_joint_state(tm, h, true, w);
+    } else {
+      // The backbone stays; pair 0's pitch joint turns back against the heading.
+      motion_derivatives(*tm.motion, s0, +1, base_segment, w);
+      const double h_new = heading_of(*tm.motion, base_segment);
+      planar_joint_state(tm, h_new, w);
+      const int j0 = tm.pitch[0];
+      w.q[j0] = wrap(w.q[j0] + (h_new - h));
+      w.dq.setZero();
+      w.ddq.setZero();
+      w.dq[j0] = -1;
+    }
+    for (int k = 0; k < 2; ++k) {
+      st.f[k] = w.P(0, k);
+      st.d1[k] = 0;
+      st.d2[k] = 0;
+    }
+    st.f[2] = w.arc[0];
+    st.d1[2] = 0;
+    st.d2[2] = 0;
+    joints_into(st);
+    cables(st);
+  }
+};
+
+// Quintic Hermite coefficients in (p - p0) on [p0, p0 + h] into c[k * n + j] (k = 0..5); h may
+// be negative (a turn to smaller headings).
+void quintic(const TableState& l, const TableState& r, double h, double* c) {
+  const Eigen::Index n = l.f.size();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double f0 = l.f[j], g0 = l.d1[j], k0 = l.d2[j];
+    c[0 * n + j] = f0;
+    c[1 * n + j] = g0;
+    c[2 * n + j] = 0.5 * k0;
+    if (h == 0) {
+      c[3 * n + j] = c[4 * n + j] = c[5 * n + j] = 0;
+      continue;
+    }
+    const double D = r.f[j] - (f0 + h * (g0 + 0.5 * h * k0));
+    const double D1 = (r.d1[j] - (g0 + h * k0)) * h;
+    const double D2 = (r.d2[j] - k0) * h * h;
+    const double h3 = h * h * h;
+    c[3 * n + j] = (10 * D - 4 * D1 + 0.5 * D2) / h3;
+    c[4 * n + j] = (-15 * D + 7 * D1 - D2) / (h3 * h);
+    c[5 * n + j] = (6 * D - 3 * D1 + 0.5 * D2) / (h3 * h * h);
+  }
+}
+
+}  // namespace
+}  // namespace detail
+
+TrajectoryTable::TrajectoryTable(const Trajectory& tr, double tolerance) {
+  if (!(tolerance > 0) || !std::isfinite(tolerance))
+    detail::raise("TrajectoryTable: tolerance must be a finite number > 0, got ", tolerance);
+  const detail::TrajectoryModel& tm = *tr.model_;
+  const double L = tm.robot.link_length;
+  joints_ = 2 * tm.robot.links;
+  cables_ = tm.cables.cables();
+  quantities_ = 3 + joints_ + cables_;
+  duration_ = tr.duration_;
+  const std::size_t nQ = std::size_t(quantities_);
+  detail::TableEvaluator ev(tm);
+  detail::TableState left, right, mid;
+  const double length = tm.motion3 ? tm.motion3->length() : tm.motion->length();
+
+  // Deviation of the interpolant at the segment's midpoint from the exact state `mid`: of the
+  // values, and of the derivatives times h (so that a rate is as good as its value).
+  auto midpoint_error = [&](const double* c, double h, double& angle, double& len) {
+    const double x = 0.5 * h;
+    angle = len = 0;
+    for (std::size_t j = 0; j < nQ; ++j) {
+      double v = c[5 * nQ + j], d = 5 * c[5 * nQ + j];
+      for (int k = 4; k >= 1; --k) {
+        v = v * x + c[std::size_t(k) * nQ + j];
+        d = d * x + k * c[std::size_t(k) * nQ + j];
+      }
+      v = v * x + c[j];
+      const Eigen::Index jj = Eigen::Index(j);
+      const double e = std::max(std::abs(v - mid.f[jj]), std::abs((d - mid.d1[jj]) * h));
+      if (j >= 3 && j < 3 + std::size_t(joints_)) {
+        angle = std::max(angle, e);
+      } else {
+        len = std::max(len, e);
+      }
+    }
+  };
+  // Tabulates [a, b] (states l at a, r at b) with `state(p, side, st)`, halving while the
+  // midpoint is off by more than the tolerance.
+  std::vector<double> c(6 * nQ);
+  auto tabulate = [&](auto&& state, double a, double b, const detail::TableState& l, const detail::TableState& r,
+                      int depth, auto&& self) -> void {
+    const double h = b - a;
+    detail::quintic(l, r, h, c.data());
+    if (h != 0) {
+      state(0.5 * (a + b), 0, mid);
+      double ea, el;
+      midpoint_error(c.data(), h, ea, el);
+      if ((ea > tolerance || el > tolerance * L) && depth < 12) {
+        const detail::TableState m = mid;
+        self(state, a, 0.5 * (a + b), l, m, depth + 1, self);
+        self(state, 0.5 * (a + b), b, m, r, depth + 1, self);
+        return;
+      }
+      max_angle_error_ = std::max(max_angle_error_, ea);
+      max_length_error_ = std::max(max_length_error_, el);
+    }
+    segments_.push_back({a, b, coef_.size()});
+    coef_.insert(coef_.end(), c.begin(), c.end());
+  };
+
+  const auto& ps = tr.pieces_;
+  auto near_passage = [&](double s) {
+    auto it = std::lower_bound(tr.passages_.begin(), tr.passages_.end(), s - 1e-9 * L);
+    return it != tr.passages_.end() && *it <= s + 1e-9 * L;
+  };
+  bool reuse = false;
+  double prev_end = 0;
+  int prev_base_segment = -1;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const detail::TrajectoryPiece& p = ps[i];
+    Piece q;
+    q.t0 = p.t0;
+    q.s0 = p.s0;
+    q.sd0 = p.sd0;
+    q.sdd = p.sdd;
+    q.s_end = i + 1 < ps.size() ? ps[i + 1].s0 : length;
+    q.turn = p.turn;
+    q.h0 = p.h0;
+    q.r0 = p.r0;
+    q.rdd = p.rdd;
+    q.first = segments_.size();
+    if (!p.turn) {
+      q.heading = tm.motion3 ? detail::heading_of(*tm.motion3, p.base_segment) : detail::heading_of(*tm.motion, p.base_segment);
+      const double a = p.s0, b = std::max(p.s0, q.s_end);
+      auto state = [&](double s, int side, detail::TableState& st) { ev.path(s, side, p.base_segment, st); };
+      // The previous piece's end state serves as this one's start where the derivatives do not
+      // jump: the same s and base segment, and no point passing a node there.
+      const bool smooth = reuse && p.base_segment == prev_base_segment && a == prev_end && !near_passage(a);
+      if (smooth) {
+        left = right;
+      } else {
+        state(a, +1, left);
+      }
+      state(b, -1, right);
+      tabulate(state, a, b, left, right, 0, tabulate);
+      reuse = true;
+      prev_end = b;
+      prev_base_segment = p.base_segment;
+    } else {
+      // The heading runs from h0 to where the turn's yaw comes to rest: the next piece's t0.
+      const double dt = (i + 1 < ps.size() ? ps[i + 1].t0 : duration_) - p.t0;
+      const double h_end = p.h0 + dt * (p.r0 + 0.5 * p.rdd * dt);
+      const int k = std::max(1, int(std::ceil(std::abs(h_end - p.h0) * 16)));
+      auto state = [&](double h, int, detail::TableState& st) { ev.turn(p.s0, p.base_segment, h, st); };
+      state(p.h0, 0, left);
+      for (int j = 1; j <= k; ++j) {
+        const double a = p.h0 + (h_end - p.h0) * (j - 1) / k, b = p.h0 + (h_end - p.h0) * j / k;
+        state(b, 0, right);
+        // A turn runs either way: the parameter is the heading, increasing or not.
+        tabulate(state, a, b, left, right, 0, tabulate);
+        std::swap(left, right);
+      }
+      reuse = false;
+    }
+    q.count = segments_.size() - q.first;
+    pieces_.push_back(q);
+  }
+}
+
+void TrajectoryTable::sample(double t, TrajectorySample& out) const {
+  const Eigen::Index nq = joints_, m = cables_;
+  t = prepare_sample(out, nq, m, t, duration_);
+  auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t, [](double v, const Piece& p) { return v < p.t0; });
+  const Piece& p = pieces_[it == pieces_.begin() ? 0 : std::size_t(it - pieces_.begin()) - 1];
+  const double tau = t - p.t0;
+  out.t = t;
+  double param, rate;  // the piece's parameter and its time derivative
+  if (!p.turn) {
+    double s = p.s0 + tau * (p.sd0 + 0.5 * p.sdd * tau);
+    s = std::min(std::max(s, p.s0), std::max(p.s0, p.s_end));
+    out.s = s;
+    out.s_dot = std::max(0.0, p.sd0 + p.sdd * tau);
+    out.s_ddot = p.sdd;
+    param = s;
+    rate = out.s_dot;
+  } else {
+    out.s = p.s0;
+    out.s_dot = 0;
+    out.s_ddot = 0;
+    param = p.h0 + tau * (p.r0 + 0.5 * p.rdd * tau);
+    rate = p.r0 + p.rdd * tau;
+  }
+  // The segment holding param (segments run in the direction of the parameter).
+  std::size_t k = p.first;
+  if (p.count > 1) {
+    const Segment* b = segments_.data() + p.first;
+    const bool up = b[p.count - 1].p1 >= b[0].p0;
+    auto seg = std::partition_point(b, b + p.count, [&](const Segment& g) { return up ? g.p1 < param : g.p1 > param; });
+    k = p.first + std::min<std::size_t>(std::size_t(seg - b), p.count - 1);
+  }
+  const Segment& g = segments_[k];
+  const double x = param - g.p0;
+  const std::size_t n = std::size_t(quantities_);
+  const double* c = coef_.data() + g.coef;
+  // Quantities [j0, j0 + count): values c0 + c1 x + ... + c5 x^5 into v, derivatives x `scale` into d.
+  auto eval = [&](std::size_t j0, std::size_t count, double* v, double* d, double scale) {
+    const double *c0 = c + j0, *c1 = c0 + n, *c2 = c1 + n, *c3 = c2 + n, *c4 = c3 + n, *c5 = c4 + n;
+    for (std::size_t j = 0; j < count; ++j) {
+      double a = c5[j], b = 5 * c5[j];
+      a = a * x + c4[j];
+      b = b * x + 4 * c4[j];
+      a = a * x + c3[j];
+      b = b * x + 3 * c3[j];
+      a = a * x + c2[j];
+      b = b * x + 2 * c2[j];
+      a = a * x + c1[j];
+      b = b * x + c1[j];
+      v[j] = a * x + c0[j];
+      d[j] = b * scale;
+    }
+  };
+  double base[3], base_rate[3];
+  eval(0, 3, base, base_rate, rate);
+  if (!p.turn) {
+    out.base << base[0], base[1], p.heading;
+    out.base_velocity << base_rate[2], 0.0;
+  } else {
+    out.base << base[0], base[1], detail::wrap(param);
+    out.base_velocity << 0.0, rate;
+  }
+  eval(3, std::size_t(nq), out.arm_joints.data(), out.arm_joint_rates.data(), rate);
+  eval(3 + std::size_t(nq), std::size_t(m), out.cable_lengths.data(), out.cable_rates.data(), rate);
 }
 
 template void detail::motion_derivatives<FollowTheLeaderd>(const FollowTheLeaderd&, double, int, int, detail::MotionWork&);

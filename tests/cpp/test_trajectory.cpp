@@ -6,9 +6,14 @@
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/trajectory_io.hpp"
+#include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
+#include "support/table_deviation.hpp"
 
 #include <cmath>
+#include <random>
 #include <string>
 
 using namespace hrmplan;
@@ -208,4 +213,38 @@ TEST_CASE("trajectory files: JSON round trip, CSV header with units, errors name
   CHECK_THROWS_WITH(parse_limits("{\"joint_rte\": 1}", "l.json"), Catch::Contains("unknown limit \"joint_rte\""));
   CHECK_THROWS_WITH(parse_limits("{\"limits\": {\"joint_rate\": -1}}", "l.json"), Catch::Contains("l.json: limits.joint_rate"));
   CHECK(*parse_limits("{\"joint_rate\": 0.25}").joint_rate == 0.25);
+}
+
+TEST_CASE("TrajectoryTable: its samples are Trajectory::sample's within the tolerance", "[trajectory]") {
+  std::vector<std::pair<std::string, Plan>> plans = {
+      {"corner 0.8 (turn in place)", corner_plan(2, 0.8, 10)},
+      {"corner -1.3 (turn in place)", corner_plan(1, -1.3, 6)},
+      {"corner 0.5 behind the base", corner_plan(12, 0.5, 4)},
+      {"two-pillars", read_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.plan.json")}};
+  {
+    PlannerOptions o;
+    o.seed = 1;
+    o.time_limit = 600;  // a safety stop: the iteration limits end the search
+    plans.push_back({"bundled cavity", to_plan(plan_dse(read_scene(std::string(HRMPLAN_SCENES_DIR) + "/cavity.scene.json"), o))});
+  }
+  for (const auto& [name, plan] : plans) {
+    CAPTURE(name);
+    REQUIRE(plan.status);
+    const double L = plan.robot.link_length;
+    const Trajectory tr = time_parameterize(plan);
+    const TrajectoryTable table(tr);
+    CHECK(table.max_angle_error() <= 1e-9);
+    CHECK(table.max_length_error() <= 1e-9 * L);
+    const test::TableDeviation d = test::table_deviation(tr, table, 5);
+    CAPTURE(table.segments(), d.time, d.angle, d.length, d.angle_rate, d.length_rate, d.base_rate);
+    // s(t) and its derivatives are the timing's own; the interpolated quantities keep within twice
+    // the tolerance (measured: 6.4e-10 rad, 7.4e-10 L), their rates within 1e-6 of the limits.
+    const TrajectoryLimits lim = TrajectoryLimits::defaults();
+    CHECK(d.time == 0);
+    CHECK(d.angle <= 2e-9);
+    CHECK(d.length <= 2e-9 * L);
+    CHECK(d.angle_rate <= 1e-6 * *lim.joint_rate);
+    CHECK(d.length_rate <= 1e-6 * *lim.cable_rate);
+    CHECK(d.base_rate <= 1e-6 * *lim.base_speed);
+  }
 }

@@ -7,6 +7,8 @@
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/trajectory.hpp"
+#include "hrmplan/planning/trajectory_table.hpp"
+#include "support/table_deviation.hpp"
 
 #include <cmath>
 #include <random>
@@ -199,4 +201,28 @@ TEST_CASE("time_parameterize 3-D: bad input is refused with a clear message", "[
   lift.path.conservativeResize(22, 3);
   for (Eigen::Index i = 12; i < 22; ++i) lift.path.row(i) = lift.path.row(i - 1) + kL * direction(0.0, 0.3).transpose();
   CHECK_THROWS_WITH(time_parameterize(lift), Catch::Contains("plane"));
+}
+
+TEST_CASE("TrajectoryTable 3-D: its samples are Trajectory::sample's within the tolerance", "[trajectory]") {
+  std::mt19937 rng(20261224);  // the plans of the limits test above
+  std::uniform_real_distribution<double> yaw(-0.9, 0.9), pitch(-0.8, 0.8), turn(-1.2, 1.2);
+  const TrajectoryLimits lim = TrajectoryLimits::defaults();
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<std::pair<double, double>> bends;
+    for (int i = 0; i < 5; ++i) bends.push_back({yaw(rng), pitch(rng)});
+    const Trajectory tr = time_parameterize(spatial_plan(turn(rng), bends, 20.0 * trial), lim);
+    const TrajectoryTable table(tr);
+    const test::TableDeviation d = test::table_deviation(tr, table, unsigned(trial));
+    CAPTURE(trial, table.segments(), d.time, d.angle, d.length, d.angle_rate, d.length_rate, d.base_rate);
+    CHECK(table.max_angle_error() <= 1e-9);
+    CHECK(table.max_length_error() <= 1e-9 * kL);
+    CHECK(d.time == 0);
+    CHECK(d.angle <= 2e-9);
+    CHECK(d.length <= 2e-9 * kL);
+    CHECK(d.angle_rate <= 1e-6 * *lim.joint_rate);
+    CHECK(d.length_rate <= 1e-6 * *lim.cable_rate);
+    CHECK(d.base_rate <= 1e-6 * *lim.base_speed);
+  }
+  CHECK_THROWS_WITH(TrajectoryTable(time_parameterize(spatial_plan(0.5, kBends), lim), 0.0),
+                    Catch::Contains("tolerance must be a finite number > 0, got 0"));
 }

@@ -288,3 +288,30 @@ def test_cli_retime_3d_plan(cavity3d, tmp_path, capsys):
     assert summary["duration_s"] == pytest.approx(tr.duration, rel=1e-12)
     rec = hrmplan.read_trajectory(out)
     assert len(rec) == len(tr.sample_times) and len(rec.arrays()["arm_joints"][0]) == 16
+
+
+@pytest.mark.parametrize("which", ["corner", "cavity3d"])
+def test_table_samples_are_the_trajectorys(which, request):
+    """TrajectoryTable (the playback tables) against Trajectory.sample at random times, numpy in and out."""
+    tr = request.getfixturevalue(which)[2]
+    table = hrmplan.TrajectoryTable(tr)
+    assert table.duration == tr.duration and table.segments > len(tr.passages)
+    assert table.max_angle_error <= 1e-9 and table.max_length_error <= 1e-9 * L
+    ts = np.random.default_rng(3).uniform(0, tr.duration, 4000)
+    exact, fast = tr.sample(ts), table.sample(ts)
+    # (a time within 1e-8 L of a passage, but not on it as in a turn in place, may take the
+    # derivatives from either side: skipped)
+    p = np.asarray(tr.passages)
+    gap = np.min(np.abs(exact["s"][:, None] - p[None, :]), axis=1) if p.size else np.ones(ts.size)
+    away = (gap > 1e-8 * L) | (gap == 0)
+    assert away.sum() > 3900
+    np.testing.assert_array_equal(fast["s"], exact["s"])
+    np.testing.assert_array_equal(fast["s_dot"], exact["s_dot"])
+    for key, tol in [("arm_joints", 2e-9), ("cable_lengths", 2e-9 * L), ("base", 2e-9 * L)]:
+        assert np.max(np.abs(fast[key] - exact[key])) <= tol, key
+    for key, tol in [("arm_joint_rates", 1e-6 * 0.5), ("cable_rates", 1e-6 * 20.0), ("base_velocity", 1e-6 * 800.0)]:
+        assert np.max(np.abs(fast[key][away] - exact[key][away])) <= tol, key
+    one = table.sample(float(ts[0]))
+    np.testing.assert_array_equal(one["arm_joints"], fast["arm_joints"][0])
+    with pytest.raises(hrmplan.InvalidArgument, match="tolerance"):
+        hrmplan.TrajectoryTable(tr, tolerance=-1.0)

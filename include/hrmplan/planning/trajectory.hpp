@@ -70,6 +70,8 @@
 
 namespace hrmplan {
 
+class TrajectoryTable;
+
 /// The limits of formats.md (`limits`). Every limit is optional (absent: not enforced) and > 0
 /// when given. Length-based limits are in the plan's unit per second (mm/s for the bundled arm).
 struct TrajectoryLimits {
@@ -198,6 +200,7 @@ public:
 
 private:
   friend struct detail::TrajectoryBuilder;
+  friend class TrajectoryTable;
   std::shared_ptr<const detail::TrajectoryModel> model_;
   std::vector<detail::TrajectoryPiece> pieces_;
   std::vector<double> passages_;
