@@ -321,6 +321,10 @@ struct GridPoint {
   // the bound K of the next point (the second last line's c) changes between passes.
   std::vector<Lin> cons;
   bool cons_valid = false;
+  // x at both ends when the refinement last passed the interval that starts here (NaN: not yet).
+  // Its checks are a function of those two and of states that do not change, so an interval
+  // whose ends kept their x passes again and is not re-checked.
+  double passed_x0 = std::numeric_limits<double>::quiet_NaN(), passed_x1 = passed_x0;
 };
 
 
@@ -871,7 +875,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       GridPoint& gi = grid[i];
       const double a = gi.s, b = grid[i + 1].s;
       const double D = b - a;
-      if (D <= 1e-9 * L) {
+      if (D <= 1e-9 * L || (gi.passed_x0 == x[i] && gi.passed_x1 == x[i + 1])) {
         next.push_back(std::move(gi));
         continue;
       }
@@ -962,9 +966,12 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         g.probes = std::move(right);
         gi.probes = std::move(left);
         gi.cons_valid = false;  // the interval is [a, sm] now
+        gi.passed_x0 = gi.passed_x1 = std::numeric_limits<double>::quiet_NaN();
         next.push_back(std::move(gi));
         next.push_back(std::move(g));
       } else {
+        gi.passed_x0 = x[i];
+        gi.passed_x1 = x[i + 1];
         next.push_back(std::move(gi));
       }
     }

@@ -251,11 +251,36 @@ void CableKinematics<Scalar>::jacobian_kernel(const Scalar* q, Scalar* J, Eigen:
 
 template <class Scalar>
 void CableKinematics<Scalar>::length_rates_kernel(const Scalar* q, const Scalar* qd, Scalar* len, Scalar* rate) const {
-  for (int c = 0; c < m_; ++c) len[c] = rate[c] = Scalar(0);
-  for_each_crossing(q, [&](int k, int cb, Scalar Lk, Scalar d1, Scalar d2, bool) {
-    len[cb] += Lk;
-    rate[cb] += d1 * qd[2 * k] + d2 * qd[2 * k + 1];
-  });
+  // for_each_crossing's arithmetic in the same order, up to 16 cables of a run at a time
+  // (vectorised): the same bits as the per-crossing loop.
+  using std::sqrt;
+  constexpr int kChunk = 16;  // cables per step: fixed-capacity arrays, no allocation
+  using Arr = Eigen::Array<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kChunk, 1>;
+  Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>> L(len, m_), R(rate, m_);
+  L.setZero();
+  R.setZero();
+  detail::CableJointCoeffs<Scalar> co;
+  const Scalar bound = sqrt(rho_ * rho_ + h_ * h_);
+  for (int k = 0; k < n_; ++k) {
+    Eigen::Array<Scalar, 2, 1> ang(q[2 * k], q[2 * k + 1]), s, c;
+    detail::sincos_block(ang, s, c);
+    detail::cable_joint_coeffs(k, s[0], c[0], s[1], c[1], rho_, h_, true, co);
+    const Scalar r0 = qd[2 * k], r1 = qd[2 * k + 1];
+    for (int r = run_offset_[k]; r < run_offset_[k + 1]; ++r)
+      for (int b = run_begin_[r]; b < run_end_[r]; b += kChunk) {
+        const int n = std::min(kChunk, run_end_[r] - b);
+        const auto cp = cpsi_.segment(b, n).array(), sp = spsi_.segment(b, n).array();
+        const auto c2 = c2psi_.segment(b, n).array(), s2 = s2psi_.segment(b, n).array();
+        auto poly = [&](const Scalar* a) { return a[0] + a[1] * cp + a[2] * sp + a[3] * c2 + a[4] * s2; };
+        const Arr Lk = poly(co.c).max(Scalar(0)).sqrt();
+        const Arr twoL = Scalar(2) * Lk;
+        // dL = d(L^2) / (2 L), clamped to the holes' speed; no derivative where the holes meet.
+        const Arr d1 = (Lk > Scalar(0)).select((poly(co.dm) / twoL).max(-bound).min(bound), Scalar(0));
+        const Arr d2 = (Lk > Scalar(0)).select((poly(co.dn) / twoL).max(-bound).min(bound), Scalar(0));
+        L.segment(b, n) += Lk;
+        R.segment(b, n) += d1 * r0 + d2 * r1;
+      }
+  }
 }
 
 template <class Scalar>
