@@ -277,8 +277,16 @@ void RayTree::build(const std::vector<Eigen::Vector3d>& v, const std::vector<std
     nodes[size_t(j.node)].begin = j.begin;
     nodes[size_t(j.node)].end = j.end;
     if (j.end - j.begin <= 4) continue;
+    // Split along the widest spread of the triangles' centres, not of their box: pieces of
+    // long slivers side by side (a casing cut in height) share their centre's height, and a
+    // median split along the box's longest side (the height) would not separate them.
+    Eigen::Vector3d clo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), chi = -clo;
+    for (int k = j.begin; k < j.end; ++k) {
+      clo = clo.cwiseMin(centre[size_t(order[size_t(k)])]);
+      chi = chi.cwiseMax(centre[size_t(order[size_t(k)])]);
+    }
     int axis = 0;
-    (hi - lo).maxCoeff(&axis);
+    (chi - clo).maxCoeff(&axis);
     const int mid = (j.begin + j.end) / 2;
     std::nth_element(order.begin() + j.begin, order.begin() + mid, order.begin() + j.end,
                      [&](int a, int b) { return centre[size_t(a)][axis] < centre[size_t(b)][axis]; });
