@@ -11,6 +11,8 @@ Families (each added to the bundled cavity, whose own obstacles stay what the ar
   casing_fine   3-D: cavity3d with its casings, floor and ceiling faceted into about n near-square
                 triangles in all (the bundled scene has 1600 long thin ones): the same duct,
                 every query meets the bigger mesh
+  casing_sliver 3-D: the same duct faceted only along the angle, as CAD exports a cylinder: n
+                long thin triangles (373 mm x 0.14 mm at 10^5)
 
 Each point runs in a fresh process (peak RSS via getrusage): the scene file is written, read with
 hrmplan.read_scene() (C++ parse + validation; a 3-D scene's meshes with hrmplan.read_mesh()) and planned with hrmplan.plan_file() (C++: read,
@@ -34,8 +36,8 @@ import time
 
 import numpy as np
 
-FAMILIES = ("polygon_far", "polygon_near", "circles_far", "mesh_far", "casing_fine")
-FAMILIES3 = ("mesh_far", "casing_fine")
+FAMILIES = ("polygon_far", "polygon_near", "circles_far", "mesh_far", "casing_fine", "casing_sliver")
+FAMILIES3 = ("mesh_far", "casing_fine", "casing_sliver")
 
 CHILD = r"""
 import json, resource, sys, time
@@ -91,6 +93,9 @@ def scene3(family: str, n: int) -> dict:
         # floor and the ceiling: about 3.8 m^2; n triangles of two per square cell of side h.
         h = math.sqrt(2 * 3.8e6 / n)
         return build_cavity3d(duct_step=h / 1250.0, duct_facet=h)
+    if family == "casing_sliver":
+        # 8 triangles per angular step (two per casing, floor and ceiling), over 100 degrees
+        return build_cavity3d(duct_step=math.radians(100.0) / max(1.0, n / 8.0))
     d = build_cavity3d()
     k = max(1, round(math.sqrt(n / 2)))  # k x k cells, 2 triangles each
     x, y = np.meshgrid(np.linspace(3000.0, 4000.0, k + 1), np.linspace(-2000.0, -1000.0, k + 1), indexing="ij")
@@ -148,7 +153,7 @@ def main() -> None:
     families = a.families.split(",")
     rows = []
     for fam in families:
-        for k in range(1 if fam == "circles_far" else 2 if fam not in FAMILIES3 else 3 if fam == "casing_fine" else 2,
+        for k in range(1 if fam == "circles_far" else 2 if fam not in FAMILIES3 else 3 if fam in ("casing_fine", "casing_sliver") else 2,
                        a.max_exp + 1):
             r = measure(fam, 10**k, a.repeat)
             rows.append(r)
