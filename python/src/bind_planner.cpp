@@ -42,7 +42,7 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
                             int max_backtracks, int max_nodes, double delta_theta, int tries, double clearance_margin,
                             double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
                             bool verify, double reference_time_limit, double desired_clearance,
-                            double max_speed_gain, int rank_candidates, int optimize_moves) {
+                            double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run) {
   PlannerOptions o;
   o.method = planner_method_from_string(method);
   o.seed = seed;
@@ -62,6 +62,7 @@ PlannerOptions make_options(const std::string& method, std::uint64_t seed, doubl
   o.max_speed_gain = max_speed_gain;
   o.rank_candidates = rank_candidates;
   o.optimize_moves = optimize_moves;
+  o.optimize_run = optimize_run;
   if (reference_time_limit == 0 || !std::isfinite(reference_time_limit))
     detail::raise<InvalidArgument>("reference_time_limit: expected a finite number of seconds > 0 (< 0: automatic), "
                                    "got ", reference_time_limit);
@@ -120,7 +121,7 @@ const char* kOptionsDoc =
     "link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); "
     "desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain "
     "(speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); "
-    "optimize_moves (post-optimisation moves, 0: none); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
+    "optimize_moves (post-optimisation moves, 0: none); optimize_run (most nodes a run move of the post-optimisation moves together, 0: node pairs only); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
     "look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, "
     "an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: "
     "automatic, the rest of time_limit).";
@@ -219,12 +220,12 @@ void bind_planner(py::module_& m) {
         [](const SceneT& scene, const py::object& reference, const std::string& method, std::uint64_t seed,
            double time_limit, long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
            double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
-           bool verify, double desired_clearance, double max_speed_gain, int rank_candidates, int optimize_moves) {
+           bool verify, double desired_clearance, double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run) {
           const auto ref = to_points<D>(reference, "reference");
           const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                                 delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                                 look_ahead, look_ahead_tries, verify, -1.0, desired_clearance,
-                                                max_speed_gain, rank_candidates, optimize_moves);
+                                                max_speed_gain, rank_candidates, optimize_moves, optimize_run);
           py::gil_scoped_release release;
           return plan_local(scene, ref, o);
         },
@@ -232,7 +233,7 @@ void bind_planner(py::module_& m) {
         "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
         "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
         "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
-        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
+        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
         (std::string(D == 2 ? "Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip "
                               "reference, shape (M, 2): what bench_planner times as local planning. "
                             : "Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) "
@@ -255,20 +256,20 @@ void bind_planner(py::module_& m) {
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
-         int optimize_moves) {
+         int optimize_moves, int optimize_run) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
-                                              max_speed_gain, rank_candidates, optimize_moves);
+                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         return run_planner(s, o, started);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or "
                    "the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -280,20 +281,20 @@ void bind_planner(py::module_& m) {
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
-         int optimize_moves, double frame_step, bool frames, bool arm_joints) {
+         int optimize_moves, int optimize_run, double frame_step, bool frames, bool arm_joints) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const AnyScene s = scene_of(scene);
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
-                                              max_speed_gain, rank_candidates, optimize_moves);
+                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         return run_plan(s, o, started, frame_step, frames, arm_joints);
       },
       "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200, "frame_step"_a = 0.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), "
                    "or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: "
@@ -309,12 +310,12 @@ void bind_planner(py::module_& m) {
          std::uint64_t seed, double time_limit, long long max_iterations, int max_backtracks, int max_nodes,
          double delta_theta, int tries, double clearance_margin, double joint_margin, double sweep_tolerance,
          bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double desired_clearance,
-         double max_speed_gain, int rank_candidates, int optimize_moves, double frame_step, bool frames,
+         double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run, double frame_step, bool frames,
          bool arm_joints) {
         const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
-                                              max_speed_gain, rank_candidates, optimize_moves);
+                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
         const AnyScene s = [&] {
           py::gil_scoped_release release;  // reading is pure C++
@@ -327,7 +328,7 @@ void bind_planner(py::module_& m) {
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
       "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 8, "optimize_moves"_a = 200,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

@@ -207,6 +207,36 @@ struct PlanarSpace : SpaceValues {
     return true;
   }
 
+  /// The turn of move t (the rotation of moved_pair's G_k about G_{k-1} = a) applied to any
+  /// point p: about a by +-step. The chain's run moves turn or shift several nodes with it.
+  bool turn_point(const V& a, const V&, const V&, int t, double step, const V& p, V& out) const {
+    const double phi = t == 0 ? step : -step;
+    const V d = p - a;
+    out = a + V(std::cos(phi) * d.x() - std::sin(phi) * d.y(), std::sin(phi) * d.x() + std::cos(phi) * d.y());
+    return true;
+  }
+  /// Directions of the slide moves of a run whose unit direction is u: +-normal, +-along.
+  static int slide_count() { return 4; }
+  static bool slide_dir(const V& u, int t, V& d) {
+    const V w(-u.y(), u.x());
+    d = t == 0 ? w : t == 1 ? V(-w) : t == 2 ? u : V(-u);
+    return true;
+  }
+  /// Re-closes a chain: the point at L from `prev` and at |b - old| from b, the intersection
+  /// nearer `old` (moved_pair's G_{k+1}); false when the circles do not meet.
+  bool reclose(const V& prev, const V& old, const V& b, V& out) const {
+    const double r2 = (b - old).norm();
+    const V e = b - prev;
+    const double D = e.norm();
+    if (!(D > 1e-12 * L) || D > L + r2 || D < std::abs(L - r2)) return false;
+    const double along_e = (L * L - r2 * r2 + D * D) / (2 * D);
+    const double h = std::sqrt(std::max(0.0, L * L - along_e * along_e));
+    const V u = e / D, w(-u.y(), u.x());
+    const V p1 = prev + along_e * u + h * w, p2 = prev + along_e * u - h * w;
+    out = (p1 - old).squaredNorm() <= (p2 - old).squaredNorm() ? p1 : p2;
+    return true;
+  }
+
   // --- start and final verification --------------------------------------------------------
 
   /// Checks the start: backbone capsules and the corners of a bent start clear, its joints
@@ -342,6 +372,7 @@ void validate_planner_options(const PlannerOptions& o) {
     raise<InvalidArgument>("max_speed_gain: expected a finite value >= 1, got ", o.max_speed_gain);
   if (o.rank_candidates < 0) raise<InvalidArgument>("rank_candidates: expected >= 0, got ", o.rank_candidates);
   if (o.optimize_moves < 0) raise<InvalidArgument>("optimize_moves: expected >= 0, got ", o.optimize_moves);
+  if (o.optimize_run < 0) raise<InvalidArgument>("optimize_run: expected >= 0, got ", o.optimize_run);
   if (!std::isfinite(o.sweep_tolerance) || o.sweep_tolerance == 0)
     raise<InvalidArgument>("sweep_tolerance: expected a finite value > 0 (< 0 for automatic), got ", o.sweep_tolerance);
 }

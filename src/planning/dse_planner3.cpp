@@ -239,6 +239,48 @@ struct Space3 : SpaceValues {
     if (flat) nk.z() = z0;
     return true;
   }
+  /// The turn of move t (moved_pair's rotation of G_k about G_{k-1} = a, its axis from a, gk,
+  /// gk1) applied to any point p; the chain's run moves turn or shift several nodes with it.
+  bool turn_point(const V& a, const V& gk, const V& gk1, int t, double step, const V& p, V& out) const {
+    const V d = gk - a;
+    const bool flat = on_floor(a) && on_floor(gk) && on_floor(gk1);
+    if (flat && t >= 2) return false;
+    V n1 = d.cross(gk1 - gk);
+    if (flat) n1 = V3::UnitZ();
+    if (n1.norm() < 1e-9 * L * L) n1 = some_normal(d.normalized()) * L;
+    n1.normalize();
+    const V axis = t < 2 ? n1 : V(d.normalized().cross(n1).normalized());
+    const double phi = t % 2 == 0 ? step : -step;
+    const V w = p - a;
+    out = a + std::cos(phi) * w + std::sin(phi) * axis.cross(w) + (1 - std::cos(phi)) * axis.dot(w) * axis;
+    if (flat && on_floor(p)) out.z() = z0;
+    return true;
+  }
+  /// Directions of the slide moves of a run whose unit direction is u: +-p, +-q (normal to u;
+  /// p as near the vertical as it gets), +-along.
+  static int slide_count() { return 6; }
+  static bool slide_dir(const V& u, int t, V& d) {
+    const V p = normal_part(V3::UnitZ(), u, some_normal(u));
+    const V q = u.cross(p).normalized();
+    const V dirs[6] = {p, -p, q, -q, u, -u};
+    d = dirs[t];
+    return true;
+  }
+  /// Re-closes a chain: the point nearest `old` at L from `prev` and at |b - old| from b
+  /// (moved_pair's G_{k+1}); false when the spheres do not meet.
+  bool reclose(const V& prev, const V& old, const V& b, V& out) const {
+    const double r2 = (b - old).norm();
+    const V e = b - prev;
+    const double D = e.norm();
+    if (!(D > 1e-12 * L) || D > L + r2 || D < std::abs(L - r2)) return false;
+    const double along_e = (L * L - r2 * r2 + D * D) / (2 * D);
+    const double h = std::sqrt(std::max(0.0, L * L - along_e * along_e));
+    const V u = e / D;
+    const V centre = prev + along_e * u;
+    out = centre + h * normal_part(old - centre, u, some_normal(u));
+    if (on_floor(prev) && on_floor(old) && on_floor(b)) out.z() = z0;
+    return true;
+  }
 
   // --- start and final verification --------------------------------------------------------
 

@@ -257,6 +257,53 @@ TEST_CASE("planner objective: the bundled cavity plan keeps at least twice first
   CHECK(r.joint_limit_margin > 2 * kPi / 180);
 }
 
+TEST_CASE("planner objective: run moves never accept an infeasible plan (no safety net)", "[planner_quality]") {
+  // Seeded random circle fields in a box, planned with the post-optimisation's run moves on a
+  // large budget and the final verification OFF, so that the chain the moves leave is returned
+  // as it is (with verification on, a bad chain would be replaced by the first one unseen):
+  // every returned chain is re-checked by the independent sampled check. Pair-only runs
+  // (optimize_run 0) of the same scenes show that the run moves changed the plans.
+  std::mt19937_64 rng = test::make_rng(15);
+  const int scenes = test::kSanitized ? 4 : 16;
+  int reached = 0, changed = 0;
+  for (int trial = 0; trial < scenes; ++trial) {
+    Scene sc = arm_scene({0.0, 0.0}, {1500.0, test::uniform(rng, -150.0, 150.0)});
+    sc.walls.push_back(Polyline{test::points({{-1300.0, -450.0}, {1900.0, -450.0}, {1900.0, 450.0}, {-1300.0, 450.0}, {-1300.0, -450.0}})});
+    const int count = 6 + trial % 6;
+    for (int c = 0; c < count; ++c)
+      sc.obstacles.push_back(Circle{V2(test::uniform(rng, 250.0, 1250.0), test::uniform(rng, -400.0, 400.0)),
+                                    test::uniform(rng, 30.0, 90.0)});
+    PlannerOptions o;
+    o.seed = 1;
+    o.time_limit = 30.0;
+    o.reference.time_limit = 30.0;
+    o.verify = false;
+    o.optimize_moves = 3000;
+    o.optimize_run = 5;
+    o.desired_clearance = 60.0;  // a high target: more moves are worth trying
+    PlannerOptions pairs = o;
+    pairs.optimize_run = 0;
+    const PlannerResult r = plan_dse(sc, o);
+    CAPTURE(trial, r.message);
+    if (!r) continue;
+    ++reached;
+    const Recheck c = recheck(sc, r.path);
+    CAPTURE(c.clearance, c.joint, c.self, r.optimized_moves, r.objective, r.objective_first);
+    CHECK(c.clearance > 0);
+    CHECK(c.joint <= sc.robot.joint_limit - kMinJointMargin + 1e-9);
+    CHECK(c.self > 0);
+    CHECK(r.objective <= r.objective_first + 1e-12);
+    // The spacing is kept: every segment but the last is one link long.
+    for (Eigen::Index k = sc.robot.links; k + 2 < r.path.rows(); ++k)
+      CHECK((r.path.row(k + 1) - r.path.row(k)).norm() == Approx(sc.robot.link_length).epsilon(1e-9));
+    const PlannerResult p = plan_dse(sc, pairs);
+    if (p && (p.path.rows() != r.path.rows() || !p.path.isApprox(r.path, 1e-12))) ++changed;
+  }
+  CAPTURE(reached, changed);
+  CHECK(reached >= scenes / 2);
+  CHECK(changed >= 1);
+}
+
 TEST_CASE("planner objective: of a wide and a narrow way the plan takes the wide one", "[planner_quality]") {
   // A straight channel blocked by a 400 mm long block with a 60 mm way below it (5 mm a side
   // for the 50 mm arm, admissible: the margin is 1.285 mm) and a 300 mm way above; the straight

@@ -52,6 +52,12 @@
 /// and the spacing kept (G_{k+1} re-solved on the two circles), every move re-checked against
 /// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops; the
 /// pairs with the largest penalty are tried first, with turns of 8, 4, 2, 1, 1/2, 1/4 delta_theta.
+/// Where no pair move at G_k lowers J (a gate that needs several nodes to move together), runs
+/// G_k .. G_{k+m}, m = 2 .. `optimize_run`, are tried, the shortest first: G_k .. G_{k+m-1}
+/// turned together about G_{k-1} by the pair move's turn, or shifted together by the
+/// displacement that turn gives G_k (their headings kept), and G_{k+m} re-closed on the two
+/// circles (spheres) about the new G_{k+m-1} and the unmoved G_{k+m+1}; re-checked and kept the
+/// same way. Every evaluated move, pair or run, counts against `optimize_moves`.
 /// The objective's clearances come from a coarser sweep (tolerance 0.005 L, still conservative);
 /// the fine one decides whenever the coarse one does not clear the margin.
 /// Moves are tried in a fixed order, so the result is a pure function of the inputs unless the
@@ -168,9 +174,12 @@ struct PlannerOptions {
   double max_speed_gain = 20.0;
   /// Extra candidates evaluated at a node whose first admissible candidate has a positive
   /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
-  int rank_candidates = 8;
+  int rank_candidates = 16;
   /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
-  int optimize_moves = 200;
+  int optimize_moves = 1500;
+  /// Post-optimisation: run moves move up to `optimize_run` nodes together (>= 0; 0: node pairs
+  /// only, the post-optimisation before run moves; see "The objective").
+  int optimize_run = 2;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)

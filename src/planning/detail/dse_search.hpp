@@ -621,14 +621,67 @@ bool chain_figures(const Sp& su, const typename Sp::Path& path, ChainFigures<typ
   return true;
 }
 
-/// The steps a move of nodes (k, k+1) changes: the corners at k-1 .. k+3 (a step's clearance
-/// query reads nodes i-2 .. i+1) and, for joints, self-overlap, speed gain and the Space's rule,
-/// every step whose backbone reaches back over the moved segments (links chords of up to
-/// L sqrt(2) of arc each).
-inline void move_range(const SpaceValues& su, int n, int k, int& c0, int& c1, int& e1) {
-  c0 = std::max(su.links, k - 1);
-  c1 = std::min(n - 2, k + 3);
-  e1 = std::min(n - 2, k + 2 + int(std::ceil(1.5 * su.links)));
+/// The steps a move of the nodes lo .. hi changes: the corners at lo-1 .. hi+2 (a step's
+/// clearance query reads nodes i-2 .. i+1) and, for joints, self-overlap, speed gain and the
+/// Space's rule, every step whose backbone reaches back over the moved segments (links chords of
+/// up to L sqrt(2) of arc each).
+inline void move_range(const SpaceValues& su, int n, int lo, int hi, int& c0, int& c1, int& e1) {
+  c0 = std::max(su.links, lo - 1);
+  c1 = std::min(n - 2, hi + 2);
+  e1 = std::min(n - 2, hi + 1 + int(std::ceil(1.5 * su.links)));
+}
+
+/// A bend of the run G_k .. G_{k+m} (m >= 2) of the chain P (rows = nodes) into Q: segment
+/// k + j (G_{k+j-1} G_{k+j}, j < m) turned by digit j of `code` in base 3 (0: kept parallel, 1:
+/// +step, 2: -step; the Space's turns 0 and 1 of the pair move, about the new G_{k+j-1}), each
+/// node placed one link on from the node before it, then G_{k+m} re-closed at L from the new
+/// G_{k+m-1} and at its old distance from G_{k+m+1}. All 3^m - 1 codes together hold the run
+/// turned as one (all digits 1) or shifted (only the first digit) and every mixture. G_{k-1},
+/// G_{k+m+1} and every other node stay, so the spacing is kept. False when the chain cannot
+/// be re-closed (the circles / spheres do not meet) or a turn does not apply.
+template <class Sp, class Points>
+bool moved_bend(const Sp& su, const Points& P, int k, int m, int code, double step, Points& Q) {
+  using V = typename Sp::V;
+  Q = P;
+  for (int j = k; j < k + m; ++j, code /= 3) {
+    const V prev = Q.row(j - 1).transpose();
+    const V seg = (P.row(j) - P.row(j - 1)).transpose(), next = (P.row(j + 1) - P.row(j)).transpose();
+    V g = prev + seg;
+    if (code % 3 != 0) {
+      V q;
+      if (!su.turn_point(prev, g, V(g + next), code % 3 == 1 ? 0 : 1, step, g, q)) return false;
+      g = q;
+    }
+    Q.row(j) = g.transpose();
+  }
+  V last;
+  if (!su.reclose(Q.row(k + m - 1).transpose(), P.row(k + m).transpose(), P.row(k + m + 1).transpose(), last))
+    return false;
+  Q.row(k + m) = last.transpose();
+  return true;
+}
+
+/// A slide of the nodes G_k .. G_{k+m-1} (m >= 1) of P into Q: translated together by step L
+/// along the Space's direction t (slide_dir) of the run (G_k -> G_{k+m-1}; for one node G_{k-1}
+/// -> G_{k+1}), then G_{k-1} and G_{k+m} re-closed on the circles / spheres about their moved
+/// and unmoved neighbours, so the spacing is kept; G_{k-2} and G_{k+m+1} stay. False when a
+/// re-closing fails.
+template <class Sp, class Points>
+bool moved_slide(const Sp& su, const Points& P, int k, int m, int t, double step, Points& Q) {
+  using V = typename Sp::V;
+  const V along = m >= 2 ? V((P.row(k + m - 1) - P.row(k)).transpose()) : V((P.row(k + 1) - P.row(k - 1)).transpose());
+  if (!(along.norm() > 1e-9 * su.L)) return false;
+  V d;
+  if (!su.slide_dir(V(along / along.norm()), t, d)) return false;
+  Q = P;
+  for (int j = k; j < k + m; ++j) Q.row(j) += step * su.L * d.transpose();
+  V last, before;
+  if (!su.reclose(Q.row(k + m - 1).transpose(), P.row(k + m).transpose(), P.row(k + m + 1).transpose(), last))
+    return false;
+  if (!su.reclose(Q.row(k).transpose(), P.row(k - 1).transpose(), P.row(k - 2).transpose(), before)) return false;
+  Q.row(k + m) = last.transpose();
+  Q.row(k - 1) = before.transpose();
+  return true;
 }
 
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
@@ -665,9 +718,12 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
   return true;
 }
 
-/// Moves node pairs of the reached chain to lower the objective (see the header). Every move
-/// keeps the node spacing, G_{k-1} and G_{k+2}; it is kept only when every changed step passes
-/// the hard checks and J drops. Returns the number of moves kept.
+/// Moves nodes of the reached chain to lower the objective (see the header): at each place G_k,
+/// worst first, the node pair (G_k, G_{k+1}) about G_{k-1}; where no pair move lowers J, the run
+/// moves from G_k on (moved_slide of 1 .. optimize_run nodes, moved_bend of 2 .. optimize_run
+/// segments), the best of them kept. Every move keeps the node spacing; it is kept only when
+/// every changed step passes the hard checks and J drops. Every evaluated move counts against
+/// optimize_moves. Returns the number of moves kept.
 template <class Sp>
 int optimise_chain(const Sp& su, typename Sp::Path& path, ChainFigures<typename Sp::V>& fig) {
   using V = typename Sp::V;
@@ -677,13 +733,19 @@ int optimise_chain(const Sp& su, typename Sp::Path& path, ChainFigures<typename 
   int budget = su.opt.optimize_moves, kept = 0;
   const int first = su.links + 1;  // G_1: the start backbone stays
   if (n - 3 < first || budget <= 0) return 0;
+  const int max_run = su.opt.optimize_run;
   double step = 8 * su.opt.delta_theta;
   const double min_step = 0.25 * su.opt.delta_theta;
   std::vector<Verdict<V>> figs, best_figs;
+  auto range_pen = [&](int c0, int e1) {
+    double p = 0;
+    for (int i = c0; i <= e1; ++i) p += fig.penalty(su, i);
+    return p;
+  };
   while (budget > 0 && step >= min_step) {
     bool improved = false;
-    // Worst pairs first (by the penalty of the corners they move; ties by position), so that a
-    // small budget goes to the bottlenecks.
+    // Worst places first (by the penalty of the corners a pair move at k changes; ties by
+    // position), so that a small budget goes to the bottlenecks.
     std::vector<std::pair<double, int>> order;
     for (int k = first; k + 2 <= n - 1; ++k) {
       double p = 0;
@@ -694,40 +756,65 @@ int optimise_chain(const Sp& su, typename Sp::Path& path, ChainFigures<typename 
     for (const auto& [neg_p, k] : order) {
       if (budget <= 0) break;
       (void)neg_p;
-      int c0 = 0, c1 = 0, e1 = 0;
-      move_range(su, n, k, c0, c1, e1);
-      double old_pen = 0;
-      for (int i = c0; i <= e1; ++i) old_pen += fig.penalty(su, i);
-      if (old_pen <= 0) continue;  // nothing to gain around this pair
       if (su.late()) return kept;
       const Points& P = path.path();
-      const V a = P.row(k - 1).transpose(), gk = P.row(k).transpose(), gk1 = P.row(k + 1).transpose(),
-              b = P.row(k + 2).transpose();
-      double best = -1e-9 * old_pen;  // a move must lower J
+      double best = 0;  // the best change of J so far (a move must lower it)
       Points best_P;
-      for (int t = 0; t < su.move_count() && budget > 0; ++t) {
-        V nk, nk1;
-        if (!su.moved_pair(a, gk, gk1, b, t, step, nk, nk1)) continue;
-        Points Q = P;
-        Q.row(k) = nk.transpose();
-        Q.row(k + 1) = nk1.transpose();
+      int best_c0 = 0, best_e1 = -1;
+      // One candidate: re-checked on the steps it changes, kept when it lowers J the most.
+      auto evaluate = [&](const Points& Q, int lo, int hi) {
+        int c0 = 0, c1 = 0, e1 = 0;
+        move_range(su, n, lo, hi, c0, c1, e1);
+        const double old_pen = range_pen(c0, e1);
+        if (old_pen <= 0) return;  // nothing to gain around these nodes
         --budget;
+        const double need = std::min(best, -1e-9 * old_pen);
         double pen = 0;
         try {
-          const Path m(Q, su.links, su.L, NodeSpacing::any, su.alpha_max);
-          if (!recheck(su, m, fig, c0, c1, e1, old_pen, best, figs, pen)) continue;
+          const Path mv(Q, su.links, su.L, NodeSpacing::any, su.alpha_max);
+          if (!recheck(su, mv, fig, c0, c1, e1, old_pen, need, figs, pen)) return;
         } catch (const InvalidArgument&) {
-          continue;  // a deflection above alpha_max
+          return;  // a deflection above alpha_max
         }
-        if (pen - old_pen < best) {
+        if (pen - old_pen < need) {
           best = pen - old_pen;
           best_P = Q;
           best_figs = figs;
+          best_c0 = c0;
+          best_e1 = e1;
         }
+      };
+      // The pair (G_k, G_{k+1}) about G_{k-1}.
+      {
+        const V a = P.row(k - 1).transpose(), gk = P.row(k).transpose(), gk1 = P.row(k + 1).transpose(),
+                b = P.row(k + 2).transpose();
+        for (int t = 0; t < su.move_count() && budget > 0; ++t) {
+          V nk, nk1;
+          if (!su.moved_pair(a, gk, gk1, b, t, step, nk, nk1)) continue;
+          Points Q = P;
+          Q.row(k) = nk.transpose();
+          Q.row(k + 1) = nk1.transpose();
+          evaluate(Q, k, k + 1);
+        }
+      }
+      // Runs from G_k on, only where no pair move lowers J (a gate that needs several nodes to
+      // move together): slides of m nodes (m >= 1), bends of m segments (m >= 2), the shortest
+      // runs first; the best of them is kept.
+      for (int m = 1; m <= max_run && k + m + 1 <= n - 1 && budget > 0 && best_P.rows() == 0; ++m) {
+        Points Q;
+        if (k - 1 >= first) {  // G_{k-1} re-closed: from G_1 on
+          for (int t = 0; t < su.slide_count() && budget > 0; ++t)
+            if (moved_slide(su, P, k, m, t, step, Q)) evaluate(Q, k - 1, k + m);
+        }
+        if (m < 2) continue;  // one segment: the pair move
+        int codes = 1;
+        for (int j = 0; j < m; ++j) codes *= 3;
+        for (int code = 1; code < codes && budget > 0; ++code)
+          if (moved_bend(su, P, k, m, code, step, Q)) evaluate(Q, k, k + m);
       }
       if (best_P.rows() > 0) {
         path = Path(best_P, su.links, su.L, NodeSpacing::any, su.alpha_max);
-        for (int i = c0; i <= e1; ++i) fig.step[size_t(i - su.links)] = best_figs[size_t(i - c0)];
+        for (int i = best_c0; i <= best_e1; ++i) fig.step[size_t(i - su.links)] = best_figs[size_t(i - best_c0)];
         ++kept;
         improved = true;
       }
