@@ -72,6 +72,32 @@ void BM_local(benchmark::State& state) {
 }
 BENCHMARK(BM_local)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+// BM_local with verification under the post-optimisation before the run moves (issue 15's
+// previous defaults: rank_candidates 8, optimize_moves 200, node pairs only): the comparison
+// for the run moves' cost. Same reference as BM_local. Arg: scene index.
+void BM_local_pairs(benchmark::State& state) {
+  const hrmplan::Scene s = load(int(state.range(0)));
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.time_limit = 10.0;
+  const hrmplan::PlannerResult full = hrmplan::plan_dse(s, o);
+  if (full.reference.rows() < 2) {
+    state.SkipWithError("no reference");
+    return;
+  }
+  o.rank_candidates = 8;
+  o.optimize_moves = 200;
+  o.optimize_run = 0;
+  hrmplan::PlannerResult r;
+  for (auto _ : state) {
+    r = hrmplan::plan_local(s, full.reference, o);
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(std::string(kScenes[state.range(0)]) + " local+verify, pairs only");
+  counters(state, r);
+}
+BENCHMARK(BM_local_pairs)->ArgName("scene")->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -235,9 +235,10 @@ TEST_CASE("planner objective: bundled plans keep feasibility, the objective neve
   }
 }
 
-TEST_CASE("planner objective: the bundled cavity plan keeps at least twice first fit's clearance", "[planner_quality]") {
-  // Issue 15's target is 12 mm (first fit: 1.42 mm); the objective reaches 5.7 mm so far
-  // (bench/RESULTS.md, "Plan quality"): this pins the improvement it does make.
+TEST_CASE("planner objective: the bundled cavity plan keeps at least 12 mm from every obstacle", "[planner_quality]") {
+  // Issue 15's target: 12 mm (first fit: 1.42 mm; node-pair moves alone: 5.71 mm; with the run
+  // moves 13.7 mm, bench/RESULTS.md "Plan quality"), re-checked by the independent sampled check
+  // (and by the referee hrmplan.check in tests/python/test_plan_quality.py).
   const Scene sc = read_scene(scene_file("cavity"));
   PlannerOptions o;
   o.seed = 1;
@@ -253,6 +254,10 @@ TEST_CASE("planner objective: the bundled cavity plan keeps at least twice first
   const Recheck c = recheck(sc, r.path), cf = recheck(sc, f.path);
   CAPTURE(c.clearance, cf.clearance);
   CHECK(c.clearance >= 2 * cf.clearance);
+  CHECK(c.clearance >= 12.0);
+  CHECK(r.min_clearance >= 12.0 - 1e-9);  // the planner's conservative figure too
+  CHECK(c.joint <= sc.robot.joint_limit - kMinJointMargin + 1e-9);
+  CHECK(c.self > 0);
   CHECK(r.max_speed_gain < 1000);
   CHECK(r.joint_limit_margin > 2 * kPi / 180);
 }

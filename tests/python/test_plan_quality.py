@@ -76,3 +76,23 @@ def test_bundled_plans_report_their_quality_and_pass_the_referee(name):
     assert r.extra["joint_limit_margin"] == pytest.approx(ex["joint_limit_margin"], abs=1e-3)
     assert r.extra["max_speed_gain"] == pytest.approx(ex["max_speed_gain"], rel=1e-3)
     assert "max speed gain" in r.summary()
+
+
+def test_bundled_cavity_plan_keeps_12_mm_by_the_referee():
+    # Issue 15's target: the bundled cavity plan keeps at least 12 mm from every obstacle and
+    # wall, as the independent referee (hrmplan.check) measures it. Node-pair moves alone left
+    # 5.71 mm (optimize_run=0, the previous defaults); the run moves of the post-optimisation
+    # pass the gates that need several nodes moved together.
+    scene = hrmplan.bundled_scene("cavity")
+    plan = hrmplan.plan(scene, seed=1, time_limit=30.0, reference_time_limit=30.0)
+    assert str(plan.status) == "reached", plan.message
+    r = chk.check_plan(scene, plan)
+    assert r.ok, r.problems
+    assert r.min_clearance >= 12.0, r.summary()
+    assert r.extra["max_speed_gain"] < 1000
+    assert math.degrees(r.extra["joint_limit_margin"]) > 2.0
+    before = hrmplan.plan(scene, seed=1, time_limit=30.0, reference_time_limit=30.0,
+                          rank_candidates=8, optimize_moves=200, optimize_run=0)
+    rb = chk.check_plan(scene, before)
+    assert rb.ok, rb.problems
+    assert r.min_clearance > rb.min_clearance
