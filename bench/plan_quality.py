@@ -27,6 +27,7 @@ BUNDLED = ["cavity", "l_corner", "s_bend", "zigzag"]
 
 MODES = {
     "before": dict(rank_candidates=0, optimize_moves=0),
+    "pairs": dict(rank_candidates=8, optimize_moves=200, optimize_run=0),  # issue 15's first defaults
     "after": dict(),
     "long": dict(max_iterations=200000, max_backtracks=4000, rank_candidates=16, optimize_moves=6000),
 }
@@ -103,11 +104,12 @@ def main(argv=None) -> int:
                      and res["long"][n]["joint_margin_deg"] >= 2]
         print(f"after: plans with gain > 1000 or a joint within 2 deg that the long run avoids: {len(avoidable)} "
               f"{avoidable[:10]}")
-    if "before" in res and "after" in res:
-        both = [n for n in res["after"] if res["after"][n]["reached"] and res["before"][n]["reached"]]
-        print(f"scenes reached by both: {len(both)}; median min clearance before "
-              f"{median([res['before'][n]['clearance'] for n in both]):.3f}, after "
-              f"{median([res['after'][n]['clearance'] for n in both]):.3f} mm")
+    for ref in ("before", "pairs"):
+        if ref in res and "after" in res:
+            both = [n for n in res["after"] if res["after"][n]["reached"] and res[ref][n]["reached"]]
+            print(f"scenes reached by both {ref} and after: {len(both)}; median min clearance {ref} "
+                  f"{median([res[ref][n]['clearance'] for n in both]):.3f}, after "
+                  f"{median([res['after'][n]['clearance'] for n in both]):.3f} mm")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(res, f, indent=1, default=str)
