@@ -233,7 +233,7 @@ void bind_planner(py::module_& m) {
         "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
         "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
         "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
-        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
+        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
         (std::string(D == 2 ? "Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip "
                               "reference, shape (M, 2): what bench_planner times as local planning. "
                             : "Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) "
@@ -269,7 +269,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or "
                    "the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -294,7 +294,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2, "frame_step"_a = 0.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), "
                    "or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: "
@@ -328,7 +328,7 @@ void bind_planner(py::module_& m) {
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
       "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 1500, "optimize_run"_a = 2,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

@@ -176,10 +176,10 @@ struct PlannerOptions {
   /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
   int rank_candidates = 16;
   /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
-  int optimize_moves = 1500;
+  int optimize_moves = 3000;
   /// Post-optimisation: run moves move up to `optimize_run` nodes together (>= 0; 0: node pairs
   /// only, the post-optimisation before run moves; see "The objective").
-  int optimize_run = 2;
+  int optimize_run = 3;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
