@@ -52,12 +52,14 @@
 /// and the spacing kept (G_{k+1} re-solved on the two circles), every move re-checked against
 /// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops; the
 /// pairs with the largest penalty are tried first, with turns of 8, 4, 2, 1, 1/2, 1/4 delta_theta.
-/// Where no pair move at G_k lowers J (a gate that needs several nodes to move together), runs
-/// G_k .. G_{k+m}, m = 2 .. `optimize_run`, are tried, the shortest first: G_k .. G_{k+m-1}
-/// turned together about G_{k-1} by the pair move's turn, or shifted together by the
-/// displacement that turn gives G_k (their headings kept), and G_{k+m} re-closed on the two
-/// circles (spheres) about the new G_{k+m-1} and the unmoved G_{k+m+1}; re-checked and kept the
-/// same way. Every evaluated move, pair or run, counts against `optimize_moves`.
+/// Where no pair move at G_k lowers J (a gate that needs several nodes to move together), run
+/// moves from G_k on are tried and the best kept: slides of G_k .. G_{k+m-1}, m = 1 ..
+/// `optimize_run`, translated together by step L sideways or along the run (both neighbours
+/// G_{k-1} and G_{k+m} re-closed on the two circles / spheres about their moved and unmoved
+/// neighbours), and bends of the segments k .. k+m-1, m = 2 .. `optimize_run`, each turned by
+/// +-step or kept parallel (3^m - 1 mixtures: the run turned as one, shifted, or bent), with
+/// G_{k+m} re-closing the chain; re-checked and kept the same way. Every evaluated move, pair or
+/// run, counts against `optimize_moves`; optimize_run = 0 is the pair moves alone.
 /// The objective's clearances come from a coarser sweep (tolerance 0.005 L, still conservative);
 /// the fine one decides whenever the coarse one does not clear the margin.
 /// Moves are tried in a fixed order, so the result is a pure function of the inputs unless the

@@ -15,7 +15,10 @@
 //   candidates  dir_of(vector), along(from, dir, length), deflection(path, node, dir),
 //           rotation_directions(level, path), set_frame(level, path, witness or null, tried dir),
 //           rotated(level, j, k), is_rotation(level, dir), look_dir(path, dir, k), rotation_text();
-//   moves   move_count(), moved_pair(a, gk, gk1, b, move, step, nk, nk1) for the post-optimisation.
+//   moves   move_count(), moved_pair(a, gk, gk1, b, move, step, nk, nk1) for the post-optimisation;
+//           for its run moves turn_point(a, gk, gk1, move, step, p, out) (the pair move's turn of
+//           any point), reclose(prev, old, b, out) (the node at L from prev and |b - old| from b,
+//           nearest old), slide_count() and slide_dir(unit run direction, t, out).
 
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/planning/configuration_prediction.hpp"
