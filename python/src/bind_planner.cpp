@@ -120,8 +120,10 @@ const char* kOptionsDoc =
     "node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 "
     "link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); "
     "desired_clearance (scene unit, < 0: 0.15 link_length: larger clearance preferred up to it); max_speed_gain "
-    "(speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit); "
-    "optimize_moves (post-optimisation moves, 0: none); optimize_run (most nodes a run move of the post-optimisation moves together, 0: node pairs only); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
+    "(speed gains above it penalised); rank_candidates (extra candidates ranked per node, 0: first fit, < 0: "
+    "16 planar, 8 in 3-D); optimize_moves (post-optimisation moves, 0: none, < 0: 5000 planar, 200 in 3-D); "
+    "optimize_run (most nodes a run move of the post-optimisation moves together, 0: node pairs only, < 0: 3 "
+    "planar, 0 in 3-D); sweep_tolerance (scene unit, < 0: 0.001 link_length); look_ahead; "
     "look_ahead_tries; verify (re-verify the whole motion before returning reached); reference_time_limit (s, "
     "an explicit budget of the reference planner, capped by what is left of time_limit; < 0, the default: "
     "automatic, the rest of time_limit).";
@@ -233,7 +235,7 @@ void bind_planner(py::module_& m) {
         "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
         "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
         "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
-        "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
+        "max_speed_gain"_a = 20.0, "rank_candidates"_a = -1, "optimize_moves"_a = -1, "optimize_run"_a = -1,
         (std::string(D == 2 ? "Algorithm 1 alone (prediction + update + verification) on a planar scene and a given tip "
                               "reference, shape (M, 2): what bench_planner times as local planning. "
                             : "Algorithm 1 alone in space on a 3-D scene and a given tip reference, shape (M, 3) "
@@ -269,7 +271,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = -1, "optimize_moves"_a = -1, "optimize_run"_a = -1,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the PlannerResult, or "
                    "the PlannerResult3 of a 3-D scene (node chain and diagnostics). Never raises for a plan that cannot be found (status failed, "
                    "message says why and where); raises InvalidArgument / FormatError for bad input. The GIL is "
@@ -294,7 +296,7 @@ void bind_planner(py::module_& m) {
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3, "frame_step"_a = 0.0,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = -1, "optimize_moves"_a = -1, "optimize_run"_a = -1, "frame_step"_a = 0.0,
       "frames"_a = true, "arm_joints"_a = true,
       (std::string("Plans a scene (a Scene, a Scene3 or a scene file path) and returns the Plan (hrmplan-plan/1), "
                    "or the Plan3 of a 3-D scene: status, message, path, frames every frame_step of tip travel (<= 0: "
@@ -328,7 +330,7 @@ void bind_planner(py::module_& m) {
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
       "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
-      "max_speed_gain"_a = 20.0, "rank_candidates"_a = 16, "optimize_moves"_a = 3000, "optimize_run"_a = 3,
+      "max_speed_gain"_a = 20.0, "rank_candidates"_a = -1, "optimize_moves"_a = -1, "optimize_run"_a = -1,
       "frame_step"_a = 0.0, "frames"_a = true,
       "arm_joints"_a = true,
       "Reads a scene file (planar or 3-D), plans it (see plan()) and writes the plan file atomically (also when the plan failed: "

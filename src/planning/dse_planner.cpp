@@ -43,7 +43,7 @@ struct PlanarSpace : SpaceValues {
   double tolerance;
 
   PlanarSpace(const Scene& s, const PlannerOptions& o, Clock::time_point start)
-      : SpaceValues(s.robot, o, start, std::min(s.robot.joint_limit, kPi / 2)),
+      : SpaceValues(s.robot, o, start, std::min(s.robot.joint_limit, kPi / 2), 2),
         scene(s), prepared(s), target(s.target), tolerance(s.tolerance) {}
 
   // --- clearances ---------------------------------------------------------------------------
@@ -370,9 +370,6 @@ void validate_planner_options(const PlannerOptions& o) {
     raise<InvalidArgument>("desired_clearance: expected a finite value (< 0 for automatic), got ", o.desired_clearance);
   if (!(o.max_speed_gain >= 1) || !std::isfinite(o.max_speed_gain))
     raise<InvalidArgument>("max_speed_gain: expected a finite value >= 1, got ", o.max_speed_gain);
-  if (o.rank_candidates < 0) raise<InvalidArgument>("rank_candidates: expected >= 0, got ", o.rank_candidates);
-  if (o.optimize_moves < 0) raise<InvalidArgument>("optimize_moves: expected >= 0, got ", o.optimize_moves);
-  if (o.optimize_run < 0) raise<InvalidArgument>("optimize_run: expected >= 0, got ", o.optimize_run);
   if (!std::isfinite(o.sweep_tolerance) || o.sweep_tolerance == 0)
     raise<InvalidArgument>("sweep_tolerance: expected a finite value > 0 (< 0 for automatic), got ", o.sweep_tolerance);
 }

@@ -63,7 +63,7 @@ struct Space3 : SpaceValues {
   SweptVolumeOptions sweep_options;
 
   Space3(const Scene3& s, const CollisionWorld3& w, const PlannerOptions& o, Clock::time_point start)
-      : SpaceValues(s.robot, o, start, kPi / 2), scene(s), world(w), arm(plan_arm_parameters(s.robot, s.units)),
+      : SpaceValues(s.robot, o, start, kPi / 2, 3), scene(s), world(w), arm(plan_arm_parameters(s.robot, s.units)),
         z0(s.start_backbone(0, 2)), floor_tol(1e-6 * s.robot.link_length), target(s.target), tolerance(s.tolerance) {}
 
   bool on_floor(const V& p) const { return std::abs(p.z() - z0) <= floor_tol; }

@@ -175,13 +175,16 @@ struct PlannerOptions {
   /// penalised (objective; >= 1).
   double max_speed_gain = 20.0;
   /// Extra candidates evaluated at a node whose first admissible candidate has a positive
-  /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
-  int rank_candidates = 16;
-  /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
-  int optimize_moves = 3000;
-  /// Post-optimisation: run moves move up to `optimize_run` nodes together (>= 0; 0: node pairs
-  /// only, the post-optimisation before run moves; see "The objective").
-  int optimize_run = 3;
+  /// objective penalty, to rank them (0: first fit, the paper's Algorithm 1; < 0: automatic,
+  /// 16 in the plane, 8 in space).
+  int rank_candidates = -1;
+  /// Post-optimisation: moves (node pairs and runs) tried on the reached chain (0: none; < 0:
+  /// automatic, 5000 in the plane, 200 in space).
+  int optimize_moves = -1;
+  /// Post-optimisation: run moves move up to `optimize_run` nodes together (0: node pairs only,
+  /// the post-optimisation before run moves; < 0: automatic, 3 in the plane, 0 in space, where
+  /// a move's checks cost several times more; see "The objective").
+  int optimize_run = -1;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)

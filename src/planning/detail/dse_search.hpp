@@ -138,8 +138,16 @@ struct SpaceValues {
   int links = 0;
   Clock::time_point t0;
   double deadline_ms = 0;  ///< time budget from t0
-  SpaceValues(const PlanarRobot& robot, const PlannerOptions& o, Clock::time_point start, double max_deflection)
+  // The objective's search and post-optimisation budgets resolved (planning/dse_planner.hpp:
+  // < 0 is automatic, per dimension).
+  int rank_candidates = 0, optimize_moves = 0, optimize_run = 0;
+  SpaceValues(const PlanarRobot& robot, const PlannerOptions& o, Clock::time_point start, double max_deflection,
+              int dimension)
       : opt(o) {
+    const bool plane = dimension == 2;
+    rank_candidates = o.rank_candidates >= 0 ? o.rank_candidates : plane ? 16 : 8;
+    optimize_moves = o.optimize_moves >= 0 ? o.optimize_moves : plane ? 5000 : 200;
+    optimize_run = o.optimize_run >= 0 ? o.optimize_run : plane ? 3 : 0;
     L = robot.link_length;
     hw = robot.half_width;
     limit = robot.joint_limit;
@@ -553,7 +561,7 @@ struct Search {
       if (!second) v = check_deflection(su, path, c);
       const bool pushed = v.reason == Reason::none;
       if (pushed) path.push_node(c);
-      const bool rank = su.opt.rank_candidates > 0 && !second && lv.scan != 0;
+      const bool rank = su.rank_candidates > 0 && !second && lv.scan != 0;
       if (pushed && !second) v = check_step(su, path, lv.node, true, rank);
       bool accept = v.reason == Reason::none;
       if (accept && !is_final && !second && su.opt.look_ahead) {
@@ -579,7 +587,7 @@ struct Search {
           lv.scan = 0;
         } else {
           if (lv.scan < 0) {
-            lv.scan = su.opt.rank_candidates;
+            lv.scan = su.rank_candidates;
             if (!is_final) decide_direction(lv, v, u);  // scan away from the nearest shape
           }
           lv.ranked.emplace_back(pen, u, is_final);
@@ -733,10 +741,10 @@ int optimise_chain(const Sp& su, typename Sp::Path& path, ChainFigures<typename 
   using Path = typename Sp::Path;
   using Points = typename Sp::Points;
   const int n = path.nodes();
-  int budget = su.opt.optimize_moves, kept = 0;
+  int budget = su.optimize_moves, kept = 0;
   const int first = su.links + 1;  // G_1: the start backbone stays
   if (n - 3 < first || budget <= 0) return 0;
-  const int max_run = su.opt.optimize_run;
+  const int max_run = su.optimize_run;
   double step = 8 * su.opt.delta_theta;
   const double min_step = 0.25 * su.opt.delta_theta;
   std::vector<Verdict<V>> figs, best_figs;
