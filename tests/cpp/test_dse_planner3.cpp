@@ -93,6 +93,37 @@ TEST_CASE("3-D planner: the strut gate is passed on the example's reference, lea
   CHECK(off <= 8);
 }
 
+TEST_CASE("3-D planner: run moves of the post-optimisation never accept an infeasible plan", "[planner3]") {
+  // Run moves are off in space by default (optimize_run < 0: 0 there); turned on, with a high
+  // desired clearance so that moves are worth trying and the final verification OFF (so the
+  // chain the moves leave is returned as it is), the plan is re-judged independently.
+  const hrmplan::Scene3 scene = strut_gate();
+  const hrmplan::CollisionWorld3 world(scene);
+  const hrmplan::Points3 ref = strut_gate_reference();
+  hrmplan::PlannerOptions o;
+  o.verify = false;
+  o.optimize_run = 3;
+  o.optimize_moves = 600;
+  o.desired_clearance = 60.0;
+  hrmplan::PlannerOptions pairs = o;
+  pairs.optimize_run = 0;
+  const hrmplan::PlannerResult3 r = hrmplan::plan_local(scene, world, ref, o);
+  const hrmplan::PlannerResult3 p = hrmplan::plan_local(scene, world, ref, pairs);
+  INFO(r.message);
+  REQUIRE(r.status == hrmplan::PlanStatus::reached);
+  REQUIRE(p.status == hrmplan::PlanStatus::reached);
+  CAPTURE(r.optimized_moves, r.objective, r.objective_first, p.objective);
+  CHECK(r.objective <= r.objective_first + 1e-12);
+  CHECK((r.path.rows() != p.path.rows() || (r.path - p.path).cwiseAbs().maxCoeff() > 0));  // the run moves acted
+  // The format's rules (spacing, deflections, the base-plane rule) as the reader sees them.
+  const hrmplan::Plan3 plan = hrmplan::to_plan(r);
+  CHECK(hrmplan::FollowTheLeader3d::check_path(plan.path, 8, 128.5).empty());
+  const double dense = sampled_clearance(r.path, scene.robot, world, 64);
+  CAPTURE(dense);
+  CHECK(dense > 0);
+  CHECK(sampled_max_joint(r.path, scene.robot, 64) <= scene.robot.joint_limit);
+}
+
 TEST_CASE("3-D planner: the same inputs give the same plan, bit for bit", "[planner3]") {
   const hrmplan::Scene3 scene = strut_gate();
   const hrmplan::CollisionWorld3 world(scene);
