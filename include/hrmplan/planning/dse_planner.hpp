@@ -52,6 +52,14 @@
 /// and the spacing kept (G_{k+1} re-solved on the two circles), every move re-checked against
 /// rules 1-4 on all the steps it changes (the envelope queries) and kept only when J drops; the
 /// pairs with the largest penalty are tried first, with turns of 8, 4, 2, 1, 1/2, 1/4 delta_theta.
+/// Where no pair move at G_k lowers J (a gate that needs several nodes to move together), run
+/// moves from G_k on are tried and the best kept: slides of G_k .. G_{k+m-1}, m = 1 ..
+/// `optimize_run`, translated together by step L sideways or along the run (both neighbours
+/// G_{k-1} and G_{k+m} re-closed on the two circles / spheres about their moved and unmoved
+/// neighbours), and bends of the segments k .. k+m-1, m = 2 .. `optimize_run`, each turned by
+/// +-step or kept parallel (3^m - 1 mixtures: the run turned as one, shifted, or bent), with
+/// G_{k+m} re-closing the chain; re-checked and kept the same way. Every evaluated move, pair or
+/// run, counts against `optimize_moves`; optimize_run = 0 is the pair moves alone.
 /// The objective's clearances come from a coarser sweep (tolerance 0.005 L, still conservative);
 /// the fine one decides whenever the coarse one does not clear the margin.
 /// Moves are tried in a fixed order, so the result is a pure function of the inputs unless the
@@ -167,10 +175,16 @@ struct PlannerOptions {
   /// penalised (objective; >= 1).
   double max_speed_gain = 20.0;
   /// Extra candidates evaluated at a node whose first admissible candidate has a positive
-  /// objective penalty, to rank them (>= 0; 0: first fit, the paper's Algorithm 1).
-  int rank_candidates = 8;
-  /// Post-optimisation: node-pair moves tried on the reached chain (>= 0; 0: none).
-  int optimize_moves = 200;
+  /// objective penalty, to rank them (0: first fit, the paper's Algorithm 1; < 0: automatic,
+  /// 16 in the plane, 8 in space).
+  int rank_candidates = -1;
+  /// Post-optimisation: moves (node pairs and runs) tried on the reached chain (0: none; < 0:
+  /// automatic, 5000 in the plane, 200 in space).
+  int optimize_moves = -1;
+  /// Post-optimisation: run moves move up to `optimize_run` nodes together (0: node pairs only,
+  /// the post-optimisation before run moves; < 0: automatic, 3 in the plane, 0 in space, where
+  /// a move's checks cost several times more; see "The objective").
+  int optimize_run = -1;
   double sweep_tolerance = -1.0;  ///< accuracy of the conservative sweep query (> 0; < 0: 0.001 link_length)
   bool look_ahead = true;         ///< prefer candidates whose next corner (eq. 16) also passes
   int look_ahead_tries = 6;       ///< rotations of the look-ahead's c2 about c1 each way (steps of 2 delta_theta, >= 0)
