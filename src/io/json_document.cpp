@@ -62,7 +62,7 @@ public:
   void run() {
     if (t_.size() >= Document::kNone) fail_at(0, "the text is larger than 4 GiB");
     if (t_.substr(0, 3) == "\xEF\xBB\xBF") p_ = 3;  // a UTF-8 byte order mark
-    d_.values_.reserve(t_.size() / 8 + 1);
+    d_.values_.reserve(std::min<std::size_t>(t_.size() / 8 + 1, std::size_t(1) << 22));  // a guess, capped
     value(Document::kNone, 0, 0);
     skip_space();
     if (p_ < t_.size()) fail_at(p_, "unexpected " + describe(p_) + " after the top-level value");
