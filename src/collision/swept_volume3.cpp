@@ -2,6 +2,7 @@
 #include "hrmplan/collision/swept_volume3.hpp"
 #include "hrmplan/collision/sweep_region.hpp"
 #include "hrmplan/core/error.hpp"
+#include "hrmplan/geometry/distance3d.hpp"
 
 #include "detail/collision3.hpp"
 
@@ -437,7 +438,7 @@ std::optional<Distance3> PlanarBody3::exact(const Shape3& shape) const {
   }
   if (const auto* c = std::get_if<Cylinder>(&shape)) {
     const Eigen::Vector3d a = c->axis.normalized();
-    if (a.cross(frame_.normal).norm() > par) return std::nullopt;
+    if (a.cross(frame_.normal).norm() > par) return cylinder_by_axis(*c);
     const Eigen::Vector3d cl = frame_.to_local(c->center);
     const detail::Planar p = detail::cover_disc(cover_, cl.head<2>(), c->radius);
     const double half = 0.5 * c->length;
@@ -472,6 +473,73 @@ std::optional<Distance3> PlanarBody3::exact(const Shape3& shape) const {
     return finish(combine(p.distance, dz), world2(p.on_cover), world2(w2, zw), true);
   }
   return std::nullopt;
+}
+
+// A cylinder at any angle to the plane through its axis segment S (centre -+ length/2 along the
+// axis). Every point of the cylinder is within r of S, so d(cover, cyl) >= d(cover, S) - r; when
+// a nearest point p of the cover to S projects into the open segment (the nearest S point is
+// not an end), its nearest cylinder point lies on the side: d(p, cyl) = d(p, S) - r, and the
+// bound is attained. d(cover, S) is exact: the min of S crossing the cover, S's ends against
+// the planar region (hypot of the in-plane distance and the height) and S against every cover
+// edge (the minimiser of a segment and a planar region is one of these). Otherwise (a nearest
+// point over an end cap) nullopt: FCL answers. The result keeps exact = false, so motion
+// clearances subtract the guard from it as from the GJK answers it replaces.
+std::optional<Distance3> PlanarBody3::cylinder_by_axis(const Cylinder& cyl) const {
+  const Eigen::Vector3d ax = cyl.axis.normalized();
+  const double h = 0.5 * cyl.length;
+  const Eigen::Vector3d A = frame_.to_local(cyl.center - h * ax), B = frame_.to_local(cyl.center + h * ax);
+  const Eigen::Vector3d AB = B - A;
+  const double ab2 = AB.squaredNorm();
+  if (!(ab2 > 0)) return std::nullopt;
+  double best = std::numeric_limits<double>::infinity();  // d(cover, S)
+  double best_s = 0;                                      // its parameter on S
+  Eigen::Vector3d best_p = Eigen::Vector3d::Zero(), best_q = A;  // cover point (local, z = 0), S point
+  const auto take = [&](double dist, double s, const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+    // Ties prefer a point inside S (then the bound is attained).
+    const bool inner = s > 1e-9 && s < 1 - 1e-9;
+    const bool best_inner = best_s > 1e-9 && best_s < 1 - 1e-9;
+    if (dist < best || (dist == best && inner && !best_inner)) {
+      best = dist;
+      best_s = s;
+      best_p = p;
+      best_q = q;
+    }
+  };
+  const auto& P = cover_.polygon;
+  const Eigen::Index n = P.rows();
+  const auto v3 = [&](Eigen::Index i) { return Eigen::Vector3d(P(i, 0), P(i, 1), 0); };
+  if (!cover_.straight) {
+    // S crossing the plane inside the region.
+    if ((A.z() <= 0 && B.z() >= 0) || (A.z() >= 0 && B.z() <= 0)) {
+      if (A.z() != B.z()) {
+        const double s = A.z() / (A.z() - B.z());
+        Eigen::Vector3d X = A + s * AB;
+        X.z() = 0;
+        if (cover_point(cover_, X.head<2>()).distance <= 0) take(0.0, s, X, A + s * AB);
+      }
+    }
+    // S's ends against the region.
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector3d& E = e == 0 ? A : B;
+      const Planar pl = cover_point(cover_, E.head<2>());
+      const double dist = pl.distance > 0 ? std::hypot(pl.distance, E.z()) : std::abs(E.z());
+      take(dist, double(e), Eigen::Vector3d(pl.on_cover.x(), pl.on_cover.y(), 0), E);
+    }
+  }
+  // S against the cover's edges (the segment itself for a straight cover).
+  const Eigen::Index edges = cover_.straight ? 1 : n;
+  for (Eigen::Index i = 0; i < edges; ++i) {
+    const Closest3<double> c = segment_segment3<double>(A, B, v3(i), v3((i + 1) % n));
+    const double s = std::clamp((c.on_first - A).dot(AB) / ab2, 0.0, 1.0);
+    take(c.distance, s, c.on_second, c.on_first);
+  }
+  if (!(best_s > 1e-9 && best_s < 1 - 1e-9) || !std::isfinite(best)) return std::nullopt;
+  // Contact: FCL answers (its witness, which orients the planner's next turn, as before).
+  if (!(best > cyl.radius)) return std::nullopt;
+  const Eigen::Vector3d pw = world2(best_p.head<2>());
+  const Eigen::Vector3d g = best_p - best_q;
+  const Eigen::Vector3d qw = frame_.to_world(best_q + cyl.radius * g / best);
+  return finish(best - cyl.radius, pw, qw, false);
 }
 
 // FCL may swap a pair internally (shape vs BVH), and FCL 0.7 reports nearest points in

@@ -121,6 +121,8 @@ public:
   const CornerFrame3& frame() const { return frame_; }
   const detail::PlanarCover& cover() const { return cover_; }
   std::optional<Distance3> exact(const Shape3& shape) const;
+  // A cylinder at an angle to the plane, through its axis segment (nullopt: FCL must answer).
+  std::optional<Distance3> cylinder_by_axis(const Cylinder& c) const;
 
 private:
   Eigen::Vector3d world2(const Eigen::Vector2d& q, double h = 0) const { return frame_.to_world({q.x(), q.y(), h}); }
