@@ -12,6 +12,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 
 #include <Eigen/Geometry>
 
@@ -245,6 +246,9 @@ Prepared prepare(Shape3 shape, const std::string& where) {
     p.closed = std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
     if (p.closed) p.rays.build(p.tv, p.tt);
     split_for_distances(p);
+    p.tri_tree.build(p.tv, p.tt);
+    p.tri.clear();
+    for (const int k : p.tri_tree.order) p.tri.push_back({p.tv[size_t(p.tt[size_t(k)][0])], p.tv[size_t(p.tt[size_t(k)][1])], p.tv[size_t(p.tt[size_t(k)][2])]});
     p.geom = bvh;
   }
   p.geom->computeLocalAABB();
@@ -364,54 +368,78 @@ fcl::DistanceRequestd make_request(const SweptVolumeOptions& opt) {
 }
 }  // namespace
 
+void Body3::set_bounds(const Points3& w) {
+  lo_ = w.colwise().minCoeff().transpose();
+  hi_ = w.colwise().maxCoeff().transpose();
+  const double pad = 1e-9 * L_;
+  lo_.array() -= pad;
+  hi_.array() += pad;
+}
+
 PlanarBody3::PlanarBody3(const CornerFrame3& frame, detail::PlanarCover cover, bool corner, double L, double d,
                          double error, const SweptVolumeOptions& opt)
-    : frame_(frame), cover_(std::move(cover)) {
+    : frame_(frame), cover_(std::move(cover)), corner_(corner) {
   opt_ = opt;
   L_ = L;
   d_ = d;
   error_ = error;
-  fcl::Transform3d tf = frame_transform(frame_);
-  const fcl::Vector3d o(0, 0, 0);
+  tf_ = frame_transform(frame_);
   if (cover_.straight) {
     // A segment on the frame's x axis: a capsule of radius 0 (FCL's capsules lie along their z
     // axis), so that d_w is subtracted like everywhere else.
     const double a = cover_.polygon(0, 0), b = cover_.polygon(1, 0);
-    geom_ = std::make_shared<fcl::Capsuled>(0.0, std::max(b - a, 1e-300));
     fcl::Transform3d turn = fcl::Transform3d::Identity();
     turn.linear() = frame_with_z(Eigen::Vector3d::UnitX());
     turn.translation() = Eigen::Vector3d(0.5 * (a + b), 0, 0);
-    tf = tf * turn;
+    tf_ = tf_ * turn;
   } else {
-    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
     const Eigen::Index n = cover_.polygon.rows();
     const auto v3 = [&](Eigen::Index i) { return fcl::Vector3d(cover_.polygon(i, 0), cover_.polygon(i, 1), 0); };
-    if (corner) {
-      bvh->beginModel(int(n - 2), int(n));
-      for (Eigen::Index i = 1; i + 1 < n; ++i) bvh->addTriangle(o, v3(i), v3(i + 1));
-      bvh->endModel();
+    const fcl::Vector3d o(0, 0, 0);
+    if (corner_) {
+      for (Eigen::Index i = 1; i + 1 < n; ++i) tris_.push_back({o, v3(i), v3(i + 1)});
       hull_.resize(3, 2);
       hull_.row(0) = cover_.polygon.row(0);
       hull_.row(1) = cover_.polygon.row(1);
       hull_.row(2) = cover_.polygon.row(n - 1);
       pocket_ = cover_.polygon.bottomRows(n - 1);
+    } else {
+      for (const auto& t : triangulate(cover_.polygon)) tris_.push_back({v3(t[0]), v3(t[1]), v3(t[2])});
+    }
+    for (const auto& t : tris_) {
+      Eigen::Vector4d b(t[0].x(), t[0].y(), t[0].x(), t[0].y());
+      for (const auto& v : t) b = Eigen::Vector4d(std::min(b[0], v.x()), std::min(b[1], v.y()), std::max(b[2], v.x()), std::max(b[3], v.y()));
+      tri_box_.push_back(b);
+    }
+    box2_ << cover_.polygon.col(0).minCoeff(), cover_.polygon.col(1).minCoeff(), cover_.polygon.col(0).maxCoeff(),
+        cover_.polygon.col(1).maxCoeff();
+  }
+  set_bounds(points());
+}
+
+void PlanarBody3::build_fcl() const {
+  if (cover_.straight) {
+    const double a = cover_.polygon(0, 0), b = cover_.polygon(1, 0);
+    geom_ = std::make_shared<fcl::Capsuled>(0.0, std::max(b - a, 1e-300));
+  } else {
+    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    bvh->beginModel(int(tris_.size()), int(cover_.polygon.rows()));
+    for (const auto& t : tris_) bvh->addTriangle(t[0], t[1], t[2]);
+    bvh->endModel();
+    if (corner_) {
+      const fcl::Vector3d o(0, 0, 0);
       auto tri = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       tri->beginModel(1, 3);
       tri->addTriangle(o, fcl::Vector3d(hull_(1, 0), hull_(1, 1), 0), fcl::Vector3d(hull_(2, 0), hull_(2, 1), 0));
       tri->endModel();
       tri->computeLocalAABB();
-      hull_object_ = std::make_unique<fcl::CollisionObjectd>(tri, tf);
+      hull_object_ = std::make_unique<fcl::CollisionObjectd>(tri, tf_);
       hull_object_->computeAABB();
-    } else {
-      const auto tris = triangulate(cover_.polygon);
-      bvh->beginModel(int(tris.size()), int(n));
-      for (const auto& t : tris) bvh->addTriangle(v3(t[0]), v3(t[1]), v3(t[2]));
-      bvh->endModel();
     }
     geom_ = bvh;
   }
   geom_->computeLocalAABB();
-  object_ = std::make_unique<fcl::CollisionObjectd>(geom_, tf);
+  object_ = std::make_unique<fcl::CollisionObjectd>(geom_, tf_);
   object_->computeAABB();
 }
 
@@ -548,19 +576,16 @@ std::optional<Distance3> PlanarBody3::cylinder_by_axis(const Cylinder& cyl) cons
 // reported distance from the planar set `region` (2-D signed distance, witness); the planar
 // witness is then the point of that set nearest to it (exact).
 template <class Region>
-std::pair<Eigen::Vector3d, Eigen::Vector2d> PlanarBody3::read_witness(const fcl::DistanceResultd& res,
-                                                                      const fcl::CollisionObjectd& obj,
-                                                                      const fcl::CollisionObjectd& mine,
-                                                                      Region region) const {
-  const bool swapped = res.o1 != mine.collisionGeometry().get();
-  const Eigen::Vector3d raw = res.nearest_points[swapped ? 0 : 1];
+std::pair<Eigen::Vector3d, Eigen::Vector2d> PlanarBody3::read_witness(double min_distance, const Eigen::Vector3d& raw,
+                                                                      const fcl::Transform3d& obj_tf, Region region) const {
   std::pair<Eigen::Vector3d, Eigen::Vector2d> out{raw, Eigen::Vector2d::Zero()};
   double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& c : {raw, Eigen::Vector3d(obj.getTransform() * raw), Eigen::Vector3d(mine.getTransform() * raw)}) {
+  // (the cover's hull object and its BVH share the transform tf_)
+  for (const Eigen::Vector3d& c : {raw, Eigen::Vector3d(obj_tf * raw), Eigen::Vector3d(tf_ * raw)}) {
     if (!c.allFinite()) continue;
     const Eigen::Vector3d l = frame_.to_local(c);
     const detail::Planar p = region(Eigen::Vector2d(l.head<2>()));
-    const double err = std::abs(std::hypot(std::max(p.distance, 0.0), l.z()) - std::max(res.min_distance, 0.0));
+    const double err = std::abs(std::hypot(std::max(p.distance, 0.0), l.z()) - std::max(min_distance, 0.0));
     if (err < best) {
       best = err;
       out = {c, p.on_cover};
@@ -578,15 +603,18 @@ namespace {
 double fcl_seed(double bound, double d) { return std::isfinite(bound) ? bound + d : std::numeric_limits<double>::max(); }
 }  // namespace
 
+namespace {
+// The raw witness FCL reports for the obstacle: nearest_points[1] unless it swapped the pair.
+Eigen::Vector3d raw_obstacle_witness(const fcl::DistanceResultd& res, const fcl::CollisionObjectd& mine) {
+  const bool swapped = res.o1 != mine.collisionGeometry().get();
+  return res.nearest_points[swapped ? 0 : 1];
+}
+}  // namespace
+
 Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const {
+  ensure_fcl();
   const fcl::DistanceRequestd req = make_request(opt_);
   const double seed = fcl_seed(bound, d_);
-  const auto none = [] {
-    Distance3 r;
-    r.distance = std::numeric_limits<double>::infinity();
-    return r;
-  };
-  const auto cover_region = [this](const Eigen::Vector2d& q) { return detail::cover_point(cover_, q); };
   // Not for spheres: FCL's sphere-triangle closed form reports its witnesses in the shapes'
   // local frames, which makes the pocket test below ambiguous (the fan is cheap for them).
   if (hull_object_ && !std::holds_alternative<TriangleMesh>(ob.shape) && !std::holds_alternative<Sphere>(ob.shape)) {
@@ -597,13 +625,17 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
     rt.min_distance = seed;
     fcl::distance(hull_object_.get(), &obj, req, rt);
     // The hull contains the cover: nothing of the hull below the seed, nothing of the cover.
-    if (!(rt.min_distance < seed)) return none();
+    if (!(rt.min_distance < seed)) {
+      Distance3 r;
+      r.distance = std::numeric_limits<double>::infinity();
+      return r;
+    }
     if (rt.min_distance > 0) {
       const auto hull_region = [this](const Eigen::Vector2d& q) {
         const Closest2<double> c = point_polygon<double>(q, hull_);
         return detail::Planar{c.distance, c.distance < 0 ? q : Eigen::Vector2d(c.on_second), q};
       };
-      const auto [on_obst, w] = read_witness(rt, obj, *hull_object_, hull_region);
+      const auto [on_obst, w] = read_witness(rt.min_distance, raw_obstacle_witness(rt, *hull_object_), obj.getTransform(), hull_region);
       const double margin = 1e-9 * L_ + 10 * opt_.gjk_tolerance;
       if (point_polygon<double>(w, pocket_).distance > margin) return finish(rt.min_distance, world2(w), on_obst, false);
     }
@@ -611,15 +643,25 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
   fcl::DistanceResultd res;
   res.min_distance = seed;
   fcl::distance(object_.get(), &obj, req, res);
-  if (!(res.min_distance < seed)) {
+  return finish_unsigned(ob, &obj, res.min_distance, raw_obstacle_witness(res, *object_), seed);
+}
+
+Distance3 PlanarBody3::finish_unsigned(const Prepared& ob, const fcl::CollisionObjectd* obj, double dc,
+                                       const Eigen::Vector3d& raw, double seed) const {
+  if (!(dc < seed)) {
     // Nothing of the surface below the seed: clear by at least the bound, unless the cover lies
     // inside a closed mesh (then its depth is needed: the exact query).
-    if (!(ob.closed && inside_closed_mesh(ob, anchor()))) return none();
-    return fcl_distance(ob, obj, std::numeric_limits<double>::infinity());
+    if (!(ob.closed && inside_closed_mesh(ob, anchor()))) {
+      Distance3 r;
+      r.distance = std::numeric_limits<double>::infinity();
+      return r;
+    }
+    if (obj) return fcl_distance(ob, *obj, std::numeric_limits<double>::infinity());
+    return mesh_distance(ob, std::numeric_limits<double>::infinity());
   }
-  const auto [on_obst, w] = read_witness(res, obj, *object_, cover_region);
+  const auto cover_region = [this](const Eigen::Vector2d& q) { return detail::cover_point(cover_, q); };
+  const auto [on_obst, w] = read_witness(dc, raw, obj ? obj->getTransform() : ob.tf, cover_region);
   const Eigen::Vector3d on_cover = world2(w);
-  const double dc = res.min_distance;
   if (!(dc > 0)) {
     // Contact or penetration (FCL's unsigned queries report -1 there, without a depth):
     // the cover touches or enters the obstacle.
@@ -634,9 +676,85 @@ Distance3 PlanarBody3::fcl_distance(const Prepared& ob, const fcl::CollisionObje
   return finish(dc, on_cover, on_obst, false);
 }
 
+namespace {
+double box_gap3(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo, const Eigen::Vector3d& bhi) {
+  const Eigen::Vector3d g = (blo - ahi).cwiseMax(alo - bhi).cwiseMax(0.0);
+  return g.norm();
+}
+}  // namespace
+
+Distance3 PlanarBody3::mesh_distance(const Prepared& ob, double bound) const {
+  const double seed = fcl_seed(bound, d_);
+  double best = seed;  // raw centreline distance, as FCL's result.min_distance
+  fcl::Vector3d P = fcl::Vector3d::Zero(), Q = fcl::Vector3d::Zero();
+  // FCL's relative transform of the pair: the mesh in the cover's frame.
+  const fcl::Transform3d rel = tf_.inverse(Eigen::Isometry) * ob.tf;
+  const Eigen::Vector3d n = frame_.normal, o = frame_.origin;
+  // Pruning bounds shrink by a rounding slack so that no pair FCL would evaluate is skipped.
+  const double slack = 1e-12 * L_;
+  const RayTree& tree = ob.tri_tree;
+  if (!tree.nodes.empty()) {
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const RayTree::Node& nd = tree.nodes[size_t(stack[--top])];
+      // Lower bound: the world boxes' gap, and the box's gap to the cover's plane.
+      double lb = box_gap3(lo_, hi_, nd.lo, nd.hi);
+      const Eigen::Vector3d c = 0.5 * (nd.lo + nd.hi), e = 0.5 * (nd.hi - nd.lo);
+      const double h = n.dot(c - o), r = n.cwiseAbs().dot(e);
+      lb = std::max(lb, std::abs(h) - r);
+      if (!(lb - slack < best)) continue;
+      if (nd.left >= 0) {
+        // Nearer child last (popped first).
+        const RayTree::Node& l = tree.nodes[size_t(nd.left)];
+        const RayTree::Node& rr = tree.nodes[size_t(nd.right)];
+        const double gl = box_gap3(lo_, hi_, l.lo, l.hi), gr = box_gap3(lo_, hi_, rr.lo, rr.hi);
+        if (top + 2 > 128) raise("mesh_distance: tree too deep");
+        if (gl < gr) {
+          stack[top++] = nd.right;
+          stack[top++] = nd.left;
+        } else {
+          stack[top++] = nd.left;
+          stack[top++] = nd.right;
+        }
+        continue;
+      }
+      for (int k = nd.begin; k < nd.end; ++k) {
+        const auto& t = ob.tri[size_t(k)];
+        const fcl::Vector3d T0 = rel * t[0], T1 = rel * t[1], T2 = rel * t[2];
+        const Eigen::Vector3d tlo = T0.cwiseMin(T1).cwiseMin(T2), thi = T0.cwiseMax(T1).cwiseMax(T2);
+        const double gz = std::max({0.0, tlo.z(), -thi.z()});
+        const double gx = std::max({0.0, tlo.x() - box2_[2], box2_[0] - thi.x()});
+        const double gy = std::max({0.0, tlo.y() - box2_[3], box2_[1] - thi.y()});
+        if (!(std::sqrt(gx * gx + gy * gy + gz * gz) - slack < best)) continue;
+        for (size_t j = 0; j < tris_.size(); ++j) {
+          const Eigen::Vector4d& b = tri_box_[j];
+          const double hx = std::max({0.0, tlo.x() - b[2], b[0] - thi.x()});
+          const double hy = std::max({0.0, tlo.y() - b[3], b[1] - thi.y()});
+          if (!(std::sqrt(hx * hx + hy * hy + gz * gz) - slack < best)) continue;
+          fcl::Vector3d p, q;
+          const auto& s3 = tris_[j];
+          const double dd = fcl::detail::TriangleDistance<double>::triDistance(s3[0], s3[1], s3[2], T0, T1, T2, p, q);
+          if (dd < best) {
+            best = dd;
+            P = p;
+            Q = q;
+          }
+        }
+      }
+    }
+  }
+  (void)P;
+  // FCL's postprocess: the witnesses back to the world (tf1 * point).
+  return finish_unsigned(ob, nullptr, best, Eigen::Vector3d(tf_ * Q), seed);
+}
+
 Distance3 PlanarBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const {
-  if (opt_.method == QueryMethod::Automatic)
+  if (opt_.method == QueryMethod::Automatic) {
     if (auto r = exact(ob.shape)) return *r;
+    if (!cover_.straight && std::holds_alternative<TriangleMesh>(ob.shape)) return mesh_distance(ob, bound);
+  }
   return fcl_distance(ob, obj, bound);
 }
 
@@ -683,6 +801,10 @@ TetraBody3::TetraBody3(const std::array<Eigen::Vector3d, 4>& p, double L, double
     if (n.dot(p_[size_t(k)] - p_[size_t(f[0])]) > 0) std::swap(f[1], f[2]);
     faces_[size_t(k)] = f;
   }
+  set_bounds(points());
+}
+
+void TetraBody3::build_fcl() const {
   auto verts = std::make_shared<std::vector<fcl::Vector3d>>(p_.begin(), p_.end());
   auto fl = std::make_shared<std::vector<int>>();
   for (const auto& f : faces_) {
@@ -711,6 +833,7 @@ Distance3 TetraBody3::distance(const Prepared& ob, const fcl::CollisionObjectd& 
       return finish(dc - s->radius, q, w, true);
     }
   }
+  ensure_fcl();
   fcl::DistanceResultd res;
   const double seed = fcl_seed(bound, d_);
   res.min_distance = seed;
@@ -922,10 +1045,6 @@ void CollisionWorld3::Impl::build(std::vector<Shape3> in) {
     o->setUserData(reinterpret_cast<void*>(i));
     objects.push_back(std::move(o));
   }
-  std::vector<fcl::CollisionObjectd*> raw;
-  for (auto& o : objects) raw.push_back(o.get());
-  manager.registerObjects(raw);
-  manager.setup();
 }
 
 CollisionWorld3::CollisionWorld3(std::vector<Shape3> obstacles) : impl_(std::make_unique<Impl>()) {
@@ -956,40 +1075,35 @@ CollisionWorld3::~CollisionWorld3() = default;
 int CollisionWorld3::size() const { return int(impl_->shapes.size()); }
 const std::vector<Shape3>& CollisionWorld3::obstacles() const { return impl_->shapes; }
 
-namespace {
-struct NearestData {
-  const detail::Body3* body;
-  const std::vector<detail::Prepared>* prepared;
-  Distance3 best;
-};
-
-bool nearest_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata, double& dist) {
-  auto* data = static_cast<NearestData*>(cdata);
-  const double d = data->body->half_width();
-  const fcl::CollisionObjectd* mine = &data->body->object();
-  const fcl::CollisionObjectd* ob = o1 == mine ? o2 : o1;
-  // The broad phase prunes by bounding-box distance to the (ungrown) cover; an obstacle whose
-  // box is no nearer than the best so far (or the caller's bound) is skipped here too.
-  if (mine->getAABB().distance(ob->getAABB()) - d < data->best.distance) {
-    const auto i = reinterpret_cast<std::size_t>(ob->getUserData());
-    Distance3 r = data->body->distance((*data->prepared)[i], *ob, data->best.distance);
-    if (r.distance < data->best.distance) {
-      data->best = r;
-      data->best.index = int(i);
-    }
-  }
-  dist = data->best.distance + d;
-  return data->best.distance + d <= 0;  // contact found: stop
-}
-}  // namespace
-
 Distance3 detail::nearest(const CollisionWorld3& world, const detail::Body3& body, double bound) {
-  NearestData data{&body, &world.impl().prepared, Distance3{}};
-  data.best.distance = bound;
-  if (world.impl().shapes.empty()) return data.best;
-  world.impl().manager.distance(const_cast<fcl::CollisionObjectd*>(&body.object()), &data, nearest_callback);
-  if (data.best.index < 0) data.best.distance = std::numeric_limits<double>::infinity();
-  return data.best;
+  // The broad phase: obstacles in order of their bounding boxes' gap to the cover's (ties by
+  // index), each queried with the best distance so far as its bound, until the next box is no
+  // nearer than that (a world of a few dozen obstacles: a sorted loop beats a tree, and it needs
+  // no FCL object of the cover). Per-thread scratch: no allocation once warm.
+  const auto& w = world.impl();
+  Distance3 best;
+  best.distance = bound;
+  if (w.shapes.empty()) return best;
+  const double d = body.half_width();
+  thread_local std::vector<std::pair<double, int>> order;
+  order.clear();
+  for (size_t k = 0; k < w.prepared.size(); ++k) {
+    const Eigen::Vector3d g = (w.prepared[k].lo - body.box_hi()).cwiseMax(body.box_lo() - w.prepared[k].hi).cwiseMax(0.0);
+    const double gap = g.norm();
+    if (gap - d < best.distance) order.emplace_back(gap, int(k));
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [gap, k] : order) {
+    if (!(gap - d < best.distance)) break;
+    const Distance3 r = body.distance(w.prepared[size_t(k)], *w.objects[size_t(k)], best.distance);
+    if (r.distance < best.distance) {
+      best = r;
+      best.index = k;
+    }
+    if (best.distance + d <= 0) break;  // contact found: stop
+  }
+  if (best.index < 0) best.distance = std::numeric_limits<double>::infinity();
+  return best;
 }
 
 Distance3 CollisionWorld3::nearest(const CornerVolume3& corner) const {

@@ -19,6 +19,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -56,6 +57,11 @@ struct Prepared {
   // holds their corners in the tree's leaf order (contiguous: the queries are memory-bound).
   std::vector<std::array<Eigen::Vector3d, 3>> dtri;
   RayTree dist_tree;
+  // Triangle meshes: a box tree over the original triangles (`tri` holds their corners in its
+  // leaf order) for the cover-to-mesh queries (PlanarBody3::mesh_distance): the triangles FCL's
+  // BVH holds, so the exact triangle-pair distances are FCL's own.
+  RayTree tri_tree;
+  std::vector<std::array<Eigen::Vector3d, 3>> tri;
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // bounds (conservative)
 };
 
@@ -88,7 +94,16 @@ public:
   // body's nearest-obstacle queries pass the best distance so far).
   virtual Distance3 distance(const Prepared& ob, const fcl::CollisionObjectd& obj,
                              double bound = std::numeric_limits<double>::infinity()) const = 0;
-  const fcl::CollisionObjectd& object() const { return *object_; }
+  // The FCL object of the cover, built on first use (thread-safe: std::call_once): most queries
+  // are answered without FCL (closed forms, the mesh queries), and building a cover's BVH costs
+  // more than those queries.
+  const fcl::CollisionObjectd& object() const {
+    ensure_fcl();
+    return *object_;
+  }
+  // Axis-aligned bounds of the (ungrown) cover, world, padded by 1e-9 L (the broad phase).
+  const Eigen::Vector3d& box_lo() const { return lo_; }
+  const Eigen::Vector3d& box_hi() const { return hi_; }
   double half_width() const { return d_; }
   double error() const { return error_; }  // Hausdorff excess over the centreline sweep it covers
   // Some point of the cover (for inside tests: a connected cover that does not touch a closed
@@ -100,10 +115,17 @@ protected:
   Distance3 finish(double centre_dist, const Eigen::Vector3d& on_cover, const Eigen::Vector3d& on_obst, bool exact) const;
   // Shared FCL tail: unsigned distance from `mine` to the obstacle, contact and closed-mesh
   // containment handled; `region` maps a world point to its nearest cover point and distance.
+  void ensure_fcl() const {
+    std::call_once(fcl_once_, [this] { build_fcl(); });
+  }
+  virtual void build_fcl() const = 0;  // fills geom_ and object_
+  void set_bounds(const Points3& world_points);
   SweptVolumeOptions opt_;
   double d_ = 0, error_ = 0, L_ = 1;
-  std::shared_ptr<fcl::CollisionGeometryd> geom_;
-  std::unique_ptr<fcl::CollisionObjectd> object_;
+  Eigen::Vector3d lo_ = Eigen::Vector3d::Zero(), hi_ = Eigen::Vector3d::Zero();
+  mutable std::once_flag fcl_once_;
+  mutable std::shared_ptr<fcl::CollisionGeometryd> geom_;
+  mutable std::unique_ptr<fcl::CollisionObjectd> object_;
 };
 
 // A planar cover in the plane of `frame`: one polygon (solid; a corner's E1 chord polygon, a lobe
@@ -123,17 +145,34 @@ public:
   std::optional<Distance3> exact(const Shape3& shape) const;
   // A cylinder at an angle to the plane, through its axis segment (nullopt: FCL must answer).
   std::optional<Distance3> cylinder_by_axis(const Cylinder& c) const;
+  // A polygon cover against a triangle mesh without FCL's BVH-BVH traversal: the mesh's box
+  // tree (Prepared::tri_tree) against the cover's triangles (the ones FCL's BVH of the cover
+  // holds), each pair by FCL's exact triangle distance in the cover frame, as FCL computes it:
+  // the same distances, bit for bit. Only for polygon covers (not straight ones).
+  Distance3 mesh_distance(const Prepared& ob, double bound) const;
 
 private:
   Eigen::Vector3d world2(const Eigen::Vector2d& q, double h = 0) const { return frame_.to_world({q.x(), q.y(), h}); }
   Distance3 fcl_distance(const Prepared& ob, const fcl::CollisionObjectd& obj, double bound) const;
+  // The tail of a polygon cover's unsigned query (FCL's or mesh_distance's): `dc` the raw
+  // centreline distance, `raw` the obstacle witness as FCL reports it.
+  Distance3 finish_unsigned(const Prepared& ob, const fcl::CollisionObjectd* obj, double dc, const Eigen::Vector3d& raw,
+                            double seed) const;
   template <class Region>
-  std::pair<Eigen::Vector3d, Eigen::Vector2d> read_witness(const fcl::DistanceResultd& res, const fcl::CollisionObjectd& obj,
-                                                           const fcl::CollisionObjectd& mine, Region region) const;
+  std::pair<Eigen::Vector3d, Eigen::Vector2d> read_witness(double min_distance, const Eigen::Vector3d& raw,
+                                                           const fcl::Transform3d& obj_tf, Region region) const;
+  void build_fcl() const override;
   CornerFrame3 frame_;
   detail::PlanarCover cover_;
-  std::unique_ptr<fcl::CollisionObjectd> hull_object_;  // full corners: the hull triangle T
+  bool corner_ = false;
+  fcl::Transform3d tf_ = fcl::Transform3d::Identity();  // the cover's FCL transform (frame; straight: turned)
+  mutable std::unique_ptr<fcl::CollisionObjectd> hull_object_;  // full corners: the hull triangle T
   Points2 hull_, pocket_;
+  // The cover's triangles as FCL's BVH of it holds them (frame coordinates, z = 0), and their
+  // planar bounds (x0, y0, x1, y1); the cover's planar bounds.
+  std::vector<std::array<fcl::Vector3d, 3>> tris_;
+  std::vector<Eigen::Vector4d> tri_box_;
+  Eigen::Vector4d box2_ = Eigen::Vector4d::Zero();
 };
 
 // The convex hull of 4 points that do not lie in one plane (a tetrahedron): the cover of a
@@ -147,6 +186,7 @@ public:
   Points3 points() const override;
 
 private:
+  void build_fcl() const override;
   std::array<Eigen::Vector3d, 4> p_;
   std::array<std::array<int, 3>, 4> faces_{};  // outward
 };
@@ -173,7 +213,6 @@ struct CollisionWorld3::Impl {
   std::vector<Shape3> shapes;
   std::vector<detail::Prepared> prepared;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
   void build(std::vector<Shape3> in);
 };
 
