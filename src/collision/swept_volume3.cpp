@@ -735,7 +735,8 @@ Distance3 PlanarBody3::mesh_distance(const Prepared& ob, double bound) const {
           if (!(std::sqrt(hx * hx + hy * hy + gz * gz) - slack < best)) continue;
           fcl::Vector3d p, q;
           const auto& s3 = tris_[j];
-          const double dd = fcl::detail::TriangleDistance<double>::triDistance(s3[0], s3[1], s3[2], T0, T1, T2, p, q);
+          // (FCL's own overload: it transforms the mesh triangle itself, as in its traversal)
+          const double dd = fcl::detail::TriangleDistance<double>::triDistance(s3[0], s3[1], s3[2], t[0], t[1], t[2], rel, p, q);
           if (dd < best) {
             best = dd;
             P = p;

@@ -30,22 +30,30 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   }
 }
 
-// A random corner at the origin region: deflection in [0, pi/2] (some exactly straight), a
-// random (partial) range.
-CornerVolume3 random_corner(std::mt19937_64& rng, const SweptVolumeOptions& o, double& alpha, CornerRange& range) {
+// A random corner near the origin: deflection in [0, pi/2] (some exactly straight), a random
+// (partial) range; the same corner built with the Automatic and the Fcl options.
+struct CornerPair {
+  CornerVolume3 fast, fcl;
+  double alpha;
+};
+CornerPair random_corner(std::mt19937_64& rng) {
   const Eigen::Vector3d node(uniform(rng, -50, 50), uniform(rng, -50, 50), uniform(rng, -50, 50));
   const Eigen::Vector3d din = random_unit(rng);
   const double pick = uniform(rng, 0, 1);
-  alpha = pick < 0.1 ? 0.0 : uniform(rng, 0.05, 1.5707963267948966);
+  const double alpha = pick < 0.1 ? 0.0 : uniform(rng, 0.05, 1.5707963267948966);
   const Eigen::Vector3d side = din.cross(random_unit(rng)).normalized();
   const Eigen::Vector3d dout = std::cos(alpha) * din + std::sin(alpha) * side;
-  range = CornerRange{};
+  CornerRange range;
   const double part = uniform(rng, 0, 1);
   if (part < 0.4) {
     const double a = uniform(rng, 0, 1), b = uniform(rng, 0, 1);
     range = CornerRange{std::min(a, b), std::max(a, b)};
   }
-  return CornerVolume3(node - kL * din, node, node + kL * dout, kL, kDw, range, o);
+  SweptVolumeOptions fcl;
+  fcl.method = QueryMethod::Fcl;
+  const Eigen::Vector3d prev = node - kL * din, next = node + kL * dout;
+  return {CornerVolume3(prev, node, next, kL, kDw, range, SweptVolumeOptions{}),
+          CornerVolume3(prev, node, next, kL, kDw, range, fcl), alpha};
 }
 
 // Points of a cover part (polygon fan or segment), world, for the brute-force upper bound.
@@ -69,18 +77,13 @@ std::vector<Eigen::Vector3d> samples(const Points3& P, int n) {
 TEST_CASE("cylinders at any angle: the axis closed form equals FCL's GJK and never exceeds a sampled distance",
           "[collision3d][fast3]") {
   auto rng = make_rng(1010);
-  SweptVolumeOptions automatic;  // default: Automatic
-  SweptVolumeOptions fcl;
-  fcl.method = QueryMethod::Fcl;
   int answered = 0, fell_back = 0, contacts = 0;
   const int cases = test::kSanitized ? 150 : 1500;
   for (int t = 0; t < cases; ++t) {
-    double alpha = 0;
-    CornerRange range;
-    const CornerVolume3 ca = random_corner(rng, automatic, alpha, range);
-    const CornerVolume3 cf(ca.frame().origin - (ca.frame().x * kL), ca.frame().origin,
-                           ca.frame().origin + kL * (std::cos(ca.alpha()) * ca.frame().x + std::sin(ca.alpha()) * ca.frame().y),
-                           kL, kDw, CornerRange{ca.t_from(), ca.t_to()}, fcl);
+    const CornerPair pair = random_corner(rng);
+    const CornerVolume3& ca = pair.fast;
+    const CornerVolume3& cf = pair.fcl;
+    const double alpha = pair.alpha;
     Cylinder cyl;
     cyl.axis = random_unit(rng);
     cyl.radius = uniform(rng, 5, 80);
@@ -112,4 +115,80 @@ TEST_CASE("cylinders at any angle: the axis closed form equals FCL's GJK and nev
   INFO("answered " << answered << ", fell back " << fell_back << ", contacts " << contacts);
   CHECK(answered > fell_back);  // (random lengths: many nearest points lie over a cap)
   CHECK(contacts > 10);
+}
+
+namespace {
+
+// A random open triangle mesh: a jittered height field (a "wall") of nx x ny quads at a random
+// place and orientation, so that its triangles are long, thin and shared-vertex like a casing's.
+TriangleMesh random_wall(std::mt19937_64& rng) {
+  const int nx = int(uniform(rng, 2, 20)), ny = int(uniform(rng, 2, 12));
+  const double sx = uniform(rng, 100, 900), sy = uniform(rng, 50, 500);
+  const Eigen::Matrix3d R = Eigen::Quaterniond(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1),
+                                               uniform(rng, -1, 1)).normalized().toRotationMatrix();
+  const Eigen::Vector3d c(uniform(rng, -200, 200), uniform(rng, -200, 200), uniform(rng, -200, 200));
+  TriangleMesh m;
+  m.vertices.resize((nx + 1) * (ny + 1), 3);
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j) {
+      const Eigen::Vector3d p(sx * (double(i) / nx - 0.5), sy * (double(j) / ny - 0.5), uniform(rng, -20, 20));
+      m.vertices.row(i * (ny + 1) + j) = (c + R * p).transpose();
+    }
+  m.triangles.resize(2 * nx * ny, 3);
+  int f = 0;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const int a = i * (ny + 1) + j, b = a + ny + 1;
+      m.triangles.row(f++) << a, b, b + 1;
+      m.triangles.row(f++) << a, b + 1, a + 1;
+    }
+  return m;
+}
+
+// A closed mesh: an axis box (12 triangles, outward), possibly containing the corner.
+TriangleMesh random_closed_box(std::mt19937_64& rng) {
+  const Eigen::Vector3d c(uniform(rng, -150, 150), uniform(rng, -150, 150), uniform(rng, -150, 150));
+  const Eigen::Vector3d h(uniform(rng, 20, 400), uniform(rng, 20, 400), uniform(rng, 20, 400));
+  TriangleMesh m;
+  m.vertices.resize(8, 3);
+  for (int k = 0; k < 8; ++k)
+    m.vertices.row(k) << c.x() + ((k & 1) ? h.x() : -h.x()), c.y() + ((k & 2) ? h.y() : -h.y()), c.z() + ((k & 4) ? h.z() : -h.z());
+  m.triangles.resize(12, 3);
+  m.triangles << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("covers vs triangle meshes: the box-tree query equals FCL's BVH-BVH distance bit for bit",
+          "[collision3d][fast3]") {
+  auto rng = make_rng(1011);
+  const int cases = test::kSanitized ? 60 : 600;
+  int clear = 0, contact = 0, inside = 0;
+  for (int t = 0; t < cases; ++t) {
+    const CornerPair pair = random_corner(rng);
+    const CornerVolume3& ca = pair.fast;
+    const CornerVolume3& cf = pair.fcl;
+    const double alpha = pair.alpha;
+    std::vector<Shape3> shapes;
+    const int count = int(uniform(rng, 1, 4));
+    for (int k = 0; k < count; ++k) shapes.emplace_back(uniform(rng, 0, 1) < 0.8 ? random_wall(rng) : random_closed_box(rng));
+    INFO("case " << t << " alpha " << alpha << " range " << ca.t_from() << ".." << ca.t_to());
+    for (const Shape3& s : shapes) {
+      const Distance3 a = ca.distance(s), f = cf.distance(s);
+      REQUIRE(a.distance == f.distance);  // the same triangle pairs, the same arithmetic
+      // Clear: the same nearest pair (up to ties). In contact any common point is a witness
+      // (the first intersecting pair found, which depends on the traversal order).
+      if (a.distance > 0) REQUIRE((a.on_obstacle - f.on_obstacle).norm() <= 1e-6 * kL);
+      (a.distance > 0 ? clear : a.distance > -kDw ? contact : inside)++;
+    }
+    // Through the broad phase with bounds (the nearest of several) against FCL's naive loop.
+    const CollisionWorld3 world(shapes);
+    const Distance3 an = world.nearest(ca), fn = world.nearest_naive(cf);
+    if (fn.distance > 0) REQUIRE(an.distance == fn.distance);
+    else REQUIRE(an.distance <= 0);  // nearest() stops at the first contact it finds
+  }
+  INFO("clear " << clear << ", contact " << contact << ", inside a closed mesh " << inside);
+  CHECK(clear > 50);
+  CHECK(contact > 10);
 }
