@@ -23,8 +23,11 @@
 /// Distances are those of the pieces grown by d_w, with swept_volume3.hpp's sign rules
 /// (<= 0: contact; a piece wholly inside a closed mesh is reported at minus its surface
 /// distance). Exact closed forms answer spheres (all pieces), and cylinders / boxes with an axis
-/// normal to a planar piece's plane; everything else goes through FCL (GJK; mesh triangles by
-/// FCL's exact triangle distances), and those answers (exact == false) are lowered by guard()
+/// normal to a planar piece's plane; planar pieces against cylinders at other angles (through
+/// the axis segment) and against triangle meshes (FCL's exact triangle distances without its
+/// BVH-BVH traversal) as swept_volume3.hpp describes; everything else goes through FCL (GJK; a
+/// piece's FCL objects are built on first use). All but the first group's answers (exact ==
+/// false) are lowered by guard()
 /// so that measured GJK errors (tests/cpp/test_motion_sweep3.cpp) cannot make them optimistic:
 ///     true clearance - error_bound() - guard() <= reported <= true clearance.
 ///
@@ -113,8 +116,8 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-/// Nearest obstacle of `world` to the swept body, through the broad phase (FCL's dynamic AABB
-/// tree; every piece starts with the best distance so far as its bound). Stops at the first
+/// Nearest obstacle of `world` to the swept body, through the broad phase (obstacles in order of
+/// their boxes' gap to the piece's; every piece starts with the best distance so far as its bound). Stops at the first
 /// contact found (distance <= 0). With a finite `cutoff`, clearances above it need not be
 /// exact: when nothing is nearer than the cutoff the result is +inf with obstacle -1 (a
 /// decision against a margin needs no more, and the broad phase skips far obstacles sooner).

@@ -22,9 +22,16 @@
 ///
 /// **Exact and FCL paths.** With QueryMethod::Automatic, spheres, cylinders whose axis is normal
 /// to the corner plane and boxes with an edge normal to it are answered by exact closed forms
-/// (a planar distance to the cover, combined with the height above the plane); everything else
-/// goes through FCL (the cover as a BVH triangle mesh, GJK per triangle; triangle meshes by exact
-/// triangle-triangle distances). QueryMethod::Fcl sends every shape through FCL (for
+/// (a planar distance to the cover, combined with the height above the plane). Cylinders at
+/// any other angle are answered through their axis segment S (every cylinder point is within r
+/// of S, so d(cover, cylinder) = d(cover, S) - r exactly when a nearest cover point projects
+/// into the open segment; these answers keep exact = false, so motion clearances still subtract
+/// the GJK guard from them); contact and nearest points over a cap go to FCL. Triangle meshes
+/// are answered by FCL's exact triangle-triangle distance over the pairs of the cover's
+/// triangles and the mesh's (a box tree of the mesh's own triangles prunes them): the same
+/// distances as FCL's BVH-BVH traversal, bit for bit (tests/cpp/test_fast_queries3.cpp), without
+/// building the cover's BVH. Everything else goes through FCL (the cover as a BVH triangle mesh,
+/// built on first use, GJK per triangle). QueryMethod::Fcl sends every shape through FCL (for
 /// cross-checks). FCL's GJK error on curved shapes is measured in tests/cpp/test_collision3d.cpp
 /// and bench/RESULTS.md ("3-D swept volumes (FCL)").
 ///
@@ -198,16 +205,18 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-/// Many obstacles prepared once (FCL objects in a dynamic AABB tree broad phase) for repeated
-/// nearest-obstacle queries of corner bodies.
+/// Many obstacles prepared once (FCL objects, bounding boxes, box trees of the meshes) for
+/// repeated nearest-obstacle queries of corner bodies. The broad phase visits the obstacles in
+/// order of their boxes' gap to the cover's box and stops at the first no nearer than the best
+/// distance so far.
 ///
 /// Threads: immutable after construction; the const queries may run on one shared world (and
 /// shared corners) from many threads at once. They only read the FCL objects: FCL 0.7's
-/// distance/collide take const objects, the broad phase's distance() traverses the tree without
-/// changing it, BVH models are OBBRSS (queried in place; FCL copies only AABB models), its
-/// function tables are C++11 function-local statics (thread-safe initialisation), and every query
-/// keeps its request/result/solver on the stack. tests/cpp/test_threads.cpp checks concurrent
-/// answers against sequential ones.
+/// distance/collide take const objects, BVH models are OBBRSS (queried in place; FCL copies only
+/// AABB models), its function tables are C++11 function-local statics (thread-safe
+/// initialisation), and every query keeps its request/result/solver on the stack; the broad
+/// phase's order lives in per-thread scratch, and a cover's FCL objects are built once under
+/// std::call_once. tests/cpp/test_threads.cpp checks concurrent answers against sequential ones.
 class CollisionWorld3 {
 public:
   /// \throws InvalidArgument naming the index of a degenerate shape
