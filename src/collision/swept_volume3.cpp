@@ -403,6 +403,7 @@ PlanarBody3::PlanarBody3(const CornerFrame3& frame, detail::PlanarCover cover, b
       hull_.row(1) = cover_.polygon.row(1);
       hull_.row(2) = cover_.polygon.row(n - 1);
       pocket_ = cover_.polygon.bottomRows(n - 1);
+      hull3_ = {o, v3(1), v3(n - 1)};
     } else {
       for (const auto& t : triangulate(cover_.polygon)) tris_.push_back({v3(t[0]), v3(t[1]), v3(t[2])});
     }
@@ -728,6 +729,13 @@ Distance3 PlanarBody3::mesh_distance(const Prepared& ob, double bound) const {
         const double gx = std::max({0.0, tlo.x() - box2_[2], box2_[0] - thi.x()});
         const double gy = std::max({0.0, tlo.y() - box2_[3], box2_[1] - thi.y()});
         if (!(std::sqrt(gx * gx + gy * gy + gz * gz) - slack < best)) continue;
+        if (corner_ && tris_.size() > 2) {
+          // A full corner's cover lies in its hull triangle (O, E1(1), E1(0)): one triangle
+          // distance bounds all of the fan's.
+          fcl::Vector3d p, q;
+          const double dh = fcl::detail::TriangleDistance<double>::triDistance(hull3_[0], hull3_[1], hull3_[2], T0, T1, T2, p, q);
+          if (!(dh - slack < best)) continue;
+        }
         for (size_t j = 0; j < tris_.size(); ++j) {
           const Eigen::Vector4d& b = tri_box_[j];
           const double hx = std::max({0.0, tlo.x() - b[2], b[0] - thi.x()});

@@ -168,6 +168,7 @@ private:
   fcl::Transform3d tf_ = fcl::Transform3d::Identity();  // the cover's FCL transform (frame; straight: turned)
   mutable std::unique_ptr<fcl::CollisionObjectd> hull_object_;  // full corners: the hull triangle T
   Points2 hull_, pocket_;
+  std::array<fcl::Vector3d, 3> hull3_{};  // full corners: the hull triangle T in frame coordinates
   // The cover's triangles as FCL's BVH of it holds them (frame coordinates, z = 0), and their
   // planar bounds (x0, y0, x1, y1); the cover's planar bounds.
   std::vector<std::array<fcl::Vector3d, 3>> tris_;
