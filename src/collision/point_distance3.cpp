@@ -134,6 +134,12 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
   auto leaf = [&](const RayTree::Node& nd) {
     for (int k = nd.begin; k < nd.end; ++k) {
       const auto& t = m.dtri[size_t(k)];
+      // The distance to the triangle's plane bounds the distance to it from below; the slack
+      // covers the rounding of the stored normal (well-conditioned triangles only, see
+      // Prepared::dnormal), so no triangle that could be nearer is skipped.
+      const Eigen::Vector3d ap = p - t[0];
+      const double h = std::abs(m.dnormal[size_t(k)].dot(ap)) - 1e-9 * ap.cwiseAbs().sum();
+      if (h > 0 && h * h >= best2) continue;
       const Eigen::Vector3d q = closest_on_triangle(p, t[0], t[1], t[2]);
       const double dq2 = (q - p).squaredNorm();
       if (dq2 < best2) {

@@ -171,6 +171,12 @@ void split_for_distances(Prepared& p) {
   p.dist_tree.build(dv, dt);
   p.dtri.clear();
   for (const int k : p.dist_tree.order) p.dtri.push_back({dv[size_t(dt[size_t(k)][0])], dv[size_t(dt[size_t(k)][1])], dv[size_t(dt[size_t(k)][2])]});
+  p.dnormal.clear();
+  for (const auto& t : p.dtri) {
+    const Eigen::Vector3d e1 = t[1] - t[0], e2 = t[2] - t[0], c = e1.cross(e2);
+    const bool conditioned = c.norm() > 1e-6 * e1.norm() * e2.norm();
+    p.dnormal.push_back(conditioned ? Eigen::Vector3d(c.normalized()) : Eigen::Vector3d::Zero());
+  }
 }
 
 Prepared prepare(Shape3 shape, const std::string& where) {

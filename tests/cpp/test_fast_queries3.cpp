@@ -192,3 +192,23 @@ TEST_CASE("covers vs triangle meshes: the box-tree query equals FCL's BVH-BVH di
   CHECK(clear > 50);
   CHECK(contact > 10);
 }
+
+TEST_CASE("point distances to meshes: the plane-pruned tree query equals the brute force over its triangles bit for bit",
+          "[point3][fast3]") {
+  auto rng = make_rng(1012);
+  for (int m = 0; m < (test::kSanitized ? 4 : 30); ++m) {
+    const TriangleMesh mesh = random_wall(rng);
+    const CollisionWorld3 world({Shape3(mesh)});
+    const detail::Prepared& prep = world.impl().prepared[0];
+    for (int q = 0; q < 60; ++q) {
+      const Eigen::Vector3d p(uniform(rng, -700, 700), uniform(rng, -700, 700), uniform(rng, -700, 700));
+      double brute = std::numeric_limits<double>::infinity();
+      for (const auto& t : prep.dtri) brute = std::min(brute, (detail::closest_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm());
+      REQUIRE(world.point_distance(p, 0).distance == std::sqrt(brute));
+      const double cut = uniform(rng, 0, 400);
+      const Distance3 c = world.nearest_point(p, cut);
+      if (std::sqrt(brute) < cut) REQUIRE(c.distance == std::sqrt(brute));
+      else REQUIRE(c.index == -1);
+    }
+  }
+}

@@ -56,6 +56,9 @@ struct Prepared {
   // triangles (a casing's slivers) would give boxes that overlap almost everywhere. `dtri`
   // holds their corners in the tree's leaf order (contiguous: the queries are memory-bound).
   std::vector<std::array<Eigen::Vector3d, 3>> dtri;
+  // Unit normals of `dtri` (zero for a triangle whose corner angle at vertex 0 is below ~1e-6
+  // rad: its computed normal could be off): the plane distance prunes triangles in the leaves.
+  std::vector<Eigen::Vector3d> dnormal;
   RayTree dist_tree;
   // Triangle meshes: a box tree over the original triangles (`tri` holds their corners in its
   // leaf order) for the cover-to-mesh queries (PlanarBody3::mesh_distance): the triangles FCL's
