@@ -59,6 +59,10 @@ PlannerOptions deterministic(PlannerMethod method, std::uint64_t seed) {
   o.time_limit = 600.0;
   o.reference.time_limit = 600.0;
   o.max_iterations = test::kSanitized ? 3000 : 20000;
+  // Run moves and all, but not the cavity's whole 5000-move budget: the test is about threads
+  // giving the plans of one-by-one planning, and it runs three times (twice beside busy
+  // processes in .ci/test).
+  o.optimize_moves = 600;
   return o;
 }
 

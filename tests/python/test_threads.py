@@ -14,7 +14,9 @@ import hrmplan
 L = 128.5
 # Only iteration limits end these runs (the clock, with 4 threads on a loaded machine, would not be
 # reproducible): the reference planner gets a far time limit as well.
-DETERMINISTIC = dict(time_limit=600.0, reference_time_limit=600.0, max_iterations=20000)
+# (optimize_moves: run moves and all, but not the cavity's whole 5000-move budget; the test is
+# about threads, and .ci/test runs it beside busy processes too)
+DETERMINISTIC = dict(time_limit=600.0, reference_time_limit=600.0, max_iterations=20000, optimize_moves=600)
 
 
 def jobs():
