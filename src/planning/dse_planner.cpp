@@ -192,19 +192,8 @@ struct PlanarSpace : SpaceValues {
   /// L about the new G_k and of radius |G_{k+2} - G_{k+1}| about G_{k+2}, the intersection
   /// nearer the old G_{k+1}.
   bool moved_pair(const V& a, const V& gk, const V& gk1, const V& b, int t, double step, V& nk, V& nk1) const {
-    const double phi = t == 0 ? step : -step;
-    const double r2 = (b - gk1).norm();
-    const V d = gk - a;
-    nk = a + V(std::cos(phi) * d.x() - std::sin(phi) * d.y(), std::sin(phi) * d.x() + std::cos(phi) * d.y());
-    const V e = b - nk;
-    const double D = e.norm();
-    if (!(D > 1e-12 * L) || D > L + r2 || D < std::abs(L - r2)) return false;
-    const double along_e = (L * L - r2 * r2 + D * D) / (2 * D);
-    const double h = std::sqrt(std::max(0.0, L * L - along_e * along_e));
-    const V u = e / D, w(-u.y(), u.x());
-    const V p1 = nk + along_e * u + h * w, p2 = nk + along_e * u - h * w;
-    nk1 = (p1 - gk1).squaredNorm() <= (p2 - gk1).squaredNorm() ? p1 : p2;
-    return true;
+    turn_point(a, gk, gk1, t, step, gk, nk);
+    return reclose(nk, gk1, b, nk1);
   }
 
   /// The turn of move t (the rotation of moved_pair's G_k about G_{k-1} = a) applied to any
