@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <memory>
 
 namespace hrmplan {
 
@@ -246,11 +249,57 @@ double joint_state(const TrajectoryModel& tm, double s, int side, int base_segme
 }
 
 // The quantities a grid point carries, one side of it: for every accelerated quantity (tip,
-// base, the arm joints) f' and f''; the rate cap on x = s_dot^2 from every rate limit.
+// base, the arm joints) f' and f''; the rate cap on x = s_dot^2 from every rate limit. A view
+// into a SidePool (fp null: not evaluated yet); an evaluated state never changes, so grid points
+// and their halves share views freely.
 struct Side {
-  std::vector<double> fp, fpp;  // [tip, base, joints...]
+  const double* fp = nullptr;   // [tip, base, joints...]
+  const double* fpp = nullptr;  // the same order
   double xcap = kInf;
+  explicit operator bool() const { return fp != nullptr; }
 };
+
+// The storage of every state one timing evaluates, in blocks that never move: a grid holds
+// thousands of them (points, both sides of passages, probes), without an allocation each.
+class SidePool {
+public:
+  explicit SidePool(std::size_t quantities) : nq_(quantities) {}
+  std::size_t quantities() const { return nq_; }
+  // Room for one state: f' at [0, nq), f'' at [nq, 2 nq).
+  double* take() {
+    if (blocks_.empty() || used_ == kBlock) {
+      blocks_.push_back(std::make_unique<double[]>(kBlock * 2 * nq_));
+      used_ = 0;
+    }
+    return blocks_.back().get() + 2 * nq_ * used_++;
+  }
+
+private:
+  static constexpr std::size_t kBlock = 256;
+  std::size_t nq_, used_ = 0;
+  std::vector<std::unique_ptr<double[]>> blocks_;
+};
+
+// The same for fixed-size objects: stable addresses, value-initialised, one allocation per block.
+template <class T>
+class BlockPool {
+public:
+  T* take() {
+    if (blocks_.empty() || used_ == kBlock) {
+      blocks_.push_back(std::make_unique<T[]>(kBlock));
+      used_ = 0;
+    }
+    return &blocks_.back()[used_++];
+  }
+
+private:
+  static constexpr std::size_t kBlock = 256;
+  std::size_t used_ = 0;
+  std::vector<std::unique_ptr<T[]>> blocks_;
+};
+
+// The refinement's evaluations inside an interval, at s + k D / 8 (k = 1..7).
+using Probes = std::array<Side, 7>;
 
 struct Limits {
   // Effective (margined) limits, infinity when absent. Order of accelerated quantities: tip,
@@ -263,37 +312,39 @@ struct Evaluator {
   const Limits& lim;
   MotionWork w;
   Eigen::VectorXd len, dlen;
+  SidePool pool;
+  std::size_t nq;  // accelerated quantities: tip, base, the active joints
 
-  Evaluator(const TrajectoryModel& t, const Limits& l) : tm(t), lim(l) {
+  Evaluator(const TrajectoryModel& t, const Limits& l) : tm(t), lim(l), pool(2 + t.active.size()), nq(2 + t.active.size()) {
     len.resize(tm.cables.cables());
     dlen.resize(tm.cables.cables());
   }
 
-  // Fills `out` for the motion at s from one side, with the base on `base_segment`.
-  void eval(double s, int side, int base_segment, Side& out) {
+  // The motion's state at s from one side, with the base on `base_segment`.
+  Side eval(double s, int side, int base_segment) {
     joint_state(tm, s, side, base_segment, w);
     const int na = int(tm.active.size());
-    out.fp.resize(std::size_t(2 + na));
-    out.fpp.resize(std::size_t(2 + na));
-    out.fp[0] = 1;
-    out.fpp[0] = 0;
-    out.fp[1] = w.lambda[0];
-    out.fpp[1] = w.mu[0];
+    double* fp = pool.take();
+    double* fpp = fp + nq;
+    fp[0] = 1;
+    fpp[0] = 0;
+    fp[1] = w.lambda[0];
+    fpp[1] = w.mu[0];
     for (int k = 0; k < na; ++k) {
-      out.fp[std::size_t(2 + k)] = w.dq[tm.active[std::size_t(k)]];
-      out.fpp[std::size_t(2 + k)] = w.ddq[tm.active[std::size_t(k)]];
+      fp[2 + k] = w.dq[tm.active[std::size_t(k)]];
+      fpp[2 + k] = w.ddq[tm.active[std::size_t(k)]];
     }
     double xc = lim.v_tip * lim.v_tip;
     auto cap = [&xc](double v, double f) {
       if (std::isfinite(v) && f != 0) xc = std::min(xc, (v / f) * (v / f));
     };
     cap(lim.v_base, w.lambda[0]);
-    for (int k = 0; k < na; ++k) cap(lim.v_joint, out.fp[std::size_t(2 + k)]);
+    for (int k = 0; k < na; ++k) cap(lim.v_joint, fp[2 + k]);
     if (std::isfinite(lim.v_cable)) {
       tm.cables.length_rates(w.q, w.dq, len, dlen);
       for (Eigen::Index c = 0; c < dlen.size(); ++c) cap(lim.v_cable, dlen[c]);
     }
-    out.xcap = xc;
+    return {fp, fpp, xc};
   }
 
   double accel_limit(int i) const { return i == 0 ? lim.a_tip : i == 1 ? lim.a_base : lim.a_joint; }
@@ -313,19 +364,29 @@ struct GridPoint {
   bool stop = false;  // the base passes a node here: s_dot = 0, then the turn
   int stop_node = -1;
   bool half_after = false;  // the interval that starts here lies in a jump window
-  // The refinement's evaluations inside the interval that starts here, at s + k D / 8 (k = 1..7),
-  // kept across rounds: x changes from round to round, the motion's state does not, and when
-  // the interval is split its halves inherit the states at their own eighth points.
-  std::shared_ptr<std::array<std::optional<Side>, 7>> probes;
-  // The interval's constraints (interval_constraints()), kept while the interval stays: only
-  // the bound K of the next point (the second last line's c) changes between passes.
-  std::vector<Lin> cons;
-  bool cons_valid = false;
+  // The refinement's evaluations inside the interval that starts here (null: none yet), kept
+  // across rounds: x changes from round to round, the motion's state does not, and when the
+  // interval is split its halves inherit the states at their own eighth points.
+  Probes* probes = nullptr;
   // x at both ends when the refinement last passed the interval that starts here (NaN: not yet).
   // Its checks are a function of those two and of states that do not change, so an interval
   // whose ends kept their x passes again and is not re-checked.
   double passed_x0 = std::numeric_limits<double>::quiet_NaN(), passed_x1 = passed_x0;
+  // The passes' last results on the interval that starts here, to skip what cannot have changed
+  // (NaN: none): the backward pass's K here is a function of the interval's constraints and of
+  // the next point's K (memo_k_next -> memo_k); the forward pass's next x of this point's x and
+  // that K (memo_x, memo_xk -> memo_x_next). Reset when the interval is split.
+  double memo_k_next = std::numeric_limits<double>::quiet_NaN(), memo_k = memo_k_next;
+  double memo_x = memo_k_next, memo_xk = memo_k_next, memo_x_next = memo_k_next;
 };
+
+// Bitwise equality (a memo's inputs: -0 and 0 may not give the same bits downstream).
+bool same_bits(double a, double b) {
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
 
 
 // Largest x in [0, xmax] for which some u satisfies all constraints (a 2-variable LP whose
@@ -366,7 +427,8 @@ void interval_constraints(const GridPoint& a, const GridPoint& b, double K, cons
   cs.clear();
   const double D = b.s - a.s;
   const double scale = a.half_after ? 0.5 : 1.0;
-  const std::size_t nqty = a.right.fp.size();
+  const std::size_t nqty = ev.nq;
+  cs.reserve(4 * nqty + 2);
   for (std::size_t i = 0; i < nqty; ++i) {
     const double A = ev.accel_limit(int(i)) * scale;
     if (!std::isfinite(A)) continue;
@@ -578,6 +640,87 @@ struct Passage {
   int node;
 };
 
+// The time-optimal profile of a planar turn in place over its progress p in [0, D], where
+// x = r^2 (r the yaw rate) is bounded by a cap X(p) and |dx/dp| <= 2a (the turn's joint
+// acceleration), with x = 0 at both ends (when a is finite). X is known at the samples P and
+// taken as linear between them (`TurnCap` refines the samples until that holds within the
+// limits' check). The largest admissible x is then the lower envelope of X and of the cones
+// 2a|p - p'| from every sample and from the ends: a forward pass F_k = min(X_k, F_{k-1} + 2a dp)
+// and a backward pass B_k, and on each interval the least of three lines (the chord of X, the
+// forward cone from its start, the backward cone from its end). Returns that envelope's
+// breakpoints (p, x), from 0 to D.
+class TurnProfile {
+public:
+  TurnProfile(const std::vector<double>& P, const std::vector<double>& X, double a) : P_(P), X_(X), a_(a) {
+    const std::size_t n = P.size();
+    F_.assign(n, 0.0);
+    B_.assign(n, 0.0);
+    const bool cone = std::isfinite(a);
+    F_[0] = cone ? 0.0 : X[0];
+    for (std::size_t k = 1; k < n; ++k) F_[k] = cone ? std::min(X[k], F_[k - 1] + 2 * a * (P[k] - P[k - 1])) : X[k];
+    B_[n - 1] = cone ? 0.0 : X[n - 1];
+    for (std::size_t k = n - 1; k-- > 0;) B_[k] = cone ? std::min(X[k], B_[k + 1] + 2 * a * (P[k + 1] - P[k])) : X[k];
+  }
+  // x at p in interval k ([P_k, P_{k+1}]).
+  double at(std::size_t k, double p) const {
+    const double h = P_[k + 1] - P_[k];
+    const double t = h > 0 ? (p - P_[k]) / h : 0.0;
+    const double x0 = X_[k], x1 = X_[k + 1];
+    // (an infinite cap: no rate limit there; the chord is the finite end's)
+    double x = x0 == x1 ? x0 : !std::isfinite(x0) || !std::isfinite(x1) ? std::min(x0, x1) : x0 + t * (x1 - x0);
+    if (std::isfinite(a_)) x = std::min({x, F_[k] + 2 * a_ * (p - P_[k]), B_[k + 1] + 2 * a_ * (P_[k + 1] - p)});
+    return x;
+  }
+  // Where two of interval k's lines cross inside it (at most three, sorted); returns how many.
+  int cuts(std::size_t k, double* out) const {
+    const double p0 = P_[k], p1 = P_[k + 1], h = p1 - p0;
+    int nc = 0;
+    if (!(h > 0) || !std::isfinite(a_)) return 0;
+    // Lines in p: chord X_k + m (p - p0); forward F_k + 2a (p - p0); backward B_{k+1} + 2a (p1 - p).
+    const double m = (X_[k + 1] - X_[k]) / h;
+    auto cut = [&](double pc) {
+      if (pc > p0 && pc < p1) out[nc++] = pc;
+    };
+    if (2 * a_ != m) cut(p0 + (X_[k] - F_[k]) / (2 * a_ - m));              // chord = forward
+    cut(p0 + (B_[k + 1] + 2 * a_ * h - X_[k]) / (m + 2 * a_));              // chord = backward
+    cut(p0 + (B_[k + 1] + 2 * a_ * h - F_[k]) / (4 * a_));                  // forward = backward
+    for (int i = 1; i < nc; ++i)
+      for (int j = i; j > 0 && out[j] < out[j - 1]; --j) std::swap(out[j], out[j - 1]);
+    return nc;
+  }
+  // Does the profile run on interval k's chord anywhere (its ends, its middle, its cuts)?
+  bool on_chord(std::size_t k) const {
+    const double p0 = P_[k], p1 = P_[k + 1];
+    double pts[6] = {p0, p1, 0.5 * (p0 + p1)};
+    const int n = 3 + cuts(k, pts + 3);
+    for (int i = 0; i < n; ++i) {
+      const double t = p1 > p0 ? (pts[i] - p0) / (p1 - p0) : 0.0;
+      const double chord = X_[k] == X_[k + 1] ? X_[k] : X_[k] + t * (X_[k + 1] - X_[k]);
+      if (at(k, pts[i]) >= chord * (1 - 1e-12)) return true;
+    }
+    return false;
+  }
+  // The breakpoints: the samples and, inside each interval, where two of its lines cross.
+  std::vector<std::pair<double, double>> breakpoints() const {
+    std::vector<std::pair<double, double>> out;
+    const std::size_t n = P_.size();
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      out.emplace_back(P_[k], at(k, P_[k]));
+      double c[3];
+      const int nc = cuts(k, c);
+      for (int i = 0; i < nc; ++i) out.emplace_back(c[i], at(k, c[i]));
+    }
+    out.emplace_back(P_[n - 1], at(n - 2, P_[n - 1]));
+    return out;
+  }
+
+private:
+  const std::vector<double>& P_;
+  const std::vector<double>& X_;
+  double a_;
+  std::vector<double> F_, B_;
+};
+
 // The checks both dimensions share, before the motion is built.
 template <class AnyPlan>
 void check_timing_input(const AnyPlan& plan, const std::string& units, const TrajectoryLimits& limits,
@@ -697,13 +840,12 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       }
       return c;
     };
-    Side l, r;
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       const Seed& sd = seeds[i];
       if (!sd.passage || sd.stop) continue;
       const int bl = base_segment_left(sd.s), br = base_segment_right(sd.s);
-      ev.eval(sd.s, -1, bl, l);
-      ev.eval(sd.s, +1, br, r);
+      const Side l = ev.eval(sd.s, -1, bl);
+      const Side r = ev.eval(sd.s, +1, br);
       std::vector<double> jumps(static_cast<std::size_t>(nqty));
       for (int q = 0; q < nqty; ++q) jumps[std::size_t(q)] = std::abs(r.fp[std::size_t(q)] - l.fp[std::size_t(q)]);
       bool jumps_any = false;
@@ -795,23 +937,20 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     g.stop_node = stop_node;
     if (passage || g.stop) {
       const int bl = base_segment_left(s), br = base_segment_right(s);
-      ev.eval(s, -1, bl, g.left);
-      ev.eval(s, +1, br, g.right);
+      g.left = ev.eval(s, -1, bl);
+      g.right = ev.eval(s, +1, br);
       g.base_segment = br;
     } else if (s >= S - tol || s <= tol) {
       // The ends, one-sided: the motion's derivatives jump there when its points sit on bent
       // nodes (a path that ends with its last links on bends), and only the inner side counts.
       const int side = s <= tol ? +1 : -1;
       const int b = side > 0 ? base_segment_right(s) : base_segment_left(s);
-      ev.eval(s, side, b, g.right);
+      g.right = ev.eval(s, side, b);
       g.left = g.right;
       g.base_segment = b;
     } else {
       const int b = base_seg_hint >= 0 ? base_seg_hint : base_segment_right(s);
-      if (known)
-        g.right = *known;
-      else
-        ev.eval(s, 0, b, g.right);
+      g.right = known ? *known : ev.eval(s, 0, b);
       g.left = g.right;
       g.base_segment = b;
     }
@@ -834,31 +973,46 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   set_half();
 
   std::vector<double> K, x;
+  // (Built when needed: the passes' memos skip most intervals.)
+  std::vector<Lin> cons;
   auto constraints_of = [&](std::size_t i, double Kn) -> const std::vector<Lin>& {
-    GridPoint& g = grid[i];
-    if (!g.cons_valid) {
-      interval_constraints(g, grid[i + 1], Kn, ev, g.cons);
-      g.cons_valid = true;
-    }
-    g.cons[g.cons.size() - 2].c = Kn;  // x + 2 D u <= K
-    return g.cons;
+    interval_constraints(grid[i], grid[i + 1], Kn, ev, cons);
+    return cons;
   };
+  BlockPool<Probes> probe_pool;
   auto passes = [&]() {
     const std::size_t N = grid.size();
     K.assign(N, 0.0);
     x.assign(N, 0.0);
     K[N - 1] = 0;
-    for (std::size_t i = N - 1; i-- > 0;) K[i] = max_feasible_x(constraints_of(i, K[i + 1]), grid[i].xcap);
+    for (std::size_t i = N - 1; i-- > 0;) {
+      GridPoint& g = grid[i];
+      if (same_bits(g.memo_k_next, K[i + 1])) {
+        K[i] = g.memo_k;
+        continue;
+      }
+      K[i] = max_feasible_x(constraints_of(i, K[i + 1]), g.xcap);
+      g.memo_k_next = K[i + 1];
+      g.memo_k = K[i];
+    }
     x[0] = 0;
     for (std::size_t i = 0; i + 1 < N; ++i) {
+      GridPoint& g = grid[i];
+      if (same_bits(g.memo_x, x[i]) && same_bits(g.memo_xk, K[i + 1])) {
+        x[i + 1] = g.memo_x_next;
+        continue;
+      }
       const std::vector<Lin>& cs = constraints_of(i, K[i + 1]);
       double hi = kInf;
       for (const Lin& l : cs)
         if (l.beta > 0) hi = std::min(hi, (l.c - l.alpha * x[i]) / l.beta);
-      const double D = grid[i + 1].s - grid[i].s;
+      const double D = grid[i + 1].s - g.s;
       double xn = x[i] + 2 * D * hi;
       xn = std::min(std::max(xn, 0.0), K[i + 1]);
       x[i + 1] = xn;
+      g.memo_x = x[i];
+      g.memo_xk = K[i + 1];
+      g.memo_x_next = xn;
     }
   };
   passes();
@@ -867,8 +1021,9 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   // rates (the backbone inverse, coupled through the links' roll) bend sharply enough between
   // the midpoint and the ends to need the thorough check below (eighth points, cap riding).
   const bool thorough = model->dimension() == 3;
+  std::vector<GridPoint> next;  // the next round's grid (kept: its memory is reused)
   for (int round = 0; round < options.max_refinements; ++round) {
-    std::vector<GridPoint> next;
+    next.clear();
     next.reserve(grid.size() * 2);
     bool split = false;
     for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
@@ -879,12 +1034,12 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         next.push_back(std::move(gi));
         continue;
       }
-      if (!gi.probes) gi.probes = std::make_shared<std::array<std::optional<Side>, 7>>();
-      auto& probes = *gi.probes;
-      auto probe_at = [&](int k) -> const Side& {
-        std::optional<Side>& o = probes[std::size_t(k - 1)];
-        if (!o) ev.eval(a + k * D / 8, 0, gi.base_segment, o.emplace());
-        return *o;
+      if (!gi.probes) gi.probes = probe_pool.take();
+      Probes& probes = *gi.probes;
+      auto probe_at = [&](int k) -> Side {
+        Side& o = probes[std::size_t(k - 1)];
+        if (!o) o = ev.eval(a + k * D / 8, 0, gi.base_segment);
+        return o;
       };
       const double sm = a + 4 * D / 8;
       const double xm = 0.5 * (x[i] + x[i + 1]);
@@ -896,13 +1051,13 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       // Does the evaluated state `sd` at x = s_dot^2 = xq break a limit (beyond the margin)?
       auto breaks = [&](const Side& sd, double xq) {
         if (xq > sd.xcap * (check * check)) return true;
-        for (std::size_t q = 0; q < sd.fp.size(); ++q) {
+        for (std::size_t q = 0; q < ev.nq; ++q) {
           const double A = ev.accel_limit(int(q)) * scale * check;
           if (std::isfinite(A) && std::abs(sd.fp[q] * u + sd.fpp[q] * xq) > A) return true;
         }
         return false;
       };
-      const Side& mid = probe_at(4);
+      const Side mid = probe_at(4);
       bool bad = breaks(mid, xm);
       // Between the midpoint and the ends a rate can peak where neither shows it (a joint rate
       // that rises steeply near a sharp corner in space). In space, on a long interval (over
@@ -916,7 +1071,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         bool rides = xm >= mid.xcap * riding;
         for (int k : {2, 6, 1, 3, 5, 7}) {
           const double xq = x[i] + k * (x[i + 1] - x[i]) / 8;
-          const Side& probe = probe_at(k);
+          const Side probe = probe_at(k);
           rides |= xq >= probe.xcap * riding;
           if ((bad = breaks(probe, xq))) break;
         }
@@ -930,7 +1085,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         const double g00 = 6 * t2 - 6 * tq, g10 = 3 * t2 - 4 * tq + 1, g01 = -6 * t2 + 6 * tq, g11 = 3 * t2 - 2 * tq;
         const Side& l = gi.right;
         const Side& r = grid[i + 1].left;
-        for (std::size_t q = 1; q < l.fp.size() && !bad; ++q) {
+        for (std::size_t q = 1; q < ev.nq && !bad; ++q) {
           const double V = (q == 1 ? lim.v_base : lim.v_joint) * check;
           const double f = h00 * l.fp[q] + h10 * D * l.fpp[q] + h01 * r.fp[q] + h11 * D * r.fpp[q];
           if (std::isfinite(V)) bad = f * f * xq > V * V;
@@ -947,7 +1102,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       // every instant some limit is within a few per cent of tight.
       if (!bad && D > L / 256) {
         double tight = mid.xcap > 0 && std::isfinite(mid.xcap) ? std::sqrt(std::max(xm, 0.0) / mid.xcap) : 0.0;
-        for (std::size_t q = 0; q < mid.fp.size(); ++q) {
+        for (std::size_t q = 0; q < ev.nq; ++q) {
           const double A = ev.accel_limit(int(q)) * scale;
           if (std::isfinite(A) && A > 0) tight = std::max(tight, std::abs(mid.fp[q] * u + mid.fpp[q] * xm) / A);
         }
@@ -957,16 +1112,16 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         split = true;
         GridPoint g = make_point(sm, false, -1, gi.base_segment, &mid);
         g.half_after = gi.half_after;
-        auto left = std::make_shared<std::array<std::optional<Side>, 7>>();
-        auto right = std::make_shared<std::array<std::optional<Side>, 7>>();
+        Probes* left = probe_pool.take();
+        Probes* right = probe_pool.take();
         for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
-          (*left)[2 * j - 1] = std::move(probes[j - 1]);
-          (*right)[2 * j - 1] = std::move(probes[4 + j - 1]);
+          (*left)[2 * j - 1] = probes[j - 1];
+          (*right)[2 * j - 1] = probes[4 + j - 1];
         }
-        g.probes = std::move(right);
-        gi.probes = std::move(left);
-        gi.cons_valid = false;  // the interval is [a, sm] now
+        g.probes = right;
+        gi.probes = left;  // the interval is [a, sm] now
         gi.passed_x0 = gi.passed_x1 = std::numeric_limits<double>::quiet_NaN();
+        gi.memo_k_next = gi.memo_k = gi.memo_x = gi.memo_xk = gi.memo_x_next = std::numeric_limits<double>::quiet_NaN();
         next.push_back(std::move(gi));
         next.push_back(std::move(g));
       } else {
@@ -994,22 +1149,91 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       const int node = g.stop_node;
       const double h0 = heading_of(m, node - 1);
       double dh = 0, rmax = std::min(lim.v_yaw, lim.v_joint), a = lim.a_joint;
+      std::vector<std::pair<double, double>> profile;  // planar: the turn's (progress, x) breakpoints
       if (model->dimension() == 2) {
+        // Only the turn's joint moves (q_j0 = its value before the turn - dh at the heading's
+        // progress), at the yaw rate r: the caps are r <= v_yaw, v_joint and v_cable / |dL/dq_j0|,
+        // its acceleration |r_dot| <= a_joint.
         dh = m.deflection(node);
-        if (std::isfinite(lim.v_cable)) {
-          // Largest |dL/dq_j0| over the turn (q_j0 sweeps from its value before to after).
-          MotionWork& w = ev.w;
-          joint_state(*model, g.s, +1, node, w);
-          Eigen::VectorXd q = w.q;
-          const Eigen::VectorXd unit = Eigen::VectorXd::Unit(q.size(), j0);  // dL/dq_j0 as a rate
-          const double qa = q[j0] + dh;  // before the turn (heading h0)
-          double jmax = 0;
-          for (int k = 0; k <= 64; ++k) {
-            q[j0] = qa - dh * k / 64.0;
-            model->cables.length_rates(q, unit, ev.len, ev.dlen);
-            jmax = std::max(jmax, ev.dlen.cwiseAbs().maxCoeff());
+        const double D = std::abs(dh), sg = dh >= 0 ? 1.0 : -1.0;
+        MotionWork& w = ev.w;
+        joint_state(*model, g.s, +1, node, w);
+        Eigen::VectorXd q = w.q;
+        const Eigen::VectorXd unit = Eigen::VectorXd::Unit(q.size(), j0);  // dL/dq_j0 as a rate
+        const double qa = q[j0] + dh;  // before the turn (heading h0)
+        const double flat = rmax * rmax;
+        auto cap_at = [&](double p) {
+          if (!std::isfinite(lim.v_cable)) return flat;
+          q[j0] = qa - sg * p;
+          model->cables.length_rates(q, unit, ev.len, ev.dlen);
+          const double c = ev.dlen.cwiseAbs().maxCoeff();
+          return c > 0 ? std::min(flat, (lim.v_cable / c) * (lim.v_cable / c)) : flat;
+        };
+        if (D > 0 && (std::isfinite(flat) || std::isfinite(a))) {
+          // Samples of the cap, refined where the profile rides a curved cap: at an interval's
+          // midpoint the chord must be within 1e-3 of the cap (x is linear in the progress on
+          // a piece, so this is how close to the cap the turn runs), and the profile must not
+          // pass the cap beyond the check (half the margin, as on the path).
+          constexpr int kStart = 16;
+          std::vector<double> P, X;
+          for (int k = 0; k <= kStart; ++k) {
+            P.push_back(D * k / kStart);
+            X.push_back(cap_at(P.back()));
           }
-          if (jmax > 0) rmax = std::min(rmax, lim.v_cable / (jmax * 1.01));
+          const double check = (1 - 0.5 * options.margin) / keep + 1e-12;
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          std::vector<double> XM(P.size() - 1, nan);  // the cap at each interval's midpoint (NaN: not yet)
+          for (int round = 0; round < 12 && std::isfinite(lim.v_cable); ++round) {
+            // Every round checks every interval again (with its cached midpoint): a sample added
+            // elsewhere can raise the cones, and with them the profile here.
+            const TurnProfile tp(P, X, a);
+            std::vector<double> P2, X2, XM2;
+            bool split = false;
+            for (std::size_t k = 0; k + 1 < P.size(); ++k) {
+              P2.push_back(P[k]);
+              X2.push_back(X[k]);
+              const double pm = 0.5 * (P[k] + P[k + 1]);
+              if (std::isnan(XM[k])) XM[k] = cap_at(pm);
+              const double Xm = XM[k], chord = 0.5 * (X[k] + X[k + 1]), xm = tp.at(k, pm);
+              // Where the profile runs on the chord, the chord's excess over the cap (at its
+              // middle: a smooth cap's chord departs most there) must stay within the check;
+              // elsewhere the profile itself, at the middle.
+              const bool on = tp.on_chord(k);
+              const bool over = xm > Xm * check * check || (on && chord > Xm * check * check);
+              const bool rides = (on || xm >= 0.99 * std::min(chord, Xm)) && std::abs(chord - Xm) > 1e-3 * Xm;
+              if (!(over || rides) || P[k + 1] - P[k] <= 1e-9 * D) {
+                XM2.push_back(Xm);
+                continue;
+              }
+              split = true;
+              P2.push_back(pm);
+              X2.push_back(Xm);
+              XM2.push_back(nan);
+              XM2.push_back(nan);
+            }
+            P2.push_back(P.back());
+            X2.push_back(X.back());
+            P.swap(P2);
+            X.swap(X2);
+            XM.swap(XM2);
+            if (!split) break;
+          }
+          profile = TurnProfile(P, X, a).breakpoints();
+          // One piece per straight run of the profile (the cruise, each constant acceleration).
+          std::vector<std::pair<double, double>> merged;
+          for (const auto& bp : profile) {
+            if (merged.size() >= 2) {
+              const auto& [p0, x0] = merged[merged.size() - 2];
+              const auto& [p1, x1] = merged.back();
+              const double m1 = (x1 - x0) / (p1 - p0), m2 = (bp.second - x1) / (bp.first - p1);
+              if (p1 > p0 && bp.first > p1 && std::abs(m1 - m2) <= 1e-12 * std::max(std::abs(m1), std::abs(m2)) + 1e-15 * x1) {
+                merged.back() = bp;
+                continue;
+              }
+            }
+            merged.push_back(bp);
+          }
+          profile.swap(merged);
         }
       } else {
         // In space every joint may turn back (how pair 0's bend splits between its angles
@@ -1061,7 +1285,17 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         traj.pieces_.push_back(p);
         t += dur;
       };
-      if (D > 0) {
+      if (!profile.empty()) {
+        // planar: constant yaw acceleration between breakpoints (x = r^2 is linear in progress)
+        for (std::size_t k = 0; k + 1 < profile.size(); ++k) {
+          const auto [pa, xa] = profile[k];
+          const auto [pb, xb] = profile[k + 1];
+          if (!(pb > pa)) continue;
+          const double ra = std::sqrt(std::max(xa, 0.0)), rb = std::sqrt(std::max(xb, 0.0));
+          if (!(ra + rb > 0)) raise("time_parameterize: the turn in place at node ", node, " cannot move (every admissible yaw rate is 0)");
+          push_turn(2 * (pb - pa) / (ra + rb), h0 + sg * pa, sg * ra, sg * (xb - xa) / (2 * (pb - pa)));
+        }
+      } else if (D > 0 && model->dimension() == 3) {
         if (!std::isfinite(rmax) && !std::isfinite(a)) {
           // no limit on the turn: it takes no time (the heading jumps)
         } else if (!std::isfinite(a)) {

@@ -253,7 +253,13 @@ TEMPLATE_TEST_CASE("length_rates equals the lengths and J_L_q q_dot", "[cables]"
   const CableKinematics<S> ck(CableLayout::paper(), 8);
   std::mt19937 rng(43);
   for (int t = 0; t < 50; ++t) {
-    const Vec q = random_q(rng, 16, 0.9).cast<S>(), qd = random_q(rng, 16, 0.5).cast<S>();
+    const Vec q = random_q(rng, 16, 0.9).cast<S>();
+    Vec qd = random_q(rng, 16, 0.5).cast<S>();
+    // Some joints at rest (the kernel skips their terms): a planar arm's yaw joints, every
+    // other joint, one whole pair.
+    if (t % 4 == 1) for (int j = 1; j < 16; j += 2) qd[j] = 0;
+    if (t % 4 == 2) for (int j = 0; j < 16; j += 3) qd[j] = 0;
+    if (t % 4 == 3) qd[4] = qd[5] = 0;
     Mat J(24, 16);
     ck.jacobian(q, J);
     const Vec want = J * qd;

@@ -134,6 +134,86 @@ TEST_CASE("time_parameterize: every sample within every limit, rate changes with
   }
 }
 
+TEST_CASE("time_parameterize: a turn in place under a cable cap that varies along it is time-optimal", "[trajectory]") {
+  // A cable limit low enough to bind on the turn: the turn's joint (pair 0's pitch) drives every
+  // cable, at |dL/dq| that changes with the joint angle, so the yaw rate cap varies along the turn.
+  for (double turn : {0.9, -1.3}) {
+    CAPTURE(turn);
+    const Plan plan = corner_plan(2, turn, 10);
+    TrajectoryLimits lim;
+    lim.tip_speed = 100;
+    lim.tip_acceleration = 200;
+    lim.base_yaw_rate = 0.5;
+    lim.joint_rate = 0.5;
+    lim.joint_acceleration = 2;
+    lim.cable_rate = 9;
+    const Trajectory tr = time_parameterize(plan, lim);  // (the default margin: 1e-4)
+    // The turn: its pieces and its duration.
+    double t0 = -1, t1 = -1;
+    for (std::size_t i = 0; i < tr.pieces().size(); ++i) {
+      const auto& p = tr.pieces()[i];
+      if (!p.turn) continue;
+      if (t0 < 0) t0 = p.t0;
+      t1 = i + 1 < tr.pieces().size() ? tr.pieces()[i + 1].t0 : tr.duration();
+    }
+    REQUIRE(t0 >= 0);
+    const TrajectorySample before = tr.sample(t0), after = tr.sample(t1);
+    const Hrmd arm = arm_model_for(plan.robot);
+    const CableKinematicsd cables(arm.cables(), arm.universal_joints());
+    const int j0 = arm.pitch_joint(0);
+    const double D = std::abs(turn), sg = turn > 0 ? 1.0 : -1.0;
+    CHECK(after.arm_joints[j0] == Approx(before.arm_joints[j0] - turn).margin(1e-12));
+    // Independent: a dense grid over the turn's progress, the cap min(yaw, joint, cable / |dL/dq|)^2
+    // at every point, forward and backward passes at the joint acceleration, x linear between.
+    const int N = 20000;
+    std::vector<double> X(N + 1);
+    Eigen::VectorXd q = before.arm_joints, len(cables.cables()), dlen(cables.cables());
+    const Eigen::VectorXd unit = Eigen::VectorXd::Unit(q.size(), j0);
+    double cmin = 1e300, cmax = 0;
+    for (int k = 0; k <= N; ++k) {
+      q[j0] = before.arm_joints[j0] - sg * D * k / N;
+      cables.length_rates(q, unit, len, dlen);
+      const double c = dlen.cwiseAbs().maxCoeff();
+      cmin = std::min(cmin, c), cmax = std::max(cmax, c);
+      const double r = std::min(0.5, 9 / c);
+      X[k] = r * r;
+    }
+    REQUIRE(9 / cmax < 0.5);       // the cable binds somewhere on the turn
+    REQUIRE(cmax > 1.05 * cmin);   // and its cap varies
+    std::vector<double> F(N + 1), B(N + 1);
+    const double dp = D / N, a = 2;
+    F[0] = 0;
+    for (int k = 1; k <= N; ++k) F[k] = std::min(X[k], F[k - 1] + 2 * a * dp);
+    B[N] = 0;
+    for (int k = N; k-- > 0;) B[k] = std::min(X[k], B[k + 1] + 2 * a * dp);
+    double brute = 0;
+    for (int k = 0; k < N; ++k) brute += 2 * dp / (std::sqrt(std::min(F[k], B[k])) + std::sqrt(std::min(F[k + 1], B[k + 1])));
+    CHECK((t1 - t0) == Approx(brute).epsilon(2e-4));
+    // The previous timing cruised at the cap of the worst angle (a trapezoid at 9 / cmax): slower.
+    const double rp = std::min(9 / cmax, std::sqrt(D * a));
+    const double trapezoid = rp / a + D / rp;
+    CHECK((t1 - t0) < 0.97 * trapezoid);
+    // Every limit at dense instants of the turn, and some limit tight (within 2 %) at each.
+    TrajectorySample s, sp, sm;
+    const double h = 1e-6;
+    for (int k = 1; k < 2000; ++k) {
+      const double t = t0 + (t1 - t0) * k / 2000;
+      tr.sample(t, s);
+      tr.sample(t + h, sp);
+      tr.sample(t - h, sm);
+      CAPTURE(t);
+      const double yaw = std::abs(s.base_velocity[1]);
+      CHECK(yaw <= 0.5 * (1 + 1e-9));
+      CHECK(max_abs(s.arm_joint_rates) <= 0.5 * (1 + 1e-9));
+      CHECK(max_abs(s.cable_rates) <= 9 * (1 + 1e-7));
+      const double acc = max_abs(sp.arm_joint_rates - sm.arm_joint_rates) / (2 * h);
+      CHECK(acc <= 2 * (1 + 1e-4));
+      const double tight = std::max({yaw / 0.5, max_abs(s.cable_rates) / 9, acc / 2});
+      CHECK(tight > 0.98);
+    }
+  }
+}
+
 TEST_CASE("Trajectory::sample: the motion at s(t) is the plan's motion", "[trajectory]") {
   const Plan plan = corner_plan(2, 0.8, 10);
   const Trajectory tr = time_parameterize(plan);

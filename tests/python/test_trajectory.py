@@ -125,10 +125,6 @@ def test_optimality_one_limit_tight_at_each_sample(corner):
         acc = [abs(hi["s_dot"] - lo["s_dot"]) / (2 * h) / lim.tip_acceleration,
                abs(hi["base_velocity"][0] - lo["base_velocity"][0]) / (2 * h) / lim.base_acceleration,
                np.abs(hi["arm_joint_rates"] - lo["arm_joint_rates"]).max() / (2 * h) / lim.joint_acceleration]
-        if mid["base_velocity"][1] != 0:
-            # Known gap: a turn in place cruises at one yaw rate (the cable rate at the turn's
-            # worst joint angle), so its cable limit is tight only there (not time-optimal yet).
-            continue
         if np.min(np.abs(passages - mid["s"])) < 1e-3 * L:
             continue  # the jump rule's s_dot cap binds here (formats.md: "or the jump rule")
         near = np.min(np.abs(passages - mid["s"])) < 1.0

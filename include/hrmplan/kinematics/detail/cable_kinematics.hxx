@@ -275,10 +275,15 @@ void CableKinematics<Scalar>::length_rates_kernel(const Scalar* q, const Scalar*
         const Arr Lk = poly(co.c).max(Scalar(0)).sqrt();
         const Arr twoL = Scalar(2) * Lk;
         // dL = d(L^2) / (2 L), clamped to the holes' speed; no derivative where the holes meet.
-        const Arr d1 = (Lk > Scalar(0)).select((poly(co.dm) / twoL).max(-bound).min(bound), Scalar(0));
-        const Arr d2 = (Lk > Scalar(0)).select((poly(co.dn) / twoL).max(-bound).min(bound), Scalar(0));
+        auto rate_of = [&](const Scalar* dpoly) {
+          return (Lk > Scalar(0)).select((poly(dpoly) / twoL).max(-bound).min(bound), Scalar(0));
+        };
         L.segment(b, n) += Lk;
-        R.segment(b, n) += d1 * r0 + d2 * r1;
+        // An angle at rest adds a zero term: skipped (a planar arm's yaw joints), which changes
+        // at most the sign of a rate that is zero.
+        if (r0 != Scalar(0) && r1 != Scalar(0)) R.segment(b, n) += rate_of(co.dm) * r0 + rate_of(co.dn) * r1;
+        else if (r0 != Scalar(0)) R.segment(b, n) += rate_of(co.dm) * r0;
+        else if (r1 != Scalar(0)) R.segment(b, n) += rate_of(co.dn) * r1;
       }
   }
 }
