@@ -53,6 +53,7 @@ double cross2(double ax, double ay, double bx, double by) { return ax * by - ay 
 
 // Wraps an angle to (-pi, pi].
 double wrap(double a) {
+  if (a > -M_PI && a <= M_PI) return a;  // remainder's quotient rounds to 0 there: a itself
   a = std::remainder(a, 2 * M_PI);
   return a <= -M_PI ? a + 2 * M_PI : a;
 }
@@ -236,14 +237,15 @@ void spatial_joint_state(const TrajectoryModel& tm, double heading, bool turn, M
 // The motion's backbone derivatives at s and the arm joints with theirs (w), with the base on
 // `base_segment`; returns the base heading.
 double joint_state(const TrajectoryModel& tm, double s, int side, int base_segment, MotionWork& w) {
+  // (base_segment < 0: the one the motion picks from `side`.)
   if (tm.motion3) {
     motion_derivatives(*tm.motion3, s, side, base_segment, w);
-    const double h = heading_of(*tm.motion3, base_segment);
+    const double h = heading_of(*tm.motion3, base_segment >= 0 ? base_segment : int(w.seg[0]));
     spatial_joint_state(tm, h, false, w);
     return h;
   }
   motion_derivatives(*tm.motion, s, side, base_segment, w);
-  const double h = heading_of(*tm.motion, base_segment);
+  const double h = heading_of(*tm.motion, base_segment >= 0 ? base_segment : int(w.seg[0]));
   planar_joint_state(tm, h, w);
   return h;
 }
@@ -424,25 +426,26 @@ double max_feasible_x(const std::vector<Lin>& cs, double xmax) {
 // Constraints of interval i: the acceleration limits at both of its ends, x_{i+1} in [0, K].
 void interval_constraints(const GridPoint& a, const GridPoint& b, double K, const Evaluator& ev,
                           std::vector<Lin>& cs) {
-  cs.clear();
   const double D = b.s - a.s;
   const double scale = a.half_after ? 0.5 : 1.0;
   const std::size_t nqty = ev.nq;
-  cs.reserve(4 * nqty + 2);
+  cs.resize(4 * nqty + 2);  // (written in place: this runs for every pass that misses its memo)
+  Lin* o = cs.data();
   for (std::size_t i = 0; i < nqty; ++i) {
     const double A = ev.accel_limit(int(i)) * scale;
     if (!std::isfinite(A)) continue;
     // start: f'_L u + f''_L x in [-A, A]
     const double f1 = a.right.fp[i], f2 = a.right.fpp[i];
-    cs.push_back({f2, f1, A});
-    cs.push_back({-f2, -f1, A});
+    *o++ = {f2, f1, A};
+    *o++ = {-f2, -f1, A};
     // end: f'_R u + f''_R (x + 2 D u)
     const double g1 = b.left.fp[i] + 2 * D * b.left.fpp[i], g2 = b.left.fpp[i];
-    cs.push_back({g2, g1, A});
-    cs.push_back({-g2, -g1, A});
+    *o++ = {g2, g1, A};
+    *o++ = {-g2, -g1, A};
   }
-  cs.push_back({1, 2 * D, K});   // x + 2 D u <= K
-  cs.push_back({-1, -2 * D, 0}); // x + 2 D u >= 0
+  *o++ = {1, 2 * D, K};   // x + 2 D u <= K
+  *o++ = {-1, -2 * D, 0}; // x + 2 D u >= 0
+  cs.resize(std::size_t(o - cs.data()));
 }
 
 }  // namespace
@@ -814,12 +817,17 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     motion_derivatives(m, s, +1, -1, w);
     return int(w.seg[0]);
   };
-  auto base_segment_left = [&](double s) {
-    MotionWork& w = ev.w;
-    motion_derivatives(m, s, -1, -1, w);
-    return int(w.seg[0]);
-  };
   (void)base_seg_at;
+
+  // Both sides of each (non-stop) passage, evaluated once for the jump clusters and kept for the
+  // grid. (A side evaluated with the base's segment left free picks the segment that side's
+  // base_segment_left/right would give: the same state, bit for bit.)
+  struct PassageSides {
+    double s;
+    Side left, right;
+    int base_right;
+  };
+  std::vector<PassageSides> passage_sides;  // sorted by s (the seeds are)
 
   // Jump clusters (non-stop passages): cap on s_dot so that each accelerated quantity's summed
   // jumps are <= half its limit x period, and the window where the acceleration limits halve.
@@ -843,9 +851,9 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       const Seed& sd = seeds[i];
       if (!sd.passage || sd.stop) continue;
-      const int bl = base_segment_left(sd.s), br = base_segment_right(sd.s);
-      const Side l = ev.eval(sd.s, -1, bl);
-      const Side r = ev.eval(sd.s, +1, br);
+      const Side l = ev.eval(sd.s, -1, -1);
+      const Side r = ev.eval(sd.s, +1, -1);
+      passage_sides.push_back({sd.s, l, r, int(ev.w.seg[0])});
       std::vector<double> jumps(static_cast<std::size_t>(nqty));
       for (int q = 0; q < nqty; ++q) jumps[std::size_t(q)] = std::abs(r.fp[std::size_t(q)] - l.fp[std::size_t(q)]);
       bool jumps_any = false;
@@ -936,23 +944,38 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     g.stop = stop_node >= 0;
     g.stop_node = stop_node;
     if (passage || g.stop) {
-      const int bl = base_segment_left(s), br = base_segment_right(s);
-      g.left = ev.eval(s, -1, bl);
-      g.right = ev.eval(s, +1, br);
-      g.base_segment = br;
+      const auto it = std::lower_bound(passage_sides.begin(), passage_sides.end(), s,
+                                       [](const PassageSides& p, double v) { return p.s < v; });
+      if (it != passage_sides.end() && it->s == s) {
+        g.left = it->left;
+        g.right = it->right;
+        g.base_segment = it->base_right;
+      } else {
+        g.left = ev.eval(s, -1, -1);
+        g.right = ev.eval(s, +1, -1);
+        g.base_segment = int(ev.w.seg[0]);
+      }
     } else if (s >= S - tol || s <= tol) {
       // The ends, one-sided: the motion's derivatives jump there when its points sit on bent
       // nodes (a path that ends with its last links on bends), and only the inner side counts.
-      const int side = s <= tol ? +1 : -1;
-      const int b = side > 0 ? base_segment_right(s) : base_segment_left(s);
-      g.right = ev.eval(s, side, b);
+      g.right = ev.eval(s, s <= tol ? +1 : -1, -1);
       g.left = g.right;
-      g.base_segment = b;
-    } else {
+      g.base_segment = int(ev.w.seg[0]);
+    } else if (known || base_seg_hint >= 0) {
       const int b = base_seg_hint >= 0 ? base_seg_hint : base_segment_right(s);
       g.right = known ? *known : ev.eval(s, 0, b);
       g.left = g.right;
       g.base_segment = b;
+    } else {
+      // Away from passages: the state from the right with the base's segment free is the
+      // two-sided one (side 0, the base on base_segment_right) whenever no point's segment
+      // depended on the side, which holds unless a point lies within 1e-9 L of a node.
+      g.right = ev.eval(s, +1, -1);
+      g.base_segment = int(ev.w.seg[0]);
+      bool one_way = true;
+      for (Eigen::Index k = 0; k < ev.w.seg.size() && one_way; ++k) one_way = ev.w.seg[k] == m.segment_at(ev.w.arc[k]);
+      if (!one_way) g.right = ev.eval(s, 0, g.base_segment);
+      g.left = g.right;
     }
     double xc = std::min(g.left.xcap, g.right.xcap);
     const double wc = std::min(window_cap(s), passage_cap(s));
