@@ -985,8 +985,11 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     return g;
   };
 
-  std::vector<GridPoint> grid;
-  grid.reserve(grid_s.size());
+  // Refinement grows the grid about fivefold (splits near the passages): room for eight times
+  // the seeds in both buffers, so no round moves the points again.
+  std::vector<GridPoint> grid, next;
+  grid.reserve(8 * grid_s.size());
+  next.reserve(8 * grid_s.size());
   for (std::size_t i = 0; i < grid_s.size(); ++i) {
     grid.push_back(make_point(grid_s[i], grid_passage[i], grid_stop[i], -1));
   }
@@ -1044,7 +1047,6 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   // rates (the backbone inverse, coupled through the links' roll) bend sharply enough between
   // the midpoint and the ends to need the thorough check below (eighth points, cap riding).
   const bool thorough = model->dimension() == 3;
-  std::vector<GridPoint> next;  // the next round's grid (kept: its memory is reused)
   for (int round = 0; round < options.max_refinements; ++round) {
     next.clear();
     next.reserve(grid.size() * 2);

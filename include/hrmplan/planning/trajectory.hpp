@@ -43,7 +43,15 @@
 /// - The base turns in place: where the base point passes a node the heading would jump by the
 ///   node deflection. There s_dot = 0 and the trajectory turns the base (yaw rate r) while pair 0's
 ///   pitch joint turns back at -r, so the backbone stays put: r within base_yaw_rate, joint_rate and
-///   cable_rate, r_dot within joint_acceleration.
+///   cable_rate, r_dot within joint_acceleration. In the plane the turn is time-optimal: x = r^2
+///   over the heading's progress p is the largest function below the rate cap X(p) (the cable
+///   cap changes with the turning joint's angle) with |dx/dp| <= 2 joint_acceleration and x = 0 at
+///   both ends, i.e. the lower envelope of X and of the acceleration cones from every point; X is
+///   sampled and refined where the profile rides it (the chord within 1e-3 of X at the midpoint
+///   and, where the profile runs on the chord, within the check's half margin), and the pieces
+///   between the envelope's breakpoints have constant yaw acceleration. In space (below) the
+///   turn cruises at one yaw rate bounded over the whole turn (tight when the yaw rate limit
+///   binds, as it does for the bundled 3-D plans under the defaults).
 ///
 /// ## Dimensions
 /// The s-derivative machinery (detail::motion_derivatives) is written on the motion's public API
