@@ -448,6 +448,118 @@ void interval_constraints(const GridPoint& a, const GridPoint& b, double K, cons
   cs.resize(std::size_t(o - cs.data()));
 }
 
+// A TOPP over a turn in place in space: the heading's progress p in [0, D] takes the place of s
+// (x = p_dot^2), with the states `side_at(p)` (f' and f'' of the joints with respect to p, the
+// rate cap from the yaw, joint and cable limits), the path's interval constraints and passes on a
+// grid over p, refined like the path's: an interval is split where its middle or quarter points
+// break a limit beyond the check, or where its middle keeps more than 2 % below every limit.
+// Returns the profile (p, x), x linear in p between its points (constant yaw acceleration).
+template <class SideAt>
+std::vector<std::pair<double, double>> turn_topp(double D, SideAt&& side_at, const Evaluator& ev, double check,
+                                                 int rounds) {
+  constexpr int kStart = 32;
+  BlockPool<Probes> probe_pool;
+  auto point = [&](double p, const Side& sd) {
+    GridPoint g;
+    g.s = p;
+    g.left = g.right = sd;
+    g.xcap = (p <= 0 || p >= D) ? 0.0 : sd.xcap;
+    g.base_segment = 0;
+    return g;
+  };
+  std::vector<GridPoint> pts, next;
+  for (int k = 0; k <= kStart; ++k) {
+    const double p = k == kStart ? D : D * k / kStart;
+    pts.push_back(point(p, side_at(p)));
+  }
+  std::vector<double> K, x;
+  std::vector<Lin> cons;
+  auto passes = [&]() {
+    const std::size_t N = pts.size();
+    K.assign(N, 0.0);
+    x.assign(N, 0.0);
+    for (std::size_t i = N - 1; i-- > 0;) {
+      interval_constraints(pts[i], pts[i + 1], K[i + 1], ev, cons);
+      K[i] = max_feasible_x(cons, pts[i].xcap);
+    }
+    for (std::size_t i = 0; i + 1 < N; ++i) {
+      interval_constraints(pts[i], pts[i + 1], K[i + 1], ev, cons);
+      double hi = kInf;
+      for (const Lin& l : cons)
+        if (l.beta > 0) hi = std::min(hi, (l.c - l.alpha * x[i]) / l.beta);
+      const double dp = pts[i + 1].s - pts[i].s;
+      x[i + 1] = std::min(std::max(x[i] + 2 * dp * hi, 0.0), K[i + 1]);
+    }
+  };
+  passes();
+  for (int round = 0; round < rounds; ++round) {
+    next.clear();
+    bool split = false;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      GridPoint& gi = pts[i];
+      const double a = gi.s, dp = pts[i + 1].s - a;
+      if (dp <= 1e-9 * D || (gi.passed_x0 == x[i] && gi.passed_x1 == x[i + 1])) {
+        next.push_back(gi);
+        continue;
+      }
+      if (!gi.probes) gi.probes = probe_pool.take();
+      Probes& pr = *gi.probes;
+      auto probe = [&](int k) {  // at a + k dp / 8
+        if (!pr[std::size_t(k - 1)]) pr[std::size_t(k - 1)] = side_at(a + k * dp / 8);
+        return pr[std::size_t(k - 1)];
+      };
+      const double u = (x[i + 1] - x[i]) / (2 * dp);
+      bool bad = false;
+      for (int k : {4, 2, 6}) {
+        const Side sd = probe(k);
+        const double xq = x[i] + k * (x[i + 1] - x[i]) / 8;
+        bad = xq > sd.xcap * check * check;
+        for (std::size_t q = 0; q < ev.nq && !bad; ++q) {
+          const double A = ev.accel_limit(int(q)) * check;
+          bad = std::isfinite(A) && std::abs(sd.fp[q] * u + sd.fpp[q] * xq) > A;
+        }
+        if (bad) break;
+      }
+      if (!bad && dp > D / 512) {
+        const Side mid = probe(4);
+        const double xm = 0.5 * (x[i] + x[i + 1]);
+        double tight = mid.xcap > 0 && std::isfinite(mid.xcap) ? std::sqrt(std::max(xm, 0.0) / mid.xcap) : 0.0;
+        for (std::size_t q = 0; q < ev.nq; ++q) {
+          const double A = ev.accel_limit(int(q));
+          if (std::isfinite(A) && A > 0) tight = std::max(tight, std::abs(mid.fp[q] * u + mid.fpp[q] * xm) / A);
+        }
+        bad = tight < kTightEnough;
+      }
+      if (!bad) {
+        gi.passed_x0 = x[i];
+        gi.passed_x1 = x[i + 1];
+        next.push_back(gi);
+        continue;
+      }
+      split = true;
+      GridPoint g = point(a + dp / 2, probe(4));
+      Probes* left = probe_pool.take();
+      Probes* right = probe_pool.take();
+      for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
+        (*left)[2 * j - 1] = pr[j - 1];
+        (*right)[2 * j - 1] = pr[4 + j - 1];
+      }
+      g.probes = right;
+      gi.probes = left;
+      gi.passed_x0 = gi.passed_x1 = std::numeric_limits<double>::quiet_NaN();
+      next.push_back(gi);
+      next.push_back(g);
+    }
+    next.push_back(pts.back());
+    pts.swap(next);
+    if (!split) break;
+    passes();
+  }
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t i = 0; i < pts.size(); ++i) out.emplace_back(pts[i].s, x[i]);
+  return out;
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -1293,6 +1405,44 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         if (std::isfinite(a)) {
           if (G2 > 0) rmax = std::min(rmax, std::sqrt(0.5 * a / G2));
           a = G1 > 0 ? (a - G2 * rmax * rmax) / G1 : kInf;
+        }
+        // That cruise at one bounded rate is exact where the yaw rate binds all along (the
+        // bundled plans under the defaults); where a joint or cable limit binds, the TOPP over
+        // the heading follows the caps as they change along the turn. The shorter one is kept
+        // (both keep every limit).
+        const double D3 = std::abs(dh), sg3 = dh >= 0 ? 1.0 : -1.0;
+        if (D3 > 0 && std::isfinite(a) && std::isfinite(rmax)) {
+          const double rp = std::min(rmax, std::sqrt(D3 * a));
+          const double trapezoid = rp / a + D3 / rp;
+          auto side_at = [&](double p) {
+            motion_derivatives(m, g.s, +1, node, w);
+            spatial_joint_state(*model, h0 + sg3 * p, true, w);
+            double* fp = ev.pool.take();
+            double* fpp = fp + ev.nq;
+            fp[0] = fpp[0] = fp[1] = fpp[1] = 0;  // the tip and the base stand still
+            double xc = lim.v_yaw * lim.v_yaw;
+            auto cap = [&xc](double v, double f) {
+              if (std::isfinite(v) && f != 0) xc = std::min(xc, (v / f) * (v / f));
+            };
+            for (std::size_t k = 0; k < model->active.size(); ++k) {
+              fp[2 + k] = sg3 * w.dq[model->active[k]];  // d/dp = sg d/dh, d2/dp2 = d2/dh2
+              fpp[2 + k] = w.ddq[model->active[k]];
+              cap(lim.v_joint, fp[2 + k]);
+            }
+            if (std::isfinite(lim.v_cable)) {
+              model->cables.length_rates(w.q, w.dq, ev.len, ev.dlen);
+              for (Eigen::Index c = 0; c < ev.dlen.size(); ++c) cap(lim.v_cable, ev.dlen[c]);
+            }
+            return Side{fp, fpp, xc};
+          };
+          const double check = (1 - 0.5 * options.margin) / keep + 1e-12;
+          auto topp = turn_topp(D3, side_at, ev, check, 12);
+          double dur = 0;
+          for (std::size_t k = 0; k + 1 < topp.size(); ++k) {
+            const double ra = std::sqrt(std::max(topp[k].second, 0.0)), rb = std::sqrt(std::max(topp[k + 1].second, 0.0));
+            dur += ra + rb > 0 ? 2 * (topp[k + 1].first - topp[k].first) / (ra + rb) : kInf;
+          }
+          if (dur < trapezoid * (1 - 1e-9)) profile.swap(topp);
         }
       }
       const double D = std::abs(dh);

@@ -155,6 +155,46 @@ TEST_CASE("time_parameterize 3-D: every sample within every limit, motion at s(t
   }
 }
 
+TEST_CASE("time_parameterize 3-D: a turn in place where joint and cable limits bind is time-optimal", "[trajectory]") {
+  // Joint and cable limits below the yaw limit: in space every joint may turn back during the
+  // turn at |dq/dh| that changes along it, so a cruise at one bounded rate would be slow; the
+  // heading's TOPP keeps some limit tight at every instant of the turn, and every limit holds.
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> yaw(-0.9, 0.9), pitch(-0.8, 0.8), turn(-1.2, 1.2);
+  int turn_samples = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<std::pair<double, double>> bends;
+    for (int i = 0; i < 5; ++i) bends.push_back({yaw(rng), pitch(rng)});
+    const Plan3 plan = spatial_plan(turn(rng), bends, 30.0);
+    CAPTURE(trial);
+    TrajectoryLimits lim = TrajectoryLimits::defaults();
+    lim.joint_rate = 0.3;
+    lim.cable_rate = 6;
+    const Trajectory tr = time_parameterize(plan, lim);
+    TrajectorySample s, sp, sm;
+    const double h = 1e-6, T = lim.control_period;
+    for (double t = 0; t < tr.duration(); t += T) {
+      tr.sample(t, s);
+      if (s.base_velocity[1] == 0) continue;
+      tr.sample(t + h, sp);
+      tr.sample(t - h, sm);
+      if (sp.base_velocity[1] == 0 || sm.base_velocity[1] == 0) continue;  // the turn's ends
+      CAPTURE(t);
+      const double yaw_rate = std::abs(s.base_velocity[1]), jr = max_abs(s.arm_joint_rates), cr = max_abs(s.cable_rates);
+      const double acc = max_abs(sp.arm_joint_rates - sm.arm_joint_rates) / (2 * h);
+      CHECK(yaw_rate <= *lim.base_yaw_rate * (1 + 1e-9));
+      CHECK(jr <= *lim.joint_rate * (1 + 1e-9));
+      CHECK(cr <= *lim.cable_rate * (1 + 1e-9));
+      CHECK(acc <= *lim.joint_acceleration * (1 + 1e-4));
+      const double tight = std::max({yaw_rate / *lim.base_yaw_rate, jr / *lim.joint_rate, cr / *lim.cable_rate,
+                                     acc / *lim.joint_acceleration});
+      CHECK(tight > 0.95);
+      ++turn_samples;
+    }
+  }
+  CHECK(turn_samples > 1000);
+}
+
 TEST_CASE("time_parameterize 3-D: a plan in its base plane is timed as the planar plan", "[trajectory]") {
   // In the base plane the yaw joints take the planar angles: without cable limits (the cables
   // of a yaw and of a pitch bend differ) the timing is the planar one.

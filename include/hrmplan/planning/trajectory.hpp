@@ -49,9 +49,12 @@
 ///   both ends, i.e. the lower envelope of X and of the acceleration cones from every point; X is
 ///   sampled and refined where the profile rides it (the chord within 1e-3 of X at the midpoint
 ///   and, where the profile runs on the chord, within the check's half margin), and the pieces
-///   between the envelope's breakpoints have constant yaw acceleration. In space (below) the
-///   turn cruises at one yaw rate bounded over the whole turn (tight when the yaw rate limit
-///   binds, as it does for the bundled 3-D plans under the defaults).
+///   between the envelope's breakpoints have constant yaw acceleration. In space every joint may
+///   change during the turn (f' = dq/dh, f'' = d2q/dh2 vary along it): the turn is a TOPP over
+///   the heading's progress with the path's constraints, passes and refinement (middle and
+///   quarter points checked), kept where it beats a cruise at one rate bounded over the whole
+///   turn (which is exact when the yaw rate binds all along: the bundled 3-D plans under the
+///   defaults).
 ///
 /// ## Dimensions
 /// The s-derivative machinery (detail::motion_derivatives) is written on the motion's public API
