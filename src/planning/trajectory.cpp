@@ -382,6 +382,23 @@ struct GridPoint {
   double memo_x = memo_k_next, memo_xk = memo_k_next, memo_x_next = memo_k_next;
 };
 
+// Halves an interval's probes at its new midpoint g: the left half (gi) gets the old k = 1..3 at
+// its even eighths, the right half (g) the old k = 5..7; both halves are checked again.
+void split_probes(GridPoint& gi, GridPoint& g, BlockPool<Probes>& pool) {
+  const Probes& old = *gi.probes;
+  Probes* left = pool.take();
+  Probes* right = pool.take();
+  for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
+    (*left)[2 * j - 1] = old[j - 1];
+    (*right)[2 * j - 1] = old[4 + j - 1];
+  }
+  g.probes = right;
+  gi.probes = left;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  gi.passed_x0 = gi.passed_x1 = nan;
+  gi.memo_k_next = gi.memo_k = gi.memo_x = gi.memo_xk = gi.memo_x_next = nan;
+}
+
 // Bitwise equality (a memo's inputs: -0 and 0 may not give the same bits downstream).
 bool same_bits(double a, double b) {
   std::uint64_t x, y;
@@ -538,15 +555,7 @@ std::vector<std::pair<double, double>> turn_topp(double D, SideAt&& side_at, con
       }
       split = true;
       GridPoint g = point(a + dp / 2, probe(4));
-      Probes* left = probe_pool.take();
-      Probes* right = probe_pool.take();
-      for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
-        (*left)[2 * j - 1] = pr[j - 1];
-        (*right)[2 * j - 1] = pr[4 + j - 1];
-      }
-      g.probes = right;
-      gi.probes = left;
-      gi.passed_x0 = gi.passed_x1 = std::numeric_limits<double>::quiet_NaN();
+      split_probes(gi, g, probe_pool);
       next.push_back(gi);
       next.push_back(g);
     }
@@ -1249,16 +1258,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         split = true;
         GridPoint g = make_point(sm, false, -1, gi.base_segment, &mid);
         g.half_after = gi.half_after;
-        Probes* left = probe_pool.take();
-        Probes* right = probe_pool.take();
-        for (std::size_t j = 1; j <= 3; ++j) {  // old k = j -> left 2j; old k = 4 + j -> right 2j
-          (*left)[2 * j - 1] = probes[j - 1];
-          (*right)[2 * j - 1] = probes[4 + j - 1];
-        }
-        g.probes = right;
-        gi.probes = left;  // the interval is [a, sm] now
-        gi.passed_x0 = gi.passed_x1 = std::numeric_limits<double>::quiet_NaN();
-        gi.memo_k_next = gi.memo_k = gi.memo_x = gi.memo_xk = gi.memo_x_next = std::numeric_limits<double>::quiet_NaN();
+        split_probes(gi, g, probe_pool);  // the interval is [a, sm] now
         next.push_back(std::move(gi));
         next.push_back(std::move(g));
       } else {
