@@ -854,6 +854,12 @@ void check_timing_input(const AnyPlan& plan, const std::string& units, const Tra
     raise("time_parameterize: the plan has status \"failed\" (", plan.message.empty() ? "no message" : plan.message,
           "): only a reached plan can be timed");
   limits.validate(units);
+  // Where the arm slides along a straight stretch its joints and cables stand still: only a tip
+  // or base limit bounds s_dot there (else that stretch would take no time).
+  if (!limits.tip_speed && !limits.tip_acceleration && !limits.base_speed && !limits.base_acceleration)
+    raise("time_parameterize: the limits give none of tip_speed, tip_acceleration, base_speed and base_acceleration: "
+          "where the arm slides along a straight stretch its joints and cables stand still, so nothing would bound "
+          "its speed there; give at least one of them");
   if (!(options.margin >= 0 && options.margin < 0.1))
     raise("TrajectoryOptions.margin: must be in [0, 0.1), got ", options.margin);
   if (options.max_refinements < 0) raise("TrajectoryOptions.max_refinements: must be >= 0, got ", options.max_refinements);

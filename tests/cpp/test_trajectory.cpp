@@ -256,6 +256,16 @@ TEST_CASE("time_parameterize: bad input is refused with a clear message", "[traj
   l = TrajectoryLimits{};
   l.control_period = 0;
   CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("control_period"));
+  // only joint, yaw and cable limits: nothing bounds the sliding along a straight stretch
+  l = TrajectoryLimits{};
+  l.joint_rate = 0.5;
+  l.joint_acceleration = 2;
+  l.base_yaw_rate = 0.5;
+  l.cable_rate = 20;
+  CHECK_THROWS_WITH(time_parameterize(plan, l), Catch::Contains("none of tip_speed, tip_acceleration, base_speed"));
+  CHECK_THROWS_WITH(time_parameterize(plan, TrajectoryLimits{}), Catch::Contains("none of tip_speed"));
+  l.tip_acceleration = 200;  // any one of the four is enough
+  CHECK(std::isfinite(time_parameterize(plan, l).duration()));
 }
 
 TEST_CASE("trajectory files: JSON round trip, CSV header with units, errors name the key path", "[trajectory][io]") {

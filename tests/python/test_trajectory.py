@@ -168,6 +168,9 @@ def test_bad_inputs():
     for speed in (0.8, 1e-4):
         with pytest.raises(hrmplan.InvalidArgument, match="likely given in m/s"):
             hrmplan.time_parameterize(corner_plan(), {"base_speed": speed})
+    # joint, yaw and cable limits alone leave the sliding along a straight stretch unbounded
+    with pytest.raises(hrmplan.InvalidArgument, match="none of tip_speed"):
+        hrmplan.time_parameterize(corner_plan(), {"joint_rate": 0.5, "base_yaw_rate": 0.5, "cable_rate": 20.0})
 
 
 def test_files_round_trip_and_csv(tmp_path):
