@@ -124,11 +124,92 @@ double box_gap2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eige
   return dx * dx + dy * dy + dz * dz;
 }
 
-// Nearest triangle of a mesh through its distance tree, nearer child first; boxes no nearer
-// than `best` are skipped (squared distances throughout). +inf when nothing is nearer than best.
+// Nodes of more triangles than this get no oriented box: the root's few large nodes of a curved
+// surface are not flat (their axis box does as well), and the build stays O(n log(kFrameMax)).
+constexpr int kFrameMax = 1024;
+
+// The oriented box of triangles [b, e) of m.dtri: axis 0 the area-weighted normal (each
+// triangle's normal flipped towards the sum so far), axis 1 the largest triangle's longest edge
+// in that plane (a sliver's length). Any orthonormal frame gives a true box; this one is thin
+// for a flat patch. The extents are widened by 1e-9 of the magnitudes for the rounding of the
+// projections (the box must hold every triangle point as the queries compute it).
+Prepared::NodeFrames::Frame node_frame(const Prepared& m, int b, int e) {
+  using V = Eigen::Vector3d;
+  Prepared::NodeFrames::Frame f;
+  V n = V::Zero(), edge = V::Zero();
+  double big = 0;
+  for (int k = b; k < e; ++k) {
+    const auto& t = m.dtri[size_t(k)];
+    const V c = (t[1] - t[0]).cross(t[2] - t[0]);
+    n += c.dot(n) < 0 ? V(-c) : c;
+    if (c.squaredNorm() > big) {
+      big = c.squaredNorm();
+      const V e0 = t[1] - t[0], e1 = t[2] - t[1], e2 = t[0] - t[2];
+      edge = e0.squaredNorm() >= e1.squaredNorm() && e0.squaredNorm() >= e2.squaredNorm() ? e0
+             : e1.squaredNorm() >= e2.squaredNorm()                                       ? e1
+                                                                                          : e2;
+    }
+  }
+  if (!(n.norm() > 0)) return f;  // degenerate triangles only: the axis box serves
+  n.normalize();
+  V u = edge - edge.dot(n) * n;
+  u = u.norm() > 0 ? V(u.normalized()) : some_normal(n);
+  const V w = n.cross(u).normalized();
+  u = w.cross(n).normalized();
+  f.axes.row(0) = n.transpose();
+  f.axes.row(1) = u.transpose();
+  f.axes.row(2) = w.transpose();
+  const V o = m.dtri[size_t(b)][0];
+  V lo = V::Constant(kInf), hi = V::Constant(-kInf);
+  for (int k = b; k < e; ++k)
+    for (const V& v : m.dtri[size_t(k)]) {
+      const V s = f.axes * (v - o);
+      lo = lo.cwiseMin(s);
+      hi = hi.cwiseMax(s);
+    }
+  f.centre = o + f.axes.transpose() * (0.5 * (lo + hi));
+  const double slack = 1e-9 * ((hi - lo).sum() + o.cwiseAbs().sum() + f.centre.cwiseAbs().sum());
+  f.half = (0.5 * (hi - lo)).array() + slack;
+  f.valid = f.axes.allFinite() && f.centre.allFinite() && f.half.allFinite();
+  return f;
+}
+
+const std::vector<Prepared::NodeFrames::Frame>& node_frames(const Prepared& m) {
+  Prepared::NodeFrames& nf = *m.dframes;
+  std::call_once(nf.once, [&] {
+    nf.frames.resize(m.dist_tree.nodes.size());
+    for (size_t i = 0; i < nf.frames.size(); ++i) {
+      const RayTree::Node& nd = m.dist_tree.nodes[i];
+      if (nd.end - nd.begin <= kFrameMax) nf.frames[i] = node_frame(m, nd.begin, nd.end);
+    }
+  });
+  return nf.frames;
+}
+
+// A lower bound of the squared distance from p to anything in the frame's box, below the
+// distance the queries compute to any triangle in it: each axis gap less 1e-9 of the
+// magnitudes (rounding of the projection and of the computed closest points), and the sum
+// shrunk by 1e-12 for the axes' departure from orthonormality (about 1e-16).
+double frame_gap2(const Prepared::NodeFrames::Frame& f, const Eigen::Vector3d& p) {
+  if (!f.valid) return 0.0;
+  const Eigen::Vector3d d = p - f.centre;
+  const Eigen::Vector3d s = f.axes * d;
+  const double slack = 1e-9 * (d.cwiseAbs().sum() + f.centre.cwiseAbs().sum());
+  double g2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double g = std::abs(s[k]) - f.half[k] - slack;
+    if (g > 0) g2 += g * g;
+  }
+  return g2 * (1 - 1e-12);
+}
+
+// Nearest triangle of a mesh through its distance tree, nearer child first (by the axis boxes);
+// nodes whose axis box or oriented box is no nearer than `best` are skipped (squared distances
+// throughout). +inf when nothing is nearer than best.
 double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Eigen::Vector3d& on) {
   const RayTree& tree = m.dist_tree;
   if (tree.nodes.empty()) return kInf;
+  const auto& frames = node_frames(m);
   double best2 = best * best;
   bool found = false;
   auto leaf = [&](const RayTree::Node& nd) {
@@ -149,26 +230,42 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
       }
     }
   };
-  int stack[128];
+  // A node's lower bound: the larger of its axis box's and its oriented box's gap. Children are
+  // visited nearer bound first (the oriented box orders the leaves of a flat patch, whose axis
+  // boxes may all have the same gap); each entry keeps its bound, computed once.
+  auto bound2 = [&](int i) {
+    const RayTree::Node& nd = tree.nodes[size_t(i)];
+    const double g = box_gap2(nd.lo, nd.hi, p);
+    return g >= best2 ? g : std::max(g, frame_gap2(frames[size_t(i)], p));
+  };
+  struct Entry {
+    int node;
+    double gap2;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, bound2(0)};
   while (top > 0) {
-    const RayTree::Node& nd = tree.nodes[size_t(stack[--top])];
-    if (box_gap2(nd.lo, nd.hi, p) >= best2) continue;
+    const Entry en = stack[--top];
+    if (en.gap2 >= best2) continue;
+    const RayTree::Node& nd = tree.nodes[size_t(en.node)];
     if (nd.left < 0 || top + 2 > 128) {  // a leaf (or, beyond any balanced depth, the whole range)
       leaf(nd);
       continue;
     }
-    const RayTree::Node& l = tree.nodes[size_t(nd.left)];
-    const RayTree::Node& r = tree.nodes[size_t(nd.right)];
-    const bool left_first = box_gap2(l.lo, l.hi, p) <= box_gap2(r.lo, r.hi, p);
-    stack[top++] = left_first ? nd.right : nd.left;
-    stack[top++] = left_first ? nd.left : nd.right;
+    const double gl = bound2(nd.left), gr = bound2(nd.right);
+    const bool left_first = gl <= gr;
+    stack[top++] = left_first ? Entry{nd.right, gr} : Entry{nd.left, gl};
+    stack[top++] = left_first ? Entry{nd.left, gl} : Entry{nd.right, gr};
   }
   return found ? std::sqrt(best2) : kInf;
 }
 
 }  // namespace
+
+double node_frame_gap2(const Prepared& m, std::size_t node, const Eigen::Vector3d& p) {
+  return frame_gap2(node_frames(m).at(node), p);
+}
 
 double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on) {
   // Outside the box the point is outside the shape too, at least `gap` from it.
@@ -202,15 +299,25 @@ Distance3 CollisionWorld3::nearest_point(const Eigen::Vector3d& p, double cutoff
   double bound = cutoff;
   Eigen::Vector3d on;
   const auto& prep = impl_->prepared;
-  // Nearest boxes first, so that the bound shrinks before the costly (mesh) queries.
-  std::vector<std::pair<double, std::size_t>> order;
-  order.reserve(prep.size());
+  // Nearest boxes first, so that the bound shrinks before the costly (mesh) queries. A scene's
+  // few dozen obstacles sort on the stack (a heap vector per query cost more than a casing query).
+  using Item = std::pair<double, std::size_t>;
+  constexpr std::size_t kLocal = 64;
+  Item local[kLocal];
+  std::vector<Item> heap;
+  Item* order = local;
+  if (prep.size() > kLocal) {
+    heap.resize(prep.size());
+    order = heap.data();
+  }
+  std::size_t count = 0;
   for (size_t i = 0; i < prep.size(); ++i) {
     const double g = detail::box_gap(prep[i].lo, prep[i].hi, p);
-    if (!(g > 0 && g >= cutoff)) order.emplace_back(g, i);
+    if (!(g > 0 && g >= cutoff)) order[count++] = {g, i};
   }
-  std::sort(order.begin(), order.end());
-  for (const auto& [g, i] : order) {
+  std::sort(order, order + count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& [g, i] = order[k];
     if (g > 0 && g >= bound) break;  // every later box is at least as far
     const double d = detail::point_distance(prep[i], p, bound, on);
     if (d < bound) {

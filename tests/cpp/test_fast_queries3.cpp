@@ -212,3 +212,91 @@ TEST_CASE("point distances to meshes: the plane-pruned tree query equals the bru
     }
   }
 }
+
+namespace {
+
+// A random strip of a cylinder faceted along the angle only, as CAD exports one: k slivers of
+// full height (up to 400 of them, 0.1 degree wide), at a random place (up to 1e4 from the
+// origin) and orientation; radius up to 1e5 (nearly flat) or exactly flat; some triangles
+// degenerate (a repeated vertex, or three collinear points).
+TriangleMesh random_sliver_strip(std::mt19937_64& rng) {
+  const int k = int(uniform(rng, 2, 400));
+  const double rad = uniform(rng, 0, 1) < 0.2 ? 0.0 : std::exp(uniform(rng, std::log(100.0), std::log(1e5)));
+  const double span = uniform(rng, 0.05, 1.5), height = uniform(rng, 50, 800), width = uniform(rng, 50, 1500);
+  const Eigen::Matrix3d R = Eigen::Quaterniond(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1),
+                                               uniform(rng, -1, 1)).normalized().toRotationMatrix();
+  const double far = uniform(rng, 0, 1) < 0.3 ? 1e4 : 300;
+  const Eigen::Vector3d c(uniform(rng, -far, far), uniform(rng, -far, far), uniform(rng, -far, far));
+  auto at = [&](int i, double z) {
+    const double s = double(i) / k;
+    const Eigen::Vector3d q = rad > 0 ? Eigen::Vector3d(rad * std::cos(span * s), rad * std::sin(span * s), z)
+                                      : Eigen::Vector3d(0.0, width * s, z);
+    return Eigen::Vector3d(c + R * q);
+  };
+  TriangleMesh m;
+  m.vertices.resize(2 * (k + 1) + 3, 3);
+  for (int i = 0; i <= k; ++i) {
+    m.vertices.row(2 * i) = at(i, 0.0).transpose();
+    m.vertices.row(2 * i + 1) = at(i, height).transpose();
+  }
+  const int e = 2 * (k + 1);  // three collinear points on the first edge
+  for (int j = 0; j < 3; ++j) m.vertices.row(e + j) = (at(0, 0.0) + (0.25 * (j + 1)) * (at(0, height) - at(0, 0.0))).transpose();
+  std::vector<std::array<int, 3>> tris;
+  for (int i = 0; i < k; ++i) {
+    tris.push_back({2 * i, 2 * i + 2, 2 * i + 3});
+    tris.push_back({2 * i, 2 * i + 3, 2 * i + 1});
+    if (uniform(rng, 0, 1) < 0.02) tris.push_back({2 * i, 2 * i, 2 * i + 3});  // a repeated vertex
+  }
+  tris.push_back({e, e + 1, e + 2});
+  m.triangles.resize(Eigen::Index(tris.size()), 3);
+  for (size_t t = 0; t < tris.size(); ++t) m.triangles.row(Eigen::Index(t)) << tris[t][0], tris[t][1], tris[t][2];
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("point distances to sliver meshes: the oriented node boxes bound every triangle from below, and the "
+          "tree query equals the brute force bit for bit",
+          "[point3][fast3]") {
+  auto rng = make_rng(1013);
+  int framed = 0, tighter = 0;
+  for (int m = 0; m < (test::kSanitized ? 4 : 40); ++m) {
+    const TriangleMesh mesh = m % 4 == 3 ? random_wall(rng) : random_sliver_strip(rng);
+    const CollisionWorld3 world({Shape3(mesh)});
+    const detail::Prepared& prep = world.impl().prepared[0];
+    const auto& nodes = prep.dist_tree.nodes;
+    for (int q = 0; q < 40; ++q) {
+      // Near the surface (a vertex pushed off by up to 50 mm, often much less) or anywhere around it.
+      const Eigen::Index vi = Eigen::Index(uniform(rng, 0, double(mesh.vertices.rows()) - 1e-9));
+      const double off = std::pow(10.0, uniform(rng, -6, 1.7));
+      const Eigen::Vector3d p = q % 3 == 2 ? Eigen::Vector3d(prep.lo + (prep.hi - prep.lo).cwiseProduct(Eigen::Vector3d(
+                                                                uniform(rng, -0.2, 1.2), uniform(rng, -0.2, 1.2), uniform(rng, -0.2, 1.2))))
+                                           : Eigen::Vector3d(mesh.vertices.row(vi).transpose() + off * random_unit(rng));
+      std::vector<double> tri2(prep.dtri.size());
+      double brute = std::numeric_limits<double>::infinity();
+      for (size_t t = 0; t < prep.dtri.size(); ++t) {
+        const auto& tr = prep.dtri[t];
+        tri2[t] = (detail::closest_on_triangle(p, tr[0], tr[1], tr[2]) - p).squaredNorm();
+        brute = std::min(brute, tri2[t]);
+      }
+      // Every node's oriented box: not above the computed distance to any of its triangles (a
+      // degenerate one may give NaN, which the query never takes).
+      int above = 0;
+      for (size_t i = 0; i < nodes.size(); ++i) {
+        const double g2 = detail::node_frame_gap2(prep, i, p);
+        if (q == 0 && g2 > 0) ++framed;
+        for (int t = nodes[i].begin; t < nodes[i].end; ++t) above += g2 > tri2[size_t(t)];
+        if (g2 > detail::box_gap(nodes[i].lo, nodes[i].hi, p) * detail::box_gap(nodes[i].lo, nodes[i].hi, p)) ++tighter;
+      }
+      REQUIRE(above == 0);
+      REQUIRE(world.point_distance(p, 0).distance == std::sqrt(brute));
+      const double cut = std::pow(10.0, uniform(rng, -3, 2.5));
+      const Distance3 c = world.nearest_point(p, cut);
+      if (std::sqrt(brute) < cut) REQUIRE(c.distance == std::sqrt(brute));
+      else REQUIRE(c.index == -1);
+    }
+  }
+  INFO("nodes with a positive bound " << framed << ", bounds above the axis box's " << tighter);
+  CHECK(framed > 100);
+  CHECK(tighter > 1000);  // the oriented boxes do prune beyond the axis boxes
+}

@@ -60,6 +60,19 @@ struct Prepared {
   // rad: its computed normal could be off): the plane distance prunes triangles in the leaves.
   std::vector<Eigen::Vector3d> dnormal;
   RayTree dist_tree;
+  // Oriented boxes of the distance tree's nodes (one axis along the node's mean normal, so a
+  // flat patch of slivers gets a thin box that an axis box of it is not), built on the first
+  // point query (point_distance3.cpp); copies share them, as they share the tree.
+  struct NodeFrames {
+    struct Frame {
+      Eigen::Matrix3d axes;  // rows: unit normal, then two in-plane axes
+      Eigen::Vector3d centre, half;
+      bool valid = false;  // false: the node has no frame (too many triangles, or degenerate)
+    };
+    std::once_flag once;
+    std::vector<Frame> frames;  // per dist_tree node
+  };
+  std::shared_ptr<NodeFrames> dframes = std::make_shared<NodeFrames>();
   // Triangle meshes: a box tree over the original triangles (`tri` holds their corners in its
   // leaf order) for the cover-to-mesh queries (PlanarBody3::mesh_distance): the triangles FCL's
   // BVH holds, so the exact triangle-pair distances are FCL's own.
@@ -79,6 +92,10 @@ double box_gap(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen
 // when below `cutoff`, otherwise +inf (nothing of the obstacle is nearer than cutoff); the
 // nearest surface point goes to `on`.
 double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on);
+
+// The lower bound that node `node` of m.dist_tree's oriented box gives for the squared distance
+// from p to its triangles (0 when the node has none); for the tests.
+double node_frame_gap2(const Prepared& m, std::size_t node, const Eigen::Vector3d& p);
 
 // Validates and prepares one shape; `where` prefixes error messages (e.g. "obstacles[3]: ").
 Prepared prepare(Shape3 shape, const std::string& where);
