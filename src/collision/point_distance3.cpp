@@ -174,16 +174,20 @@ Prepared::NodeFrames::Frame node_frame(const Prepared& m, int b, int e) {
   return f;
 }
 
-const std::vector<Prepared::NodeFrames::Frame>& node_frames(const Prepared& m) {
+const Prepared::NodeFrames& node_frames(const Prepared& m) {
   Prepared::NodeFrames& nf = *m.dframes;
   std::call_once(nf.once, [&] {
-    nf.frames.resize(m.dist_tree.nodes.size());
-    for (size_t i = 0; i < nf.frames.size(); ++i) {
+    nf.slot.assign(m.dist_tree.nodes.size(), -1);
+    for (size_t i = 0; i < m.dist_tree.nodes.size(); ++i) {
       const RayTree::Node& nd = m.dist_tree.nodes[i];
-      if (nd.end - nd.begin <= kFrameMax) nf.frames[i] = node_frame(m, nd.begin, nd.end);
+      // Leaves (at most 4 triangles) get none: each triangle's plane bounds it in the leaf loop,
+      // and measured, leaf frames did not pay for their memory (half the nodes).
+      if (nd.left < 0 || nd.end - nd.begin > kFrameMax) continue;
+      nf.slot[i] = int(nf.frames.size());
+      nf.frames.push_back(node_frame(m, nd.begin, nd.end));
     }
   });
-  return nf.frames;
+  return nf;
 }
 
 // A lower bound of the squared distance from p to anything in the frame's box, below the
@@ -209,7 +213,7 @@ double frame_gap2(const Prepared::NodeFrames::Frame& f, const Eigen::Vector3d& p
 double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Eigen::Vector3d& on) {
   const RayTree& tree = m.dist_tree;
   if (tree.nodes.empty()) return kInf;
-  const auto& frames = node_frames(m);
+  const Prepared::NodeFrames& nf = node_frames(m);
   double best2 = best * best;
   bool found = false;
   auto leaf = [&](const RayTree::Node& nd) {
@@ -236,7 +240,8 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
   auto bound2 = [&](int i) {
     const RayTree::Node& nd = tree.nodes[size_t(i)];
     const double g = box_gap2(nd.lo, nd.hi, p);
-    return g >= best2 ? g : std::max(g, frame_gap2(frames[size_t(i)], p));
+    const int k = nf.slot[size_t(i)];
+    return g >= best2 || k < 0 ? g : std::max(g, frame_gap2(nf.frames[size_t(k)], p));
   };
   struct Entry {
     int node;
@@ -264,7 +269,9 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
 }  // namespace
 
 double node_frame_gap2(const Prepared& m, std::size_t node, const Eigen::Vector3d& p) {
-  return frame_gap2(node_frames(m).at(node), p);
+  const Prepared::NodeFrames& nf = node_frames(m);
+  const int k = nf.slot.at(node);
+  return k < 0 ? 0.0 : frame_gap2(nf.frames[size_t(k)], p);
 }
 
 double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on) {

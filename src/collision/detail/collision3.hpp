@@ -67,10 +67,11 @@ struct Prepared {
     struct Frame {
       Eigen::Matrix3d axes;  // rows: unit normal, then two in-plane axes
       Eigen::Vector3d centre, half;
-      bool valid = false;  // false: the node has no frame (too many triangles, or degenerate)
+      bool valid = false;  // false: degenerate triangles only (the axis box serves)
     };
     std::once_flag once;
-    std::vector<Frame> frames;  // per dist_tree node
+    std::vector<int> slot;      // per dist_tree node: its frame in `frames`, or -1
+    std::vector<Frame> frames;  // inner nodes of at most kFrameMax triangles (point_distance3.cpp)
   };
   std::shared_ptr<NodeFrames> dframes = std::make_shared<NodeFrames>();
   // Triangle meshes: a box tree over the original triangles (`tri` holds their corners in its
