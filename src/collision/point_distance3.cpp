@@ -207,9 +207,9 @@ double frame_gap2(const Prepared::NodeFrames::Frame& f, const Eigen::Vector3d& p
   return g2 * (1 - 1e-12);
 }
 
-// Nearest triangle of a mesh through its distance tree, nearer child first (by the axis boxes);
-// nodes whose axis box or oriented box is no nearer than `best` are skipped (squared distances
-// throughout). +inf when nothing is nearer than best.
+// Nearest triangle of a mesh through its distance tree, nearer child first; nodes whose axis
+// box or oriented box is no nearer than `best` are skipped (squared distances throughout).
+// +inf when nothing is nearer than best.
 double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Eigen::Vector3d& on) {
   const RayTree& tree = m.dist_tree;
   if (tree.nodes.empty()) return kInf;
@@ -307,7 +307,7 @@ Distance3 CollisionWorld3::nearest_point(const Eigen::Vector3d& p, double cutoff
   Eigen::Vector3d on;
   const auto& prep = impl_->prepared;
   // Nearest boxes first, so that the bound shrinks before the costly (mesh) queries. A scene's
-  // few dozen obstacles sort on the stack (a heap vector per query cost more than a casing query).
+  // few dozen obstacles sort in a stack array: no heap allocation per query.
   using Item = std::pair<double, std::size_t>;
   constexpr std::size_t kLocal = 64;
   Item local[kLocal];
