@@ -131,11 +131,10 @@ constexpr int kFrameMax = 1024;
 // The oriented box of triangles [b, e) of m.dtri: axis 0 the area-weighted normal (each
 // triangle's normal flipped towards the sum so far), axis 1 the largest triangle's longest edge
 // in that plane (a sliver's length). Any orthonormal frame gives a true box; this one is thin
-// for a flat patch. The extents are widened by 1e-9 of the magnitudes for the rounding of the
-// projections (the box must hold every triangle point as the queries compute it).
-Prepared::NodeFrames::Frame node_frame(const Prepared& m, int b, int e) {
+// for a flat patch. The half extents are widened by 1e-9 of the vertices' largest 1-norm, far
+// above the rounding of the projections (about 3e-16 of it). False: degenerate triangles only.
+bool node_frame(const Prepared& m, int b, int e, Prepared::NodeFrames::Frame& f) {
   using V = Eigen::Vector3d;
-  Prepared::NodeFrames::Frame f;
   V n = V::Zero(), edge = V::Zero();
   double big = 0;
   for (int k = b; k < e; ++k) {
@@ -150,7 +149,7 @@ Prepared::NodeFrames::Frame node_frame(const Prepared& m, int b, int e) {
                                                                                           : e2;
     }
   }
-  if (!(n.norm() > 0)) return f;  // degenerate triangles only: the axis box serves
+  if (!(n.norm() > 0)) return false;
   n.normalize();
   V u = edge - edge.dot(n) * n;
   u = u.norm() > 0 ? V(u.normalized()) : some_normal(n);
@@ -159,46 +158,44 @@ Prepared::NodeFrames::Frame node_frame(const Prepared& m, int b, int e) {
   f.axes.row(0) = n.transpose();
   f.axes.row(1) = u.transpose();
   f.axes.row(2) = w.transpose();
-  const V o = m.dtri[size_t(b)][0];
   V lo = V::Constant(kInf), hi = V::Constant(-kInf);
+  double size = 0;
   for (int k = b; k < e; ++k)
     for (const V& v : m.dtri[size_t(k)]) {
-      const V s = f.axes * (v - o);
+      const V s = f.axes * v;
       lo = lo.cwiseMin(s);
       hi = hi.cwiseMax(s);
+      size = std::max(size, v.cwiseAbs().sum());
     }
-  f.centre = o + f.axes.transpose() * (0.5 * (lo + hi));
-  const double slack = 1e-9 * ((hi - lo).sum() + o.cwiseAbs().sum() + f.centre.cwiseAbs().sum());
-  f.half = (0.5 * (hi - lo)).array() + slack;
-  f.valid = f.axes.allFinite() && f.centre.allFinite() && f.half.allFinite();
-  return f;
+  f.mid = 0.5 * (lo + hi);
+  f.half = (0.5 * (hi - lo)).array() + 1e-9 * size;
+  return f.axes.allFinite() && f.mid.allFinite() && f.half.allFinite();
 }
 
 const Prepared::NodeFrames& node_frames(const Prepared& m) {
   Prepared::NodeFrames& nf = *m.dframes;
   std::call_once(nf.once, [&] {
     nf.slot.assign(m.dist_tree.nodes.size(), -1);
+    Prepared::NodeFrames::Frame f;
     for (size_t i = 0; i < m.dist_tree.nodes.size(); ++i) {
       const RayTree::Node& nd = m.dist_tree.nodes[i];
       // Leaves (at most 4 triangles) get none: each triangle's plane bounds it in the leaf loop,
       // and measured, leaf frames did not pay for their memory (half the nodes).
-      if (nd.left < 0 || nd.end - nd.begin > kFrameMax) continue;
+      if (nd.left < 0 || nd.end - nd.begin > kFrameMax || !node_frame(m, nd.begin, nd.end, f)) continue;
       nf.slot[i] = int(nf.frames.size());
-      nf.frames.push_back(node_frame(m, nd.begin, nd.end));
+      nf.frames.push_back(f);
     }
   });
   return nf;
 }
 
 // A lower bound of the squared distance from p to anything in the frame's box, below the
-// distance the queries compute to any triangle in it: each axis gap less 1e-9 of the
-// magnitudes (rounding of the projection and of the computed closest points), and the sum
-// shrunk by 1e-12 for the axes' departure from orthonormality (about 1e-16).
-double frame_gap2(const Prepared::NodeFrames::Frame& f, const Eigen::Vector3d& p) {
-  if (!f.valid) return 0.0;
-  const Eigen::Vector3d d = p - f.centre;
-  const Eigen::Vector3d s = f.axes * d;
-  const double slack = 1e-9 * (d.cwiseAbs().sum() + f.centre.cwiseAbs().sum());
+// distance the queries compute to any triangle in it: each axis gap less `slack` = 1e-9 |p|_1
+// (rounding of the projection of p and of the computed closest points; the box's own share is
+// in its extents), and the sum shrunk by 1e-12 for the axes' departure from orthonormality
+// (about 1e-16).
+double frame_gap2(const Prepared::NodeFrames::Frame& f, const Eigen::Vector3d& p, double slack) {
+  const Eigen::Vector3d s = f.axes * p - f.mid;
   double g2 = 0.0;
   for (int k = 0; k < 3; ++k) {
     const double g = std::abs(s[k]) - f.half[k] - slack;
@@ -214,6 +211,7 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
   const RayTree& tree = m.dist_tree;
   if (tree.nodes.empty()) return kInf;
   const Prepared::NodeFrames& nf = node_frames(m);
+  const double slack = 1e-9 * p.cwiseAbs().sum();
   double best2 = best * best;
   bool found = false;
   auto leaf = [&](const RayTree::Node& nd) {
@@ -241,7 +239,7 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
     const RayTree::Node& nd = tree.nodes[size_t(i)];
     const double g = box_gap2(nd.lo, nd.hi, p);
     const int k = nf.slot[size_t(i)];
-    return g >= best2 || k < 0 ? g : std::max(g, frame_gap2(nf.frames[size_t(k)], p));
+    return g >= best2 || k < 0 ? g : std::max(g, frame_gap2(nf.frames[size_t(k)], p, slack));
   };
   struct Entry {
     int node;
@@ -271,7 +269,7 @@ double mesh_surface(const Prepared& m, const Eigen::Vector3d& p, double best, Ei
 double node_frame_gap2(const Prepared& m, std::size_t node, const Eigen::Vector3d& p) {
   const Prepared::NodeFrames& nf = node_frames(m);
   const int k = nf.slot.at(node);
-  return k < 0 ? 0.0 : frame_gap2(nf.frames[size_t(k)], p);
+  return k < 0 ? 0.0 : frame_gap2(nf.frames[size_t(k)], p, 1e-9 * p.cwiseAbs().sum());
 }
 
 double point_distance(const Prepared& ob, const Eigen::Vector3d& p, double cutoff, Eigen::Vector3d& on) {

@@ -66,8 +66,7 @@ struct Prepared {
   struct NodeFrames {
     struct Frame {
       Eigen::Matrix3d axes;  // rows: unit normal, then two in-plane axes
-      Eigen::Vector3d centre, half;
-      bool valid = false;  // false: degenerate triangles only (the axis box serves)
+      Eigen::Vector3d mid, half;  // the box in frame coordinates (axes * x): mid +- half
     };
     std::once_flag once;
     std::vector<int> slot;      // per dist_tree node: its frame in `frames`, or -1
