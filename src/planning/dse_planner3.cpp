@@ -126,10 +126,14 @@ struct Space3 : SpaceValues {
 
   /// Largest arm joint angle over the step (every one of the 2 x links angles): 16 samples per
   /// link plus the node passes, refined only near the limit (as the planar planner); +inf where
-  /// the motion or the base frame is undefined (never admissible).
+  /// the motion or the base frame is undefined (never admissible). Below quiet_joint() no
+  /// decision reads the exact figure, so a cheap upper bound that stays there is returned.
   double step_joint(const Path& path, double x0, double x1) const {
     try {
-      return max_arm_joint(arm, path, x0 - path.start_arc(), x1 - path.start_arc(), 16, limit - 0.25).angle;
+      const double s0 = x0 - path.start_arc(), s1 = x1 - path.start_arc();
+      const double bound = arm_joint_bound(arm, path, s0, s1, quiet_joint());
+      if (bound < kInf) return bound;
+      return max_arm_joint(arm, path, s0, s1, 16, limit - 0.25).angle;
     } catch (const InvalidArgument&) {
       return kInf;
     }

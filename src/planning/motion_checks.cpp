@@ -2,6 +2,8 @@
 // (planning/detail/motion_checks.hpp).
 #include "hrmplan/planning/detail/motion_checks.hpp"
 
+#include "hrmplan/planning/detail/stretch_cover.hpp"
+
 #include "hrmplan/geometry/distance2d.hpp"
 #include "hrmplan/geometry/distance3d.hpp"
 
@@ -352,6 +354,70 @@ double max_speed_gain_impl(const FollowTheLeader<double, Dim>& m, double x0, dou
   return best;
 }
 
+template <int Dim>
+double self_clearance_bound_impl(const FollowTheLeader<double, Dim>& m, double x0, double x1, double half_width) {
+  using P = typename FollowTheLeader<double, Dim>::Point;
+  const int links = m.links();
+  if (links < 3) return std::numeric_limits<double>::infinity();
+  StretchCover c;
+  if (!stretch_cover(m, x0, x1, c)) return -std::numeric_limits<double>::infinity();
+  // Chords are a link long except where the spacing tolerance lets a node be taken (each at
+  // most 1e-6 L shorter; before path[0] up to (links + 1) 1e-6 L).
+  const double chord = m.link_length() * (1 - 2e-6 * (links + 1));
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a + 2 < links; ++a)
+    for (int b = a + 2; b < links; ++b) {
+      const int i0 = c.first[size_t(a)], i1 = c.last[size_t(b) + 1];
+      P w = P::Zero();
+      for (int i = i0; i <= i1; ++i) w += m.direction(i);
+      if (!(w.norm() > 0)) return -std::numeric_limits<double>::infinity();
+      w.normalize();
+      double cw = 1.0;
+      for (int i = i0; i <= i1; ++i) cw = std::min(cw, w.dot(m.direction(i)));
+      if (!(cw > 0)) return -std::numeric_limits<double>::infinity();
+      best = std::min(best, cw * (b - a - 1) * chord - 2 * half_width);
+    }
+  return best;
+}
+
+template <int Dim>
+double speed_gain_bound_impl(const FollowTheLeader<double, Dim>& m, double x0, double x1, double below) {
+  using P = typename FollowTheLeader<double, Dim>::Point;
+  constexpr double none = std::numeric_limits<double>::infinity();
+  if (!(x0 <= x1) || !std::isfinite(x0) || !std::isfinite(x1)) return none;
+  const int links = m.links();
+  const double L = m.link_length();
+  // Links are between `shortest` and `longest` (the spacing tolerance; before path[0] up to
+  // (links + 1) 1e-6 L short); `slack` covers the rounding of the arcs, `widen` the left
+  // tangent's node rule. Angles as chord distances of unit vectors (detail/stretch_cover.hpp).
+  const double shortest = L * (1 - 2e-6 * (links + 1)), longest = L * (1 + 2e-6);
+  const double slack = 1e-9 * L, widen = 1e-6 * L;
+  const auto interval = [&](const BackboneSample<Dim>& a, const BackboneSample<Dim>& b) {
+    double g = 1.0;
+    for (int j = 0; j < links; ++j) {
+      const size_t e = size_t(j);
+      // How far link j's direction moves: the tent of its ends' motion, or the spread of the
+      // segments they stay on (from either sample); the smaller wins.
+      const double shift = link_shift(b.arc[e] - a.arc[e] + b.arc[e + 1] - a.arc[e + 1] + 2 * slack, shortest, longest);
+      const double spread = spread_chord(m, m.segment_at(a.arc[e] - widen), m.segment_at(b.arc[e + 1] + widen));
+      double d = 0;  // bound of |u_j - t_j|, t_j the tangent at the trailing end
+      const int i1 = m.segment_at(b.arc[e] + widen);
+      for (int i = m.segment_at(a.arc[e] - widen); i <= i1; ++i) {
+        const P t = m.direction(i);
+        const double ta = (t - a.u[e]).norm(), tb = (t - b.u[e]).norm();
+        d = std::max(d, std::min(0.5 * (ta + tb + shift), std::min(ta, tb) + spread));
+      }
+      const double cs = 1 - 0.5 * d * d;  // cos of the angle between the chord and t_j, at least
+      if (!(cs > 0)) return none;
+      g /= cs;
+    }
+    return g;
+  };
+  const double s0 = std::clamp(x0 - m.start_arc(), 0.0, m.length());
+  const double s1 = std::clamp(x1 - m.start_arc(), 0.0, m.length());
+  return certify_stretch(m, s0, s1, int(std::ceil(4 * (s1 - s0) / L)), below, 24, interval);
+}
+
 }  // namespace
 
 double self_clearance(const FollowTheLeaderd& m, double x, double half_width) { return self_clearance_impl(m, x, half_width); }
@@ -374,6 +440,20 @@ double max_speed_gain(const FollowTheLeaderd& m, double x0, double x1, int sampl
 }
 double max_speed_gain(const FollowTheLeader3d& m, double x0, double x1, int samples, double* at_x, int* at_point) {
   return max_speed_gain_impl(m, x0, x1, samples, at_x, at_point);
+}
+
+double self_clearance_bound(const FollowTheLeaderd& m, double x0, double x1, double half_width) {
+  return self_clearance_bound_impl(m, x0, x1, half_width);
+}
+double self_clearance_bound(const FollowTheLeader3d& m, double x0, double x1, double half_width) {
+  return self_clearance_bound_impl(m, x0, x1, half_width);
+}
+
+double speed_gain_bound(const FollowTheLeaderd& m, double x0, double x1, double below) {
+  return speed_gain_bound_impl(m, x0, x1, below);
+}
+double speed_gain_bound(const FollowTheLeader3d& m, double x0, double x1, double below) {
+  return speed_gain_bound_impl(m, x0, x1, below);
 }
 
 }  // namespace hrmplan::detail

@@ -76,6 +76,21 @@ struct ArmJointPeak {
 ArmJointPeak max_arm_joint(const Hrmd& model, const FollowTheLeader3d& motion, double s0, double s1,
                            int samples_per_link = 16, double refine_above = 0.0);
 
+/// An upper bound below `below` (<= pi/2) of the largest |arm joint angle| over tip arcs s in
+/// [s0, s1] (clamped as in max_arm_joint()), or +inf when it cannot show one; cheap: a few
+/// backbones (4 per link of tip travel, halving intervals where needed, at most 24) and no
+/// inverse. Both angles of a pair are at most the pair's bend (the angle between its link and
+/// the link before it, or the base heading, while that is at most 90 degrees); between two
+/// backbone samples a bend is at most the mean of its values there plus half the turn of its
+/// links (planning/detail/stretch_cover.hpp), and the heading is one of the base's segments'.
+/// A finite result also means that arm_joints_at() is defined (does not throw) everywhere on
+/// the stretch: it is +inf where the base is within 1e-3 links of path[0] (a point before it is
+/// taken as path[0] there), a node of the base's segments is off the base plane by more than
+/// half the inverse's tolerance, or a segment the backbone covers is near the edge of the
+/// spacing tolerance. The exact scan (max_arm_joint()) decides there.
+/// \throws InvalidArgument when the model does not fit the motion (as max_arm_joint()).
+double arm_joint_bound(const Hrmd& model, const FollowTheLeader3d& motion, double s0, double s1, double below);
+
 /// The cable lengths (the model's cable layout, CableKinematics) at the arm joints of the motion
 /// at each s: N x cables.
 MotionRows cable_lengths_at(const Hrmd& model, const FollowTheLeader3d& motion, const Eigen::VectorXd& s);

@@ -95,8 +95,8 @@ struct Verdict {
   std::string rule;    ///< what a Reason::rule failure broke
   // The step's figures for the objective (set when check_step() ran with metrics).
   double clearance = kInf;  ///< clearance of the corner (exact up to desired_clearance)
-  double joint = 0;         ///< largest joint angle of the step
-  double gain = 1;          ///< largest speed gain of the step
+  double joint = 0;         ///< largest joint angle of the step (or a bound of it below quiet_joint())
+  double gain = 1;          ///< largest speed gain of the step (or a bound of it below max_speed_gain)
 };
 
 /// One level of the depth-first search: the tip node G_i and its candidate generator.
@@ -161,7 +161,31 @@ struct SpaceValues {
     deadline_ms = o.time_limit * 1000.0;
   }
   bool late() const { return ms_since(t0) > deadline_ms; }
+  /// A step's joint figure at or below this changes no decision: the hard check is against
+  /// limit - kMinJointMargin, the objective's penalty starts at limit - joint_margin (1e-9 rad
+  /// below both for the rounding of the exact scan).
+  double quiet_joint() const { return limit - std::max(opt.joint_margin, kMinJointMargin) - 1e-9; }
 };
+
+/// The step's self clearance for the hard check against the margin: the cheap lower bound when
+/// it already clears the margin (the check passes either way), else certified_self_clearance()
+/// with 8 samples.
+template <class Path>
+double step_self_clearance(const SpaceValues& su, const Path& path, double x0, double x1) {
+  const double bound = self_clearance_bound(path, x0, x1, su.hw);
+  if (bound > su.margin + 1e-9 * su.L) return bound;
+  return certified_self_clearance(path, x0, x1, su.hw, su.margin, 8);
+}
+
+/// The step's speed gain for the objective: the cheap upper bound when it shows one below
+/// max_speed_gain (then no penalty either way; 1e-9 relative for the rounding of the exact
+/// figure), else max_speed_gain() with 8 samples.
+template <class Path>
+double step_speed_gain(const SpaceValues& su, const Path& path, double x0, double x1) {
+  const double bound = speed_gain_bound(path, x0, x1, su.opt.max_speed_gain / (1 + 1e-9));
+  if (bound < kInf) return bound;
+  return max_speed_gain(path, x0, x1, 8);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Checks of one step of the motion: the tip moves from node i to node i + 1; the link family
@@ -227,14 +251,14 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   }
   if (self_check && su.hw > 0) {
     // Certified between its 8 samples (a thin overlap between samples is not missed).
-    const double d = certified_self_clearance(path, x0, x1, su.hw, su.margin, 8);
+    const double d = step_self_clearance(su, path, x0, x1);
     if (d == d && d <= su.margin) {
       v.reason = Reason::self;
       v.value = d;
       return v;
     }
   }
-  if (metrics) v.gain = max_speed_gain(path, x0, x1, 8);
+  if (metrics) v.gain = step_speed_gain(su, path, x0, x1);
   return v;
 }
 
@@ -716,10 +740,10 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
       v.joint = su.step_joint(m, x0, x1);
       if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
       if (v.reason == Reason::none && su.hw > 0) {
-        const double d = certified_self_clearance(m, x0, x1, su.hw, su.margin, 8);
+        const double d = step_self_clearance(su, m, x0, x1);
         if (d == d && d <= su.margin) v.reason = Reason::self;
       }
-      if (v.reason == Reason::none) v.gain = max_speed_gain(m, x0, x1, 8);
+      if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
     }
     if (v.reason != Reason::none) return false;
     out.push_back(v);

@@ -53,6 +53,16 @@ double certified_self_clearance(const FollowTheLeaderd& motion, double x0, doubl
 double certified_self_clearance(const FollowTheLeader3d& motion, double x0, double x1, double half_width,
                                 double threshold, int samples, int max_depth = 16);
 
+/// A lower bound of self_clearance() everywhere on tip arcs [x0, x1], cheap (two backbones, no
+/// segment distances): for links a and b >= a + 2, w the unit mean of the directions of the
+/// segments they can cover there (detail/stretch_cover.hpp) and c the smallest cosine of those
+/// to w, the path's projection on w grows by at least c per unit of arc, so link b lies at
+/// least c times the arc between them, c (b - a - 1) chords, beyond link a along w. -inf where
+/// some c is not positive or the backbone is undefined at x0; +inf without non-neighbour pairs.
+double self_clearance_bound(const FollowTheLeaderd& motion, double x0, double x1, double half_width);
+/// The same in space.
+double self_clearance_bound(const FollowTheLeader3d& motion, double x0, double x1, double half_width);
+
 /// The speed gain of the motion with the tip at arc x (from path[0]): the largest ratio, over
 /// the backbone points (base included), of a point's speed to the tip's speed. Every point slides
 /// along the polyline, so its speed is |d sigma_j / d x|; differentiating |P_{j+1} - P_j| = L gives
@@ -75,5 +85,16 @@ double max_speed_gain(const FollowTheLeaderd& motion, double x0, double x1, int 
 /// The same in space.
 double max_speed_gain(const FollowTheLeader3d& motion, double x0, double x1, int samples, double* at_x = nullptr,
                       int* at_point = nullptr);
+
+/// An upper bound below `below` of max_speed_gain() on tip arcs [x0, x1] for any samples, or
+/// +inf when it cannot show one; cheap: a few backbones (4 per link of tip travel, halving
+/// intervals where needed, at most 24). Between two backbone samples, link j's chord c stays
+/// within the turn of its ends (detail/stretch_cover.hpp) of its directions there, and the
+/// tangent t_j at its trailing end is one of the segments that end passes; so the angle
+/// between them is bounded, and the link's factor (c . t_{j+1}) / (c . t_j) of the gain is at
+/// most 1 / cos of that bound. Every point's gain is a product of such factors.
+double speed_gain_bound(const FollowTheLeaderd& motion, double x0, double x1, double below);
+/// The same in space.
+double speed_gain_bound(const FollowTheLeader3d& motion, double x0, double x1, double below);
 
 }  // namespace hrmplan::detail

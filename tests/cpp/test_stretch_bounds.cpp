@@ -1,0 +1,217 @@
+// The cheap bounds of a step's figures from the directions its backbone covers
+// (planning/detail/stretch_cover.hpp): arm_joint_bound (motion_joints.hpp), speed_gain_bound
+// and self_clearance_bound (detail/motion_checks.hpp) against the exact figures sampled
+// densely, on seeded random chains, planar and in space. A bound the planner trusts to skip a
+// scan must never be on the wrong side of any sample.
+#include <catch2/catch.hpp>
+
+#include "hrmplan/planning/detail/motion_checks.hpp"
+#include "hrmplan/planning/motion_joints.hpp"
+#include "hrmplan/planning/plan.hpp"
+#include "support/random.hpp"
+
+#include <cmath>
+#include <limits>
+
+using hrmplan::FollowTheLeader3d;
+using hrmplan::FollowTheLeaderd;
+using hrmplan::Hrmd;
+using hrmplan::NodeSpacing;
+using hrmplan::test::uniform;
+using V3 = Eigen::Vector3d;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A chain as the planner grows them: a start backbone in the base plane (z = 0), then nodes a
+// link apart (the last one sometimes shorter), the first `flat` segments horizontal (turns
+// about z), the rest turned about random axes; deflections up to max_defl, turning mostly one
+// way when `curl` (so that links come near each other). `jitter` perturbs spacings and the
+// base plane by up to that much relative (the spacing tolerance is 1e-6).
+FollowTheLeader3d::Points chain3(std::mt19937_64& rng, int links, double L, int extra, int flat, double max_defl,
+                                 bool curl, double jitter) {
+  FollowTheLeader3d::Points p(links + 1 + extra, 3);
+  p.row(0) << uniform(rng, -500, 500), uniform(rng, -500, 500), 0.0;
+  double h = uniform(rng, -M_PI, M_PI);
+  V3 d(std::cos(h), std::sin(h), 0.0);
+  const double side = uniform(rng, 0, 1) < 0.5 ? -1 : 1;
+  for (int i = 1; i < p.rows(); ++i) {
+    if (i > 1 && i - 1 < flat) {
+      h += curl ? side * uniform(rng, 0, max_defl) : uniform(rng, -max_defl, max_defl);
+      d = V3(std::cos(h), std::sin(h), 0.0);
+    } else if (i > 1) {
+      const V3 a = std::abs(d.x()) < 0.9 ? V3::UnitX() : V3::UnitY();
+      const V3 e1 = (a - a.dot(d) * d).normalized(), e2 = d.cross(e1);
+      const double phi = curl ? 0.3 * uniform(rng, -1, 1) : uniform(rng, -M_PI, M_PI), t = uniform(rng, 0.0, max_defl);
+      d = (std::cos(t) * d + std::sin(t) * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+    }
+    // The start backbone within the spacing tolerance; later nodes (any spacing) around its edge.
+    double len = L * (1 + jitter * (i <= links ? uniform(rng, -0.9, 0.9) : uniform(rng, -3, 3)));
+    if (i == p.rows() - 1 && uniform(rng, 0, 1) < 0.3) len = L * uniform(rng, 0.2, 1.0);
+    p.row(i) = p.row(i - 1) + len * d.transpose();
+    if (i - 1 < flat) p(i, 2) = jitter * L * uniform(rng, -1, 1);
+  }
+  return p;
+}
+
+FollowTheLeaderd::Points chain2(std::mt19937_64& rng, int links, double L, int extra, double max_defl, bool curl) {
+  FollowTheLeaderd::Points p(links + 1 + extra, 2);
+  p.row(0) << uniform(rng, -500, 500), uniform(rng, -500, 500);
+  double h = uniform(rng, -M_PI, M_PI);
+  const double side = uniform(rng, 0, 1) < 0.5 ? -1 : 1;
+  for (int i = 1; i < p.rows(); ++i) {
+    if (i > 1) h += curl ? side * uniform(rng, 0, max_defl) : uniform(rng, -max_defl, max_defl);
+    p.row(i) = p.row(i - 1) + L * Eigen::RowVector2d(std::cos(h), std::sin(h));
+  }
+  return p;
+}
+
+Hrmd arm(int links, double L) {
+  hrmplan::PlanarRobot r;
+  r.links = links;
+  r.link_length = L;
+  return Hrmd(hrmplan::plan_arm_parameters(r));
+}
+
+// A stretch of tip arcs (from path[0]) as the planner checks them: node to node, or anywhere.
+template <class Motion>
+void stretch(std::mt19937_64& rng, const Motion& m, double& x0, double& x1) {
+  const int k = m.links() + int(uniform(rng, 0, m.nodes() - 1 - m.links()));
+  const int k1 = std::min(m.nodes() - 1, k + 1 + int(uniform(rng, 0, 2)));
+  if (uniform(rng, 0, 1) < 0.6) {
+    x0 = m.node_arc(k);
+    x1 = m.node_arc(k1);
+  } else {
+    x0 = uniform(rng, m.start_arc(), m.end_arc());
+    x1 = std::min(m.end_arc(), x0 + uniform(rng, 0, 2) * m.link_length());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("stretch bounds: arm_joint_bound is above every sampled arm joint, and where it is below pi/2 the joints "
+          "are defined all along",
+          "[stretch_bounds]") {
+  auto rng = hrmplan::test::make_rng(3301);
+  const int chains = hrmplan::test::kSanitized ? 20 : 300;
+  const int dense = hrmplan::test::kSanitized ? 60 : 400;
+  int bounded = 0, tight = 0, undefined_seen = 0;
+  for (int c = 0; c < chains; ++c) {
+    CAPTURE(c);
+    const int links = 3 + c % 7;
+    const double L = uniform(rng, 10, 200);
+    const Hrmd model = arm(links, L);
+    const double defl = c % 3 == 0 ? 1.2 : 0.5;
+    const double jitter = c % 5 == 0 ? 1e-6 : 0.0;
+    const int flat = links + 1 + int(uniform(rng, 0, 6));
+    const FollowTheLeader3d m(chain3(rng, links, L, 6, flat, defl, c % 2 == 0, jitter), links, L, NodeSpacing::any);
+    for (int t = 0; t < 4; ++t) {
+      double x0 = 0, x1 = 0;
+      stretch(rng, m, x0, x1);
+      const double s0 = x0 - m.start_arc(), s1 = x1 - m.start_arc();
+      const double below = t % 2 ? 1.5 : uniform(rng, 0.2, 1.5);
+      const double b = hrmplan::arm_joint_bound(model, m, s0, s1, below);
+      CAPTURE(t, s0, s1, below, b);
+      REQUIRE(b >= 0);
+      bool threw = false;
+      double brute = 0;
+      for (int i = 0; i <= dense && !threw; ++i) {
+        try {
+          brute = std::max(brute, hrmplan::arm_joints_at(model, m, s0 + (s1 - s0) * i / dense).cwiseAbs().maxCoeff());
+        } catch (const hrmplan::InvalidArgument&) {
+          threw = true;
+        }
+      }
+      if (threw) ++undefined_seen;
+      if (!(b < below)) {
+        REQUIRE(b == kInf);
+        continue;
+      }
+      ++bounded;
+      REQUIRE_FALSE(threw);
+      // The refined peak too (every local maximum, not only near a limit).
+      const double peak = hrmplan::max_arm_joint(model, m, s0, s1, 32, 0.0).angle;
+      CAPTURE(brute, peak);
+      REQUIRE(brute <= b + 1e-12);
+      REQUIRE(peak <= b + 1e-12);
+      if (peak > 0.2 && b < 1.5 * peak) ++tight;
+    }
+  }
+  INFO("bounded stretches " << bounded << ", within 1.5x of the peak " << tight << ", undefined somewhere "
+                            << undefined_seen);
+  CHECK(bounded > chains);  // most stretches are bounded: the planner's skip is not vacuous
+  CHECK(tight > chains / 4);
+  CHECK(undefined_seen > 0);  // the no-throw promise was put to the test
+  // Never a bound where the base starts at path[0] (the tolerance there may shorten a chord).
+  const FollowTheLeader3d straight(chain3(rng, 8, 128.5, 4, 12, 0.0, false, 0.0), 8, 128.5, NodeSpacing::any);
+  CHECK(hrmplan::arm_joint_bound(Hrmd::paper(), straight, 0.0, 128.5, 1.5) == kInf);
+  CHECK(hrmplan::arm_joint_bound(Hrmd::paper(), straight, 1.0, 128.5, 1.5) < 1e-6);
+}
+
+template <class Motion, class Gen>
+void check_gain_and_self(std::mt19937_64& rng, Gen&& gen, int chains, int& gain_bounded, int& self_bounded,
+                         int& self_positive) {
+  const int dense = hrmplan::test::kSanitized ? 60 : 400;
+  for (int c = 0; c < chains; ++c) {
+    CAPTURE(c);
+    const Motion m = gen(c);
+    const double hw = uniform(rng, 0.0, 0.3) * m.link_length();
+    for (int t = 0; t < 4; ++t) {
+      double x0 = 0, x1 = 0;
+      stretch(rng, m, x0, x1);
+      CAPTURE(t, x0, x1);
+      const double below = t % 2 ? 20.0 : uniform(rng, 1.0, 5.0);
+      const double g = hrmplan::detail::speed_gain_bound(m, x0, x1, below);
+      const double exact = hrmplan::detail::max_speed_gain(m, x0, x1, dense);
+      CAPTURE(below, g, exact);
+      REQUIRE(g >= 1);
+      REQUIRE((g < below || g == kInf));
+      REQUIRE(exact <= g * (1 + 1e-12));
+      if (g < kInf) ++gain_bounded;
+      const double sb = hrmplan::detail::self_clearance_bound(m, x0, x1, hw);
+      CAPTURE(sb);
+      if (sb > -kInf) ++self_bounded;
+      if (sb > 0 && sb < kInf) ++self_positive;
+      for (int i = 0; i <= dense; ++i) {
+        const double d = hrmplan::detail::self_clearance(m, x0 + (x1 - x0) * i / dense, hw);
+        if (d == d) REQUIRE(sb <= d + 1e-9 * m.link_length());
+      }
+      // What the planner asks: whenever the bound clears a threshold, the certified check does.
+      const double thr = uniform(rng, -0.1, 0.3) * m.link_length();
+      if (sb > thr) {
+        const double cert = hrmplan::detail::certified_self_clearance(m, x0, x1, hw, thr, 8);
+        REQUIRE(!(cert <= thr));
+      }
+    }
+  }
+}
+
+TEST_CASE("stretch bounds: speed_gain_bound is above the sampled speed gain, self_clearance_bound below the sampled "
+          "self clearance",
+          "[stretch_bounds]") {
+  auto rng = hrmplan::test::make_rng(3302);
+  const int chains = hrmplan::test::kSanitized ? 20 : 250;
+  int gain_bounded = 0, self_bounded = 0, self_positive = 0;
+  check_gain_and_self<FollowTheLeader3d>(
+      rng,
+      [&](int c) {
+        const int links = 3 + c % 7;
+        const double L = uniform(rng, 10, 200);
+        return FollowTheLeader3d(chain3(rng, links, L, 6, links + 3, c % 3 == 0 ? 1.4 : 0.6, c % 2 == 0, 0.0), links,
+                                 L, NodeSpacing::any);
+      },
+      chains, gain_bounded, self_bounded, self_positive);
+  check_gain_and_self<FollowTheLeaderd>(
+      rng,
+      [&](int c) {
+        const int links = 3 + c % 7;
+        const double L = uniform(rng, 10, 200);
+        return FollowTheLeaderd(chain2(rng, links, L, 6, c % 3 == 0 ? 1.4 : 0.6, c % 2 == 0), links, L,
+                                NodeSpacing::any);
+      },
+      chains, gain_bounded, self_bounded, self_positive);
+  INFO("gain bounded " << gain_bounded << ", self bounded " << self_bounded << ", positive " << self_positive);
+  CHECK(gain_bounded > chains);
+  CHECK(self_positive > chains / 2);
+}
