@@ -577,11 +577,12 @@ std::optional<Distance3> PlanarBody3::cylinder_by_axis(const Cylinder& cyl) cons
     take(c.distance, s, c.on_second, c.on_first);
   }
   if (!(best_s > 1e-9 && best_s < 1 - 1e-9) || !std::isfinite(best)) return std::nullopt;
-  // Contact: FCL answers (its witness, which orients the planner's next turn, as before).
-  if (!(best > cyl.radius)) return std::nullopt;
+  // Contact: FCL answers (its witness, which orients the planner's next turn, as before),
+  // unless the query only asks whether the body clears.
+  if (!(best > cyl.radius) && opt_.contact_witness) return std::nullopt;
   const Eigen::Vector3d pw = world2(best_p.head<2>());
   const Eigen::Vector3d g = best_p - best_q;
-  const Eigen::Vector3d qw = frame_.to_world(best_q + cyl.radius * g / best);
+  const Eigen::Vector3d qw = best > 0 ? frame_.to_world(best_q + cyl.radius * g / best) : pw;
   return finish(best - cyl.radius, pw, qw, false);
 }
 

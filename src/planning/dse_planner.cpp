@@ -93,7 +93,7 @@ struct PlanarSpace : SpaceValues {
   /// the start backbone's last link, never checked grown; the trailing links cut that corner on
   /// the first step, so there it also takes the corner's exact envelope (found by fuzz_planner:
   /// a short wall 0.026 L beside the start's last link was swept through).
-  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now) const {
+  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now, bool /*witness*/ = true) const {
     if (opt.method == PlannerMethod::expanded) {
       Hit<V> h = segment_clearance(path.node(i), path.node(i + 1), expanded, cutoff);
       if (i == links) {

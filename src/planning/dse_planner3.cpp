@@ -100,8 +100,9 @@ struct Space3 : SpaceValues {
 
   /// The 3-D envelope of the step (the planar one's reasoning: one query on the last two links
   /// G_{i-2} .. G_{i+1} while the tip moves from G_i to G_{i+1} covers the corner every link will
-  /// sweep), or the expanded baseline's centreline capsule G_i G_{i+1} of radius e.
-  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now) const {
+  /// sweep), or the expanded baseline's centreline capsule G_i G_{i+1} of radius e. Without
+  /// `witness` only pass / fail against the margin matters (contacts keep no FCL witness).
+  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now, bool witness = true) const {
     if (opt.method == PlannerMethod::expanded) {
       Points3 seg(2, 3);
       seg.row(0) = path.node(i).transpose();
@@ -115,6 +116,7 @@ struct Space3 : SpaceValues {
       const FollowTheLeader3d motion(tail, 2, L, NodeSpacing::any, alpha_max);
       SweptVolumeOptions o = sweep_options;
       o.tolerance = tolerance_now;
+      o.contact_witness = witness;
       const MotionSweep3 sweep(motion, hw, o);
       return to_hit(motion_clearance(sweep, world, cutoff));
     } catch (const InvalidArgument&) {

@@ -212,3 +212,51 @@ TEST_CASE("point distances to meshes: the plane-pruned tree query equals the bru
     }
   }
 }
+
+TEST_CASE("contacts without FCL's witness (contact_witness = false): the same verdict, the same distances elsewhere",
+          "[collision3d][fast3]") {
+  // A pass / fail query (the planner's look-ahead tries, its post-optimisation re-checks) takes
+  // a contact the cylinder closed form proves as it is. It must say contact exactly where the
+  // witness query does, and give bit-identical answers wherever there is no contact.
+  auto rng = make_rng(1013);
+  int closed_contacts = 0, agreed = 0;
+  const int cases = test::kSanitized ? 200 : 2000;
+  for (int t = 0; t < cases; ++t) {
+    const Eigen::Vector3d node(uniform(rng, -50, 50), uniform(rng, -50, 50), uniform(rng, -50, 50));
+    const Eigen::Vector3d din = random_unit(rng);
+    const double alpha = uniform(rng, 0, 1) < 0.1 ? 0.0 : uniform(rng, 0.05, 1.5707963267948966);
+    const Eigen::Vector3d side = din.cross(random_unit(rng)).normalized();
+    const Eigen::Vector3d dout = std::cos(alpha) * din + std::sin(alpha) * side;
+    CornerRange range;
+    if (uniform(rng, 0, 1) < 0.4) {
+      const double a = uniform(rng, 0, 1), b = uniform(rng, 0, 1);
+      range = CornerRange{std::min(a, b), std::max(a, b)};
+    }
+    SweptVolumeOptions quick;
+    quick.contact_witness = false;
+    const Eigen::Vector3d prev = node - kL * din, next = node + kL * dout;
+    const CornerVolume3 full(prev, node, next, kL, kDw, range, SweptVolumeOptions{});
+    const CornerVolume3 pass(prev, node, next, kL, kDw, range, quick);
+    Cylinder cyl;
+    cyl.axis = random_unit(rng);
+    cyl.radius = uniform(rng, 5, 80);
+    cyl.length = uniform(rng, 20, 600);
+    cyl.center = Eigen::Vector3d(uniform(rng, -150, 150), uniform(rng, -150, 150), uniform(rng, -150, 150));
+    for (int i = 0; i < full.part_count(); ++i)
+      if (!full.impl().parts[size_t(i)]->cylinder_by_axis(cyl) && pass.impl().parts[size_t(i)]->cylinder_by_axis(cyl))
+        ++closed_contacts;
+    const Distance3 a = full.distance(Shape3(cyl)), b = pass.distance(Shape3(cyl));
+    INFO("case " << t << " alpha " << alpha << " a " << a.distance << " b " << b.distance);
+    REQUIRE((a.distance <= 0) == (b.distance <= 0));
+    if (a.distance > 0) {
+      REQUIRE(b.distance == a.distance);
+      ++agreed;
+    }
+    // In a world, through the broad phase, with the planner's cutoff.
+    const CollisionWorld3 one({Shape3(cyl)});
+    REQUIRE((one.nearest(full).distance <= 0) == (one.nearest(pass).distance <= 0));
+  }
+  INFO("contacts the closed form proved " << closed_contacts << ", clear cases " << agreed);
+  CHECK(closed_contacts > 20);
+  CHECK(agreed > cases / 4);
+}

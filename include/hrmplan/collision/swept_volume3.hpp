@@ -105,6 +105,11 @@ struct SweptVolumeOptions {
   /// up to 4.5e-8 L (libccd) and 2.2e-6 L (independent GJK) on extruded cylinders at
   /// L = 128.5; 1e-9 gives 1.1e-10 L and 1.0e-9 L for about 17% more time (bench/RESULTS.md).
   double gjk_tolerance = 1e-9;
+  /// false: a query that only asks whether the body clears (a planner's pass/fail check) takes
+  /// a contact that a closed form proves (a cylinder crossing a cover's plane region) as it is,
+  /// without FCL's contact witness; the distance is then the closed form's, at or below the
+  /// contact's, and the witnesses approximate. true: FCL's witness (it orients a planner's turn).
+  bool contact_witness = true;
 };
 
 /// Result of a distance query between a corner's swept body and an obstacle.

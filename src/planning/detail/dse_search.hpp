@@ -207,10 +207,12 @@ Verdict<typename Sp::V> check_deflection(const Sp& su, const typename Sp::Path& 
 
 /// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
 /// With `metrics` the verdict also carries the step's figures for the objective (the clearance
-/// then exact up to desired_clearance, and the step's speed gain).
+/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
+/// reads only whether the step passes and its figures when it does (a contact's witness, which
+/// orients the next turn, is not needed: the clearance query may skip it).
 template <class Sp>
 Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
-                                   bool metrics = false) {
+                                   bool metrics = false, bool witness = true) {
   Verdict<typename Sp::V> v;
   const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
   // A Space's own rule first (cheap; the base plane in space).
@@ -228,8 +230,8 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   // at the larger cutoff; only when it does not clear the margin does the fine query decide.
   const bool dse = su.opt.method == PlannerMethod::dse;
   const double coarse = std::max(su.tol, 0.005 * su.L);
-  Hit<typename Sp::V> h = su.step_clearance(path, i, cutoff, metrics && dse ? coarse : su.tol);
-  if (metrics && dse && h.distance <= su.margin && coarse > su.tol) h = su.step_clearance(path, i, cutoff, su.tol);
+  Hit<typename Sp::V> h = su.step_clearance(path, i, cutoff, metrics && dse ? coarse : su.tol, witness);
+  if (metrics && dse && h.distance <= su.margin && coarse > su.tol) h = su.step_clearance(path, i, cutoff, su.tol, witness);
   v.clearance = h.distance;
   if (metrics) {
     v.hit = h;  // the nearest shape: the ranking turns away from it
@@ -362,7 +364,8 @@ struct Search {
       v = check_deflection(su, path, c2);
       if (v.reason == Reason::none) {
         path.push_node(c2);
-        v = check_step(su, path, path.nodes() - 2, false);
+        // Only the first try's failure is reported (its witness may orient the level's turns).
+        v = check_step(su, path, path.nodes() - 2, false, false, k == 0);
         path.pop_node();
       }
       if (v.reason == Reason::none) return v;
@@ -650,7 +653,7 @@ template <class Sp>
 bool chain_figures(const Sp& su, const typename Sp::Path& path, ChainFigures<typename Sp::V>& f) {
   f.step.clear();
   for (int i = su.links; i + 1 < path.nodes(); ++i) {
-    f.step.push_back(check_step(su, path, i, true, true));
+    f.step.push_back(check_step(su, path, i, true, true, false));  // a failure only stops it
     if (f.step.back().reason != Reason::none) return false;
   }
   return true;
@@ -732,7 +735,7 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
   for (int i = c0; i <= e1; ++i) {
     Verdict<typename Sp::V> v;
     if (i <= c1) {
-      v = check_step(su, m, i, true, true);
+      v = check_step(su, m, i, true, true, false);  // a failure only rejects the move
     } else {
       v = old.step[size_t(i - su.links)];
       const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
