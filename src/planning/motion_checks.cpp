@@ -415,7 +415,7 @@ double speed_gain_bound_impl(const FollowTheLeader<double, Dim>& m, double x0, d
   };
   const double s0 = std::clamp(x0 - m.start_arc(), 0.0, m.length());
   const double s1 = std::clamp(x1 - m.start_arc(), 0.0, m.length());
-  return certify_stretch(m, s0, s1, int(std::ceil(4 * (s1 - s0) / L)), below, 24, interval);
+  return certify_stretch(m, s0, s1, int(std::ceil(2 * (s1 - s0) / L)), below, 24, interval);
 }
 
 }  // namespace

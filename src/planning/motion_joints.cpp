@@ -144,56 +144,52 @@ double arm_joint_bound(const Hrmd& model, const FollowTheLeader3d& motion, doubl
   constexpr double none = std::numeric_limits<double>::infinity();
   const double L = motion.link_length();
   below = std::min(below, 1.5707963267948966);
-  detail::StretchCover c;
-  if (!detail::stretch_cover(motion, motion.start_arc() + s0, motion.start_arc() + s1, c)) return none;
-  // Where the base would lie before path[0], path[0] is taken (a chord up to (links+1) 1e-6 L
-  // short, which the inverse may reject); 1e-3 L along, the search meets no such case.
-  if (!(c.base_arc >= 1e-3 * L)) return none;
+  if (!(std::isfinite(s0) && std::isfinite(s1) && s0 <= s1)) return none;
   const int n = motion.links();
   const Points3& P = motion.path();
-  // The base's segments in the base plane, well inside the inverse's 1e-6 L (interpolated base
-  // points are then too); their headings are the base frame's x axes.
   const double z0 = P(0, 2);
-  thread_local std::vector<V3> heading;
-  heading.clear();
-  for (int i = c.first[0]; i <= c.last[0]; ++i) {
-    if (!(std::abs(P(i, 2) - z0) <= 0.5e-6 * L && std::abs(P(i + 1, 2) - z0) <= 0.5e-6 * L)) return none;
-    const V3 d = motion.direction(i);
-    const V3 h(d.x(), d.y(), 0.0);
-    if (!(h.norm() > 0.5)) return none;
-    heading.push_back(h / h.norm());
-  }
-  // A chord is a link long to rounding, or a segment's own length where the node one link
-  // behind a point on a node is taken (segments within 1e-6 L of L): keep every segment the
-  // backbone covers well inside or well outside that tolerance, so the inverse never sees a
-  // link at its edge.
-  for (int i = c.first[0]; i <= c.last[size_t(n)]; ++i) {
-    const double e = std::abs(motion.node_arc(i + 1) - motion.node_arc(i) - L);
-    if (e > 0.5e-6 * L && e <= 2e-6 * L) return none;
-  }
-  // Links are between `shortest` and `longest` (see above); `slack` covers the rounding of the
+  // Links are between `shortest` and `longest` (see below); `slack` covers the rounding of the
   // sampled arcs, `widen` the node conventions (detail::stretch_cover()).
   const double shortest = L * (1 - 2e-6 * (n + 1)), longest = L * (1 + 2e-6);
   const double slack = 1e-9 * L, widen = 1e-6 * L;
-  const int first_heading = c.first[0];
   // Between samples a and b, as chord distances of unit vectors: a bend is at most the mean of
   // its values at a and b plus half its links' shifts (the tent), and at most its value at
-  // either plus its links' spreads (the segments their ends stay on); the smaller wins.
+  // either plus its links' spreads (the segments their ends stay on); the smaller wins. Each
+  // interval also checks what keeps the inverse defined between its samples (NaN otherwise:
+  // give up, the exact scan decides).
+  constexpr double give_up = std::numeric_limits<double>::quiet_NaN();
   const auto interval = [&](const detail::BackboneSample<3>& a, const detail::BackboneSample<3>& b) {
+    // Where the base would lie before path[0], path[0] is taken (a chord up to (links+1) 1e-6 L
+    // short, which the inverse may reject); 1e-3 L along, the search meets no such case.
+    if (!(a.arc[0] >= 1e-3 * L)) return give_up;
+    // A chord is a link long to rounding, or a segment's own length where the node one link
+    // behind a point on a node is taken (segments within 1e-6 L of L): every segment the
+    // backbone covers stays well inside or well outside that tolerance, so the inverse never
+    // sees a link at its edge.
+    const int c1 = motion.segment_at(b.arc[size_t(n)] + widen);
+    for (int i = motion.segment_at(a.arc[0] - widen); i <= c1; ++i) {
+      const double e = std::abs(motion.node_arc(i + 1) - motion.node_arc(i) - L);
+      if (e > 0.5e-6 * L && e <= 2e-6 * L) return give_up;
+    }
     double worst = 0, shift_prev = 0, spread_prev = 0;
     for (int k = 0; k < n; ++k) {
       const size_t e = size_t(k);
       const double shift = detail::link_shift(b.arc[e] - a.arc[e] + b.arc[e + 1] - a.arc[e + 1] + 2 * slack, shortest, longest);
       const double spread = detail::spread_chord(motion, motion.segment_at(a.arc[e] - widen), motion.segment_at(b.arc[e + 1] + widen));
       if (k == 0) {
-        // Against the heading of any base segment between the samples (with positions()' node rule).
+        // Against the heading (the base frame's x axis) of any base segment between the samples
+        // (with positions()' node rule); those segments in the base plane, well inside the
+        // inverse's 1e-6 L (interpolated base points are then too).
         const int g = motion.segment_at(b.arc[0]);
         const double len_g = motion.node_arc(g + 1) - motion.node_arc(g);
         const int h0 = std::min(a.seg[0], motion.segment_at(a.arc[0] - widen));
         const int h1 = std::max(b.seg[0], motion.segment_at(b.arc[0] + widen + 1e-9 * len_g));
         for (int i = h0; i <= h1; ++i) {
-          if (i < first_heading || i >= first_heading + int(heading.size())) return none;  // not checked above
-          const V3& h = heading[size_t(i - first_heading)];
+          if (!(std::abs(P(i, 2) - z0) <= 0.5e-6 * L && std::abs(P(i + 1, 2) - z0) <= 0.5e-6 * L)) return give_up;
+          const V3 d = motion.direction(i);
+          V3 h(d.x(), d.y(), 0.0);
+          if (!(h.norm() > 0.5)) return give_up;
+          h.normalize();
           const double ha = (h - a.u[0]).norm(), hb = (h - b.u[0]).norm();
           worst = std::max(worst, std::min(0.5 * (ha + hb + shift), std::min(ha, hb) + spread));
         }
@@ -208,7 +204,7 @@ double arm_joint_bound(const Hrmd& model, const FollowTheLeader3d& motion, doubl
   };
   s0 = std::clamp(s0, 0.0, motion.length());
   s1 = std::clamp(s1, 0.0, motion.length());
-  const int pieces = int(std::ceil(4 * (s1 - s0) / L));
+  const int pieces = int(std::ceil(2 * (s1 - s0) / L));
   const double chord = detail::certify_stretch(motion, s0, s1, pieces, 2 * std::sin(0.5 * below), 24, interval);
   return chord < none ? 2 * std::asin(std::min(1.0, 0.5 * chord)) : none;
 }

@@ -78,7 +78,7 @@ ArmJointPeak max_arm_joint(const Hrmd& model, const FollowTheLeader3d& motion, d
 
 /// An upper bound below `below` (<= pi/2) of the largest |arm joint angle| over tip arcs s in
 /// [s0, s1] (clamped as in max_arm_joint()), or +inf when it cannot show one; cheap: a few
-/// backbones (4 per link of tip travel, halving intervals where needed, at most 24) and no
+/// backbones (2 per link of tip travel, halving intervals where needed, at most 24) and no
 /// inverse. Both angles of a pair are at most the pair's bend (the angle between its link and
 /// the link before it, or the base heading, while that is at most 90 degrees); between two
 /// backbone samples a bend is at most the mean of its values there plus half the turn of its

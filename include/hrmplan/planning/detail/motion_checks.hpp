@@ -87,7 +87,7 @@ double max_speed_gain(const FollowTheLeader3d& motion, double x0, double x1, int
                       int* at_point = nullptr);
 
 /// An upper bound below `below` of max_speed_gain() on tip arcs [x0, x1] for any samples, or
-/// +inf when it cannot show one; cheap: a few backbones (4 per link of tip travel, halving
+/// +inf when it cannot show one; cheap: a few backbones (2 per link of tip travel, halving
 /// intervals where needed, at most 24). Between two backbone samples, link j's chord c stays
 /// within the turn of its ends (detail/stretch_cover.hpp) of its directions there, and the
 /// tangent t_j at its trailing end is one of the segments that end passes; so the angle

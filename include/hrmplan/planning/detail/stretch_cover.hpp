@@ -152,7 +152,8 @@ inline double link_shift(double moved, double shortest, double longest) {
 /// into `pieces` equal intervals between backbone samples, each bounded by `interval(a, b)` (the
 /// samples at its ends); an interval whose bound is not below `below` is halved, up to
 /// `max_samples` samples in all. Returns the largest bound when every interval ends below
-/// `below`, else +inf (also where the backbone is undefined at a sample).
+/// `below`, else +inf (also where the backbone is undefined at a sample, or an interval's bound
+/// is NaN: no halving can help).
 template <int Dim, class IntervalBound>
 double certify_stretch(const FollowTheLeader<double, Dim>& m, double s0, double s1, int pieces, double below,
                        int max_samples, IntervalBound&& interval) {
@@ -180,6 +181,7 @@ double certify_stretch(const FollowTheLeader<double, Dim>& m, double s0, double 
     const auto [a, b] = todo.back();
     todo.pop_back();
     const double v = interval(pool[size_t(a)], pool[size_t(b)]);
+    if (v != v) return none;
     if (v < below) {
       worst = std::max(worst, v);
       continue;
