@@ -100,8 +100,9 @@ struct Space3 : SpaceValues {
 
   /// The 3-D envelope of the step (the planar one's reasoning: one query on the last two links
   /// G_{i-2} .. G_{i+1} while the tip moves from G_i to G_{i+1} covers the corner every link will
-  /// sweep), or the expanded baseline's centreline capsule G_i G_{i+1} of radius e.
-  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now) const {
+  /// sweep), or the expanded baseline's centreline capsule G_i G_{i+1} of radius e. Without
+  /// `witness` only pass / fail against the margin matters (contacts keep no FCL witness).
+  Hit<V> step_clearance(const Path& path, int i, double cutoff, double tolerance_now, bool witness = true) const {
     if (opt.method == PlannerMethod::expanded) {
       Points3 seg(2, 3);
       seg.row(0) = path.node(i).transpose();
@@ -115,6 +116,7 @@ struct Space3 : SpaceValues {
       const FollowTheLeader3d motion(tail, 2, L, NodeSpacing::any, alpha_max);
       SweptVolumeOptions o = sweep_options;
       o.tolerance = tolerance_now;
+      o.contact_witness = witness;
       const MotionSweep3 sweep(motion, hw, o);
       return to_hit(motion_clearance(sweep, world, cutoff));
     } catch (const InvalidArgument&) {
@@ -126,10 +128,14 @@ struct Space3 : SpaceValues {
 
   /// Largest arm joint angle over the step (every one of the 2 x links angles): 16 samples per
   /// link plus the node passes, refined only near the limit (as the planar planner); +inf where
-  /// the motion or the base frame is undefined (never admissible).
+  /// the motion or the base frame is undefined (never admissible). Below quiet_joint() no
+  /// decision reads the exact figure, so a cheap upper bound that stays there is returned.
   double step_joint(const Path& path, double x0, double x1) const {
     try {
-      return max_arm_joint(arm, path, x0 - path.start_arc(), x1 - path.start_arc(), 16, limit - 0.25).angle;
+      const double s0 = x0 - path.start_arc(), s1 = x1 - path.start_arc();
+      const double bound = arm_joint_bound(arm, path, s0, s1, quiet_joint());
+      if (bound < kInf) return bound;
+      return max_arm_joint(arm, path, s0, s1, 16, limit - 0.25).angle;
     } catch (const InvalidArgument&) {
       return kInf;
     }

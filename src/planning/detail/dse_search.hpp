@@ -95,8 +95,8 @@ struct Verdict {
   std::string rule;    ///< what a Reason::rule failure broke
   // The step's figures for the objective (set when check_step() ran with metrics).
   double clearance = kInf;  ///< clearance of the corner (exact up to desired_clearance)
-  double joint = 0;         ///< largest joint angle of the step
-  double gain = 1;          ///< largest speed gain of the step
+  double joint = 0;         ///< largest joint angle of the step (or a bound of it below quiet_joint())
+  double gain = 1;          ///< largest speed gain of the step (or a bound of it below max_speed_gain)
 };
 
 /// One level of the depth-first search: the tip node G_i and its candidate generator.
@@ -161,7 +161,31 @@ struct SpaceValues {
     deadline_ms = o.time_limit * 1000.0;
   }
   bool late() const { return ms_since(t0) > deadline_ms; }
+  /// A step's joint figure at or below this changes no decision: the hard check is against
+  /// limit - kMinJointMargin, the objective's penalty starts at limit - joint_margin (1e-9 rad
+  /// below both for the rounding of the exact scan).
+  double quiet_joint() const { return limit - std::max(opt.joint_margin, kMinJointMargin) - 1e-9; }
 };
+
+/// The step's self clearance for the hard check against the margin: the cheap lower bound when
+/// it already clears the margin (the check passes either way), else certified_self_clearance()
+/// with 8 samples.
+template <class Path>
+double step_self_clearance(const SpaceValues& su, const Path& path, double x0, double x1) {
+  const double bound = self_clearance_bound(path, x0, x1, su.hw);
+  if (bound > su.margin + 1e-9 * su.L) return bound;
+  return certified_self_clearance(path, x0, x1, su.hw, su.margin, 8);
+}
+
+/// The step's speed gain for the objective: the cheap upper bound when it shows one below
+/// max_speed_gain (then no penalty either way; 1e-9 relative for the rounding of the exact
+/// figure), else max_speed_gain() with 8 samples.
+template <class Path>
+double step_speed_gain(const SpaceValues& su, const Path& path, double x0, double x1) {
+  const double bound = speed_gain_bound(path, x0, x1, su.opt.max_speed_gain / (1 + 1e-9));
+  if (bound < kInf) return bound;
+  return max_speed_gain(path, x0, x1, 8);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Checks of one step of the motion: the tip moves from node i to node i + 1; the link family
@@ -183,10 +207,12 @@ Verdict<typename Sp::V> check_deflection(const Sp& su, const typename Sp::Path& 
 
 /// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
 /// With `metrics` the verdict also carries the step's figures for the objective (the clearance
-/// then exact up to desired_clearance, and the step's speed gain).
+/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
+/// reads only whether the step passes and its figures when it does (a contact's witness, which
+/// orients the next turn, is not needed: the clearance query may skip it).
 template <class Sp>
 Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
-                                   bool metrics = false) {
+                                   bool metrics = false, bool witness = true) {
   Verdict<typename Sp::V> v;
   const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
   // A Space's own rule first (cheap; the base plane in space).
@@ -204,8 +230,8 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   // at the larger cutoff; only when it does not clear the margin does the fine query decide.
   const bool dse = su.opt.method == PlannerMethod::dse;
   const double coarse = std::max(su.tol, 0.005 * su.L);
-  Hit<typename Sp::V> h = su.step_clearance(path, i, cutoff, metrics && dse ? coarse : su.tol);
-  if (metrics && dse && h.distance <= su.margin && coarse > su.tol) h = su.step_clearance(path, i, cutoff, su.tol);
+  Hit<typename Sp::V> h = su.step_clearance(path, i, cutoff, metrics && dse ? coarse : su.tol, witness);
+  if (metrics && dse && h.distance <= su.margin && coarse > su.tol) h = su.step_clearance(path, i, cutoff, su.tol, witness);
   v.clearance = h.distance;
   if (metrics) {
     v.hit = h;  // the nearest shape: the ranking turns away from it
@@ -227,14 +253,14 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   }
   if (self_check && su.hw > 0) {
     // Certified between its 8 samples (a thin overlap between samples is not missed).
-    const double d = certified_self_clearance(path, x0, x1, su.hw, su.margin, 8);
+    const double d = step_self_clearance(su, path, x0, x1);
     if (d == d && d <= su.margin) {
       v.reason = Reason::self;
       v.value = d;
       return v;
     }
   }
-  if (metrics) v.gain = max_speed_gain(path, x0, x1, 8);
+  if (metrics) v.gain = step_speed_gain(su, path, x0, x1);
   return v;
 }
 
@@ -338,7 +364,8 @@ struct Search {
       v = check_deflection(su, path, c2);
       if (v.reason == Reason::none) {
         path.push_node(c2);
-        v = check_step(su, path, path.nodes() - 2, false);
+        // Only the first try's failure is reported (its witness may orient the level's turns).
+        v = check_step(su, path, path.nodes() - 2, false, false, k == 0);
         path.pop_node();
       }
       if (v.reason == Reason::none) return v;
@@ -626,7 +653,7 @@ template <class Sp>
 bool chain_figures(const Sp& su, const typename Sp::Path& path, ChainFigures<typename Sp::V>& f) {
   f.step.clear();
   for (int i = su.links; i + 1 < path.nodes(); ++i) {
-    f.step.push_back(check_step(su, path, i, true, true));
+    f.step.push_back(check_step(su, path, i, true, true, false));  // a failure only stops it
     if (f.step.back().reason != Reason::none) return false;
   }
   return true;
@@ -708,7 +735,7 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
   for (int i = c0; i <= e1; ++i) {
     Verdict<typename Sp::V> v;
     if (i <= c1) {
-      v = check_step(su, m, i, true, true);
+      v = check_step(su, m, i, true, true, false);  // a failure only rejects the move
     } else {
       v = old.step[size_t(i - su.links)];
       const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
@@ -716,10 +743,10 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
       v.joint = su.step_joint(m, x0, x1);
       if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
       if (v.reason == Reason::none && su.hw > 0) {
-        const double d = certified_self_clearance(m, x0, x1, su.hw, su.margin, 8);
+        const double d = step_self_clearance(su, m, x0, x1);
         if (d == d && d <= su.margin) v.reason = Reason::self;
       }
-      if (v.reason == Reason::none) v.gain = max_speed_gain(m, x0, x1, 8);
+      if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
     }
     if (v.reason != Reason::none) return false;
     out.push_back(v);
