@@ -35,6 +35,12 @@ std::string HrmParameters::problem() const {
     return concat("tip_offset: must be <= ", max_planar_magnitude_text<double>(), " (the valid range), got ", *tip_offset);
   if (tip_offset && *tip_offset < min_planar_length<double>())
     return concat("tip_offset: must be >= ", min_planar_length_text<double>(), " (the valid range), got ", *tip_offset);
+  // The tip point sits tip_offset beyond the last pair, at coordinates up to the arm's length: an
+  // offset below 1e-8 of that length is lost in their rounding (the backbone inverse then meets
+  // a tip on the last pair; found by fuzz_robot: 148966 beyond two links of 1.2e22).
+  if (tip_offset && *tip_offset < 1e-8 * link_length * universal_joints)
+    return concat("tip_offset: must be at least 1e-8 of the arm's length (universal_joints x link_length = ",
+                  link_length * universal_joints, "), got ", *tip_offset, ": below that it is lost in the rounding of the backbone's coordinates");
   if (!pair_orders.empty() && int(pair_orders.size()) != universal_joints)
     return concat("pair_axes: expected ", universal_joints, " pairs (one per universal joint), got ", pair_orders.size());
   for (std::size_t k = 0; k < pair_orders.size(); ++k)

@@ -414,6 +414,21 @@ bool same_bits(double a, double b) {
 double max_feasible_x(const std::vector<Lin>& cs, double xmax) {
   for (const Lin& l : cs)
     if (l.beta == 0 && l.alpha > 0) xmax = std::min(xmax, l.c / l.alpha);
+  if (!std::isfinite(xmax)) {
+    // No rate cap here (no speed limit): start from the first power of two beyond the feasible
+    // set, which the acceleration lines bound (Newton from infinity would give NaN).
+    auto feasible = [&cs](double xq) {
+      double hi = kInf, lo = -kInf;
+      for (const Lin& l : cs) {
+        if (l.beta > 0) hi = std::min(hi, (l.c - l.alpha * xq) / l.beta);
+        else if (l.beta < 0) lo = std::max(lo, (l.c - l.alpha * xq) / l.beta);
+      }
+      return lo <= hi;
+    };
+    double xb = 1;
+    for (int i = 0; i < 1000 && feasible(xb); ++i) xb *= 2;
+    xmax = xb;
+  }
   double x = std::max(0.0, xmax);
   for (int it = 0; it < 100; ++it) {
     double hi = kInf, lo = -kInf;
@@ -1312,9 +1327,9 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
           const double c = ev.dlen.cwiseAbs().maxCoeff();
           return c > 0 ? std::min(flat, (lim.v_cable / c) * (lim.v_cable / c)) : flat;
         };
-        if (D > 0 && (std::isfinite(flat) || std::isfinite(a))) {
+        if (D > 0 && (std::isfinite(flat) || std::isfinite(a) || std::isfinite(lim.v_cable))) {
           // Samples of the cap, refined where the profile rides a curved cap: at an interval's
-          // midpoint the chord must be within 1e-3 of the cap (x is linear in the progress on
+          // midpoint the chord must be within 2e-4 of the cap (x is linear in the progress on
           // a piece, so this is how close to the cap the turn runs), and the profile must not
           // pass the cap beyond the check (half the margin, as on the path).
           constexpr int kStart = 16;
@@ -1338,12 +1353,12 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
               const double pm = 0.5 * (P[k] + P[k + 1]);
               if (std::isnan(XM[k])) XM[k] = cap_at(pm);
               const double Xm = XM[k], chord = 0.5 * (X[k] + X[k + 1]), xm = tp.at(k, pm);
-              // Where the profile runs on the chord, the chord's excess over the cap (at its
-              // middle: a smooth cap's chord departs most there) must stay within the check;
-              // elsewhere the profile itself, at the middle.
+              // Off the chord (on a cone) the profile must keep below the cap at the middle; a
+              // chord above the cap is lowered below it after the refinement (no split could
+              // make a chord of a convex cap exact).
               const bool on = tp.on_chord(k);
-              const bool over = xm > Xm * check * check || (on && chord > Xm * check * check);
-              const bool rides = (on || xm >= 0.99 * std::min(chord, Xm)) && std::abs(chord - Xm) > 1e-3 * Xm;
+              const bool over = xm > Xm * check * check && xm < chord * (1 - 1e-12);
+              const bool rides = (on || xm >= 0.99 * std::min(chord, Xm)) && std::abs(chord - Xm) > 2e-4 * Xm;
               if (!(over || rides) || P[k + 1] - P[k] <= 1e-9 * D) {
                 XM2.push_back(Xm);
                 continue;
@@ -1360,6 +1375,21 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
             X.swap(X2);
             XM.swap(XM2);
             if (!split) break;
+          }
+          if (std::isfinite(lim.v_cable)) {
+            // Each sample lowered by 1.25 x the larger excess of its two chords over the cap at
+            // their middles (where a smooth cap's chord departs most): every chord then keeps
+            // below the cap, with room for the next order.
+            for (std::size_t k = 0; k + 1 < P.size(); ++k)
+              if (std::isnan(XM[k])) XM[k] = cap_at(0.5 * (P[k] + P[k + 1]));
+            std::vector<double> low = X;
+            for (std::size_t k = 0; k + 1 < P.size(); ++k) {
+              const double e = 0.5 * (X[k] + X[k + 1]) - XM[k];
+              if (!(e > 0)) continue;
+              low[k] = std::min(low[k], X[k] - 1.25 * e);
+              low[k + 1] = std::min(low[k + 1], X[k + 1] - 1.25 * e);
+            }
+            for (std::size_t k = 0; k < X.size(); ++k) X[k] = std::max(low[k], 0.5 * X[k]);
           }
           profile = TurnProfile(P, X, a).breakpoints();
           // One piece per straight run of the profile (the cruise, each constant acceleration).

@@ -78,6 +78,19 @@ TEST_CASE("robot lengths beyond the valid range are rejected", "[hardening]") {
   p = hrmplan::HrmParameters::paper();
   p.tip_offset = 1e-80;
   CHECK_THAT(p.problem(), Catch::Contains("tip_offset: must be >= 1e-75"));
+  // A tip offset lost in the rounding of the arm's coordinates (fuzz_robot, finding 15).
+  CHECK_THAT(message_of([] {
+               hrmplan::parse_robot_json(R"({"format": "hrmplan-robot/1", "universal_joints": 2, "link_length": 1.1844674407370955e22, "tip_offset": 148966})", "r.json");
+             }),
+             Catch::Contains("r.json: tip_offset: must be at least 1e-8 of the arm's length"));
+  p = hrmplan::HrmParameters::paper();
+  p.tip_offset = 1e-8 * p.link_length * p.universal_joints;  // the smallest accepted: the round trip holds
+  REQUIRE(p.problem().empty());
+  {
+    const hrmplan::Hrmd arm(p);
+    const hrmplan::Hrmd::JointVector q0 = hrmplan::Hrmd::JointVector::Zero(arm.num_joints());
+    CHECK(arm.joints_from_backbone(arm.backbone(q0)).cwiseAbs().maxCoeff() <= 1e-9);
+  }
   // The smallest accepted link: the straight arm's backbone inverts to q = 0.
   p = hrmplan::HrmParameters::paper();
   p.link_length = 1e-75;
