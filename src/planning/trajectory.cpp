@@ -1419,8 +1419,9 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         MotionWork& w = ev.w;
         double G1 = 0, G2 = 0, C1 = 0, dG2 = 0, dC1 = 0;
         Eigen::VectorXd prev_ddq, prev_dlen;
+        // The backbone at the stop, once: the turn's joint states read it (w.P) and leave it.
+        motion_derivatives(m, g.s, +1, node, w);
         for (int k = 0; k <= 64; ++k) {
-          motion_derivatives(m, g.s, +1, node, w);
           spatial_joint_state(*model, h0 + dh * k / 64.0, true, w);
           G1 = std::max(G1, w.dq.cwiseAbs().maxCoeff());
           G2 = std::max(G2, w.ddq.cwiseAbs().maxCoeff());
@@ -1450,8 +1451,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         if (D3 > 0 && std::isfinite(a) && std::isfinite(rmax)) {
           const double rp = std::min(rmax, std::sqrt(D3 * a));
           const double trapezoid = rp / a + D3 / rp;
-          auto side_at = [&](double p) {
-            motion_derivatives(m, g.s, +1, node, w);
+          auto side_at = [&](double p) {  // (w.P: the backbone at the stop, from above)
             spatial_joint_state(*model, h0 + sg3 * p, true, w);
             double* fp = ev.pool.take();
             double* fpp = fp + ev.nq;
