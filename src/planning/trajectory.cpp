@@ -782,8 +782,8 @@ struct Passage {
 // The time-optimal profile of a planar turn in place over its progress p in [0, D], where
 // x = r^2 (r the yaw rate) is bounded by a cap X(p) and |dx/dp| <= 2a (the turn's joint
 // acceleration), with x = 0 at both ends (when a is finite). X is known at the samples P and
-// taken as linear between them (`TurnCap` refines the samples until that holds within the
-// limits' check). The largest admissible x is then the lower envelope of X and of the cones
+// taken as linear between them (the turn code refines the samples where the profile rides the
+// cap, then lowers any chord that passes the cap). The largest admissible x is then the lower envelope of X and of the cones
 // 2a|p - p'| from every sample and from the ends: a forward pass F_k = min(X_k, F_{k-1} + 2a dp)
 // and a backward pass B_k, and on each interval the least of three lines (the chord of X, the
 // forward cone from its start, the backward cone from its end). Returns that envelope's

@@ -47,8 +47,8 @@
 ///   over the heading's progress p is the largest function below the rate cap X(p) (the cable
 ///   cap changes with the turning joint's angle) with |dx/dp| <= 2 joint_acceleration and x = 0 at
 ///   both ends, i.e. the lower envelope of X and of the acceleration cones from every point; X is
-///   sampled and refined where the profile rides it (the chord within 1e-3 of X at the midpoint
-///   and, where the profile runs on the chord, within the check's half margin), and the pieces
+///   sampled and refined where the profile rides it (the chord within 2e-4 of X at the midpoint),
+///   each chord that passes X is lowered below it (1.25 x its excess at the midpoint), and the pieces
 ///   between the envelope's breakpoints have constant yaw acceleration. In space every joint may
 ///   change during the turn (f' = dq/dh, f'' = d2q/dh2 vary along it): the turn is a TOPP over
 ///   the heading's progress with the path's constraints, passes and refinement (middle and
