@@ -26,6 +26,13 @@ bool CableLayout::validate(bool throw_on_error) const {
     return fail("rho = ", rho, ": expected a finite value in (0, ", max_planar_magnitude_text<double>(), "]");
   if (!(std::isfinite(h) && h > 0.0 && h <= max_planar_magnitude<double>()))
     return fail("h = ", h, ": expected a finite value in (0, ", max_planar_magnitude_text<double>(), "]");
+  // Eq. (4)'s expansion (cable_kinematics.hpp) loses log2(1 + (rho/h)^2) bits at the at-rest
+  // length 2h: 20 bits at rho/h = 1000, where the straight-cable model also stops at a bend of
+  // 2 atan(h/rho) = 0.11 deg. Beyond that the lengths are rounding (fuzz_robot, finding 16).
+  if (rho > max_rho_over_h * h)
+    return fail("rho = ", rho, " with h = ", h, ": rho / h = ", rho / h, ", expected at most ", max_rho_over_h,
+                " (the cables stay straight only for bends below 2 atan(h / rho) = ", 2.0 * std::atan2(h, rho) * 180.0 / M_PI,
+                " deg, and their lengths would be lost to rounding)");
   if (hole_angles.empty()) return fail("hole_angles is empty: expected at least one cable");
   if (end_joint.size() != hole_angles.size())
     return fail("end_joint has ", end_joint.size(), " entries: expected one per hole angle (",

@@ -58,7 +58,11 @@ std::string HrmParameters::problem() const {
     try {
       cables.validate(true);
     } catch (const InvalidArgument& e) {
-      return concat("cables: ", e.what());
+      // The layout's message already carries the "[hrmplan] " prefix the caller adds again.
+      std::string what = e.what();
+      const std::string prefix = "[hrmplan] ";
+      if (what.compare(0, prefix.size(), prefix) == 0) what.erase(0, prefix.size());
+      return concat("cables: ", what);
     }
     if (cables.min_universal_joints() > universal_joints)
       return concat("cables.end_joint: a cable ends at joint ", cables.min_universal_joints() - 1, " but the arm has ",

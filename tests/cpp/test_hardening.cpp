@@ -132,6 +132,21 @@ TEST_CASE("cable constants of a huge finite hole angle stay finite", "[hardening
   REQUIRE(a.allFinite());
   CHECK(a[0] == b[0]);
   CHECK_THAT(message_of([] { hrmplan::CableLayout(1e200, 20, {0.0}, {0}); }), Catch::Contains("rho = 1e+200: expected a finite value in (0, 1e+75]"));
+  // rho / h so large that the lengths are rounding (fuzz_robot, finding 16: 1.8e21 over 20 gave
+  // cable lengths at q = 0 far from 2h per joint).
+  CHECK_THAT(message_of([] { hrmplan::CableLayout(1.8446744073709552e21, 20, {0.0}, {0}); }),
+             Catch::Contains("rho = 1.84467440737e+21 with h = 20: rho / h = 9.22337203685e+19") && Catch::Contains("expected at most 1000"));
+  CHECK_THAT(message_of([] {
+               hrmplan::parse_robot_json(R"({"format": "hrmplan-robot/1", "universal_joints": 1,
+                 "cables": {"rho": 20001, "h": 20, "hole_angles": [0], "end_joint": [0]}})", "r.json");
+             }),
+             Catch::Contains("r.json: cables: CableLayout: rho = 20001 with h = 20"));
+  // The largest accepted ratio: the lengths at q = 0 are 2h (end_joint + 1) to 1e-9, as the fuzzer checks.
+  const hrmplan::CableKinematicsd wide(hrmplan::CableLayout(20000, 20, {0.0, 1.0, 2.5}, {0, 3, 7}), 8);
+  const Eigen::VectorXd rest = wide.lengths(Eigen::VectorXd::Zero(16));
+  CHECK(std::abs(rest[0] - 40.0) <= 40e-9);
+  CHECK(std::abs(rest[1] - 160.0) <= 160e-9);
+  CHECK(std::abs(rest[2] - 320.0) <= 320e-9);
 }
 
 TEST_CASE("inverse cable kinematics rejects lengths beyond the valid range", "[hardening]") {

@@ -35,8 +35,12 @@ struct CableLayout {
   /// \throws InvalidArgument naming the field, index and value when `validate()` fails.
   CableLayout(double rho_, double h_, std::vector<double> hole_angles_, std::vector<int> end_joint_);
 
-  /// Checks the layout: 0 < rho, h <= 1e75 (core/numeric_range.hpp); at least one cable; one end joint per hole
-  /// angle; every angle finite; every end joint >= 0; no two holes at the same angle (modulo
+  /// Largest accepted rho / h. Beyond it eq. (4) is physical only for bends below
+  /// 2 atan(h / rho) < 0.11 deg, and its evaluation loses more than 20 bits to cancellation.
+  static constexpr double max_rho_over_h = 1000.0;
+
+  /// Checks the layout: 0 < rho, h <= 1e75 (core/numeric_range.hpp); rho <= max_rho_over_h h;
+  /// at least one cable; one end joint per hole angle; every angle finite; every end joint >= 0; no two holes at the same angle (modulo
   /// 2 pi, to 1e-9 rad) -- every cable crosses joint 0, so two equal angles would share a hole.
   /// \param throw_on_error throw InvalidArgument (naming field, index, value) instead of
   ///        returning false.
