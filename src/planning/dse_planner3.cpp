@@ -11,12 +11,23 @@
 #include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/reference_path3.hpp"
+#include "hrmplan/planning/detail/bit_memo.hpp"
 #include "planning/detail/dse_search.hpp"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 
 namespace hrmplan {
+
+namespace detail {
+namespace {
+std::atomic<bool> g_step_memo{true};
+std::atomic<long long> g_step_memo_hits{0};
+}  // namespace
+void set_step_clearance_memo(bool on) { g_step_memo.store(on); }
+long long step_clearance_memo_hits() { return g_step_memo_hits.load(); }
+}  // namespace detail
 
 namespace {
 
@@ -61,6 +72,11 @@ struct Space3 : SpaceValues {
   V target;
   double tolerance;
   SweptVolumeOptions sweep_options;
+  /// The step clearances already answered in this call (the DSE method's corner queries), by
+  /// the bits of the query's four nodes, tolerance, cutoff and witness flag: a candidate's
+  /// corner comes again in the chain's figures and in the post-optimisation's re-checks of
+  /// places whose nodes did not move. Bounded; exact (the query is a pure function of those).
+  mutable detail::BitMemo<15, Hit<V3>> step_memo{detail::g_step_memo.load() ? 8192u : 0u};
 
   Space3(const Scene3& s, const CollisionWorld3& w, const PlannerOptions& o, Clock::time_point start)
       : SpaceValues(s.robot, o, start, kPi / 2, 3), scene(s), world(w), arm(plan_arm_parameters(s.robot, s.units)),
@@ -112,6 +128,23 @@ struct Space3 : SpaceValues {
     Points3 tail(4, 3);
     for (int k = 0; k < 3; ++k) tail.row(k) = path.node(i - 2 + k).transpose();
     tail.row(3) = path.node(i + 1).transpose();
+    detail::BitMemo<15, Hit<V>>::Key key;
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 3; ++c) key[size_t(3 * k + c)] = tail(k, c);
+    key[12] = tolerance_now;
+    key[13] = cutoff;
+    key[14] = witness ? 1.0 : 0.0;
+    if (const Hit<V>* known = step_memo.find(key)) {
+      detail::g_step_memo_hits.fetch_add(1, std::memory_order_relaxed);
+      return *known;
+    }
+    const Hit<V> h = corner_clearance(tail, cutoff, tolerance_now, witness);
+    step_memo.put(key, h);
+    return h;
+  }
+
+  /// The step's corner query itself (step_clearance() without the memo).
+  Hit<V> corner_clearance(const Points3& tail, double cutoff, double tolerance_now, bool witness) const {
     try {
       const FollowTheLeader3d motion(tail, 2, L, NodeSpacing::any, alpha_max);
       SweptVolumeOptions o = sweep_options;

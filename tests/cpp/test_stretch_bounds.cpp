@@ -6,12 +6,16 @@
 #include <catch2/catch.hpp>
 
 #include "hrmplan/planning/detail/motion_checks.hpp"
+#include "hrmplan/planning/detail/stretch_cover.hpp"
 #include "hrmplan/planning/motion_joints.hpp"
 #include "hrmplan/planning/plan.hpp"
 #include "support/random.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 using hrmplan::FollowTheLeader3d;
 using hrmplan::FollowTheLeaderd;
@@ -214,4 +218,148 @@ TEST_CASE("stretch bounds: speed_gain_bound is above the sampled speed gain, sel
   INFO("gain bounded " << gain_bounded << ", self bounded " << self_bounded << ", positive " << self_positive);
   CHECK(gain_bounded > chains);
   CHECK(self_positive > chains / 2);
+}
+
+namespace {
+
+/// Every field of two backbone samples, bit for bit.
+template <int Dim>
+bool same_bits(const hrmplan::detail::BackboneSample<Dim>& a, const hrmplan::detail::BackboneSample<Dim>& b) {
+  auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  if (!eq(a.s, b.s) || a.arc.size() != b.arc.size() || a.u.size() != b.u.size() || a.seg != b.seg) return false;
+  for (size_t j = 0; j < a.arc.size(); ++j) {
+    if (!eq(a.arc[j], b.arc[j])) return false;
+    for (int c = 0; c < Dim; ++c)
+      if (!eq(a.p[j][c], b.p[j][c])) return false;
+  }
+  for (size_t j = 0; j < a.u.size(); ++j)
+    for (int c = 0; c < Dim; ++c)
+      if (!eq(a.u[j][c], b.u[j][c])) return false;
+  return true;
+}
+
+bool same_double(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+
+}  // namespace
+
+TEST_CASE("stretch bounds: backbone samples shared in a scope are the samples placed afresh, bit for bit; another "
+          "motion's are never taken for them",
+          "[stretch_bounds]") {
+  using hrmplan::detail::BackboneSample;
+  using hrmplan::detail::BackboneSampleScope;
+  auto rng = hrmplan::test::make_rng(3303);
+  const int chains = hrmplan::test::kSanitized ? 20 : 200;
+  int shared = 0, undefined = 0;
+  for (int c = 0; c < chains; ++c) {
+    const int links = 3 + c % 7;
+    const double L = uniform(rng, 10, 200);
+    const FollowTheLeader3d m(chain3(rng, links, L, 6, links + 3, c % 3 == 0 ? 1.4 : 0.6, c % 2 == 0, c % 4 == 0 ? 1e-6 : 0.0),
+                              links, L, NodeSpacing::any);
+    // A second motion (another chain of the same arm) whose samples must never be taken for m's.
+    const FollowTheLeader3d other(chain3(rng, links, L, 6, links + 3, 0.6, false, 0.0), links, L, NodeSpacing::any);
+    const Hrmd model = arm(links, L);
+    double x0 = 0, x1 = 0;
+    stretch(rng, m, x0, x1);
+    const double s0 = x0 - m.start_arc(), s1 = x1 - m.start_arc();
+    std::vector<double> ss;
+    for (int k = 0; k < 12; ++k) ss.push_back(uniform(rng, 0, m.length()));
+    ss.push_back(std::clamp(s0, 0.0, m.length()));
+    ss.push_back(std::clamp(s1, 0.0, m.length()));
+    std::vector<BackboneSample<3>> fresh(ss.size());
+    std::vector<bool> ok(ss.size());
+    for (size_t k = 0; k < ss.size(); ++k) ok[k] = hrmplan::detail::sample_backbone(m, ss[k], fresh[k]);
+    std::vector<BackboneSample<3>> o_fresh(ss.size());
+    std::vector<bool> o_ok(ss.size());
+    for (size_t k = 0; k < ss.size(); ++k)
+      o_ok[k] = hrmplan::detail::sample_backbone(other, std::min(ss[k], other.length()), o_fresh[k]);
+    {
+      const BackboneSampleScope<3> scope(m);
+      const BackboneSampleScope<3> nested(other);  // opened inside another: does nothing
+      // Bounds that never certify (threshold 0) halve up to their 24 samples: the store fills.
+      CHECK(hrmplan::arm_joint_bound(model, m, s0, s1, 0.0) == kInf);
+      CHECK(hrmplan::detail::speed_gain_bound(m, x0, x1, 0.0) == kInf);
+      (void)hrmplan::detail::self_clearance_bound(m, x0, x1, 0.1 * L);
+      BackboneSample<3> b, o;
+      for (int round = 0; round < 2; ++round)
+        for (size_t k = 0; k < ss.size(); ++k) {
+          const bool got = hrmplan::detail::sample_backbone(m, ss[k], b);
+          REQUIRE(got == bool(ok[k]));
+          if (got) {
+            CHECK(same_bits(b, fresh[k]));
+            ++shared;
+          } else {
+            ++undefined;
+          }
+          // The other motion's samples are its own (placed afresh; never m's), also at m's arcs.
+          REQUIRE(hrmplan::detail::sample_backbone(other, std::min(ss[k], other.length()), o) == bool(o_ok[k]));
+          if (o_ok[k]) CHECK(same_bits(o, o_fresh[k]));
+        }
+    }
+  }
+  INFO("shared " << shared << ", undefined " << undefined);
+  CHECK(shared > chains);
+}
+
+TEST_CASE("stretch bounds: the joint, gain and self bounds in a scope equal them afresh, bit for bit", "[stretch_bounds]") {
+  using hrmplan::detail::BackboneSampleScope;
+  auto rng = hrmplan::test::make_rng(3304);
+  const int chains = hrmplan::test::kSanitized ? 20 : 300;
+  int finite = 0;
+  for (int c = 0; c < chains; ++c) {
+    const int links = 3 + c % 7;
+    const double L = uniform(rng, 10, 200);
+    const FollowTheLeader3d m(chain3(rng, links, L, 6, links + 3, c % 3 == 0 ? 1.4 : 0.6, c % 2 == 0, c % 4 == 0 ? 1e-6 : 0.0),
+                              links, L, NodeSpacing::any);
+    const Hrmd model = arm(links, L);
+    double x0 = 0, x1 = 0;
+    stretch(rng, m, x0, x1);
+    const double s0 = x0 - m.start_arc(), s1 = x1 - m.start_arc();
+    const double below_j = uniform(rng, 0.2, 1.5), below_g = uniform(rng, 1.0, 30.0), hw = uniform(rng, 0, 0.3) * L;
+    const double joint = hrmplan::arm_joint_bound(model, m, s0, s1, below_j);
+    const double gain = hrmplan::detail::speed_gain_bound(m, x0, x1, below_g);
+    const double self = hrmplan::detail::self_clearance_bound(m, x0, x1, hw);
+    finite += std::isfinite(joint) + std::isfinite(gain);
+    const BackboneSampleScope<3> scope(m);
+    // The planner's order (joint, self, gain), then again in reverse (every sample shared now).
+    CHECK(same_double(hrmplan::arm_joint_bound(model, m, s0, s1, below_j), joint));
+    CHECK(same_double(hrmplan::detail::self_clearance_bound(m, x0, x1, hw), self));
+    CHECK(same_double(hrmplan::detail::speed_gain_bound(m, x0, x1, below_g), gain));
+    CHECK(same_double(hrmplan::detail::speed_gain_bound(m, x0, x1, below_g), gain));
+    CHECK(same_double(hrmplan::detail::self_clearance_bound(m, x0, x1, hw), self));
+    CHECK(same_double(hrmplan::arm_joint_bound(model, m, s0, s1, below_j), joint));
+  }
+  CHECK(finite > chains);
+}
+
+TEST_CASE("follow the leader: positions into a kept vector equal positions(s), bit for bit", "[stretch_bounds]") {
+  auto rng = hrmplan::test::make_rng(3305);
+  std::vector<hrmplan::PathPosition<double>> kept;  // reused across chains of different link counts
+  int compared = 0;
+  for (int c = 0; c < 200; ++c) {
+    const int links = 3 + (c * 5) % 7;
+    const double L = uniform(rng, 10, 200);
+    const FollowTheLeader3d m(chain3(rng, links, L, 5, links + 2, 0.9, c % 2 == 0, 0.0), links, L, NodeSpacing::any);
+    for (int k = 0; k < 10; ++k) {
+      const double s = k == 0 ? 0.0 : k == 1 ? m.length() : uniform(rng, 0, m.length());
+      std::vector<hrmplan::PathPosition<double>> fresh;
+      bool threw = false;
+      try {
+        fresh = m.positions(s);
+      } catch (const hrmplan::InvalidArgument&) {
+        threw = true;
+      }
+      if (threw) {
+        CHECK_THROWS_AS(m.positions(s, kept), hrmplan::InvalidArgument);
+        continue;
+      }
+      m.positions(s, kept);
+      REQUIRE(kept.size() == fresh.size());
+      for (size_t j = 0; j < kept.size(); ++j) {
+        CHECK(kept[j].segment == fresh[j].segment);
+        CHECK(same_double(kept[j].u, fresh[j].u));
+      }
+      ++compared;
+    }
+  }
+  CHECK(compared > 1000);
 }

@@ -74,6 +74,15 @@ PlannerResult3 plan_local(const Scene3& scene, const CollisionWorld3& world, con
 /// \throws FormatError for an unreadable mesh, InvalidArgument as plan_local()
 PlannerResult3 plan_local(const Scene3& scene, const Points3& reference, const PlannerOptions& options = {});
 
+namespace detail {
+/// Test hook: whether 3-D planning calls started from now on memoise their step clearances
+/// (default on; the memo is exact, so plans are the same either way, which tests prove by
+/// switching it off). Not for production use.
+void set_step_clearance_memo(bool on);
+/// Test hook: how many step clearances all 3-D planning calls so far took from their memo.
+long long step_clearance_memo_hits();
+}  // namespace detail
+
 /// Options of to_plan() for 3-D plans (PlanOutputOptions, plus cable lengths per frame).
 struct PlanOutputOptions3 : PlanOutputOptions {
   bool cable_lengths = true;  ///< per frame, the robot model's cable lengths

@@ -152,6 +152,9 @@ public:
   /// Positions of all links+1 backbone points at tip arc length s (base first). Throws
   /// InvalidArgument when a point would lie before path[0] (the motion is undefined there).
   std::vector<PathPosition<Scalar>> positions(Scalar s) const;
+  /// positions(s) into `out` (resized to links+1; its capacity is reused, so a caller that
+  /// keeps the vector places backbones without allocating). Throws as positions(s).
+  void positions(Scalar s, std::vector<PathPosition<Scalar>>& out) const;
 
   /// The (links+1) x Dim backbone at tip arc length s.
   Points backbone(Scalar s) const;

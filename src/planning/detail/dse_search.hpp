@@ -26,6 +26,7 @@
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/reference_path.hpp"
 #include "hrmplan/planning/detail/motion_checks.hpp"
+#include "hrmplan/planning/detail/stretch_cover.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -244,6 +245,8 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
     v.value = h.distance;
     return v;
   }
+  // The joint, self-clearance and speed-gain bounds of the step place their backbones once.
+  const BackboneSampleScope<Sp::Path::dimension> samples(path);
   const double jmax = su.step_joint(path, x0, x1);
   v.joint = jmax;
   if (jmax > su.limit - kMinJointMargin) {
@@ -739,6 +742,7 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
     } else {
       v = old.step[size_t(i - su.links)];
       const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
+      const BackboneSampleScope<Sp::Path::dimension> samples(m);  // shared by the three bounds
       if (!su.step_rule(m, i).empty()) v.reason = Reason::rule;
       v.joint = su.step_joint(m, x0, x1);
       if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;

@@ -266,7 +266,7 @@ PathPosition<Scalar> FollowTheLeader<Scalar, Dim>::tip_position(Scalar s) const 
 }
 
 template <class Scalar, int Dim>
-typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::point(const PathPosition<Scalar>& p) const {
+inline typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::point(const PathPosition<Scalar>& p) const {
   return (path_.row(p.segment) + p.u * (path_.row(p.segment + 1) - path_.row(p.segment))).transpose();
 }
 
@@ -338,7 +338,14 @@ bool FollowTheLeader<Scalar, Dim>::search_behind(const PathPosition<Scalar>& fro
 
 template <class Scalar, int Dim>
 std::vector<PathPosition<Scalar>> FollowTheLeader<Scalar, Dim>::positions(Scalar s) const {
-  std::vector<PathPosition<Scalar>> out(links_ + 1);
+  std::vector<PathPosition<Scalar>> out;
+  positions(s, out);
+  return out;
+}
+
+template <class Scalar, int Dim>
+void FollowTheLeader<Scalar, Dim>::positions(Scalar s, std::vector<PathPosition<Scalar>>& out) const {
+  out.resize(size_t(links_ + 1));
   out[links_] = tip_position(s);
   for (int j = links_ - 1; j >= 0; --j) {
     const PathPosition<Scalar> succ = out[j + 1];
@@ -350,7 +357,6 @@ std::vector<PathPosition<Scalar>> FollowTheLeader<Scalar, Dim>::positions(Scalar
     if (out[j].u > Scalar(1) - Scalar(1e-9) && out[j].segment + 2 < int(path_.rows()))
       out[j] = {out[j].segment + 1, Scalar(0)};
   }
-  return out;
 }
 
 template <class Scalar, int Dim>
@@ -435,7 +441,7 @@ typename FollowTheLeader<Scalar, Dim>::VectorX FollowTheLeader<Scalar, Dim>::fra
 }
 
 template <class Scalar, int Dim>
-Scalar FollowTheLeader<Scalar, Dim>::node_arc(int i) const {
+inline Scalar FollowTheLeader<Scalar, Dim>::node_arc(int i) const {
   if (i < 0 || i >= path_.rows())
     detail::raise<InvalidArgument>("node_arc: node index must be in [0, ", path_.rows() - 1, "], got ", i);
   return cumulative_[i];
@@ -449,14 +455,14 @@ Scalar FollowTheLeader<Scalar, Dim>::deflection(int node) const {
 }
 
 template <class Scalar, int Dim>
-typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::direction(int segment) const {
+inline typename FollowTheLeader<Scalar, Dim>::Point FollowTheLeader<Scalar, Dim>::direction(int segment) const {
   if (segment < 0 || segment + 1 >= path_.rows())
     detail::raise<InvalidArgument>("direction: segment index must be in [0, ", path_.rows() - 2, "], got ", segment);
   return dir_.row(segment).transpose();
 }
 
 template <class Scalar, int Dim>
-int FollowTheLeader<Scalar, Dim>::segment_at(Scalar x) const {
+inline int FollowTheLeader<Scalar, Dim>::segment_at(Scalar x) const {
   const int last = int(path_.rows()) - 2;
   const Scalar* begin = cumulative_.data();
   const Scalar* it = std::upper_bound(begin, begin + cumulative_.size(), x);
