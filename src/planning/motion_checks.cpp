@@ -399,10 +399,11 @@ double speed_gain_bound_impl(const FollowTheLeader<double, Dim>& m, double x0, d
       // How far link j's direction moves: the tent of its ends' motion, or the spread of the
       // segments they stay on (from either sample); the smaller wins.
       const double shift = link_shift(b.arc[e] - a.arc[e] + b.arc[e + 1] - a.arc[e + 1] + 2 * slack, shortest, longest);
-      const double spread = spread_chord(m, m.segment_at(a.arc[e] - widen), m.segment_at(b.arc[e + 1] + widen));
+      const double spread = spread_chord(m, m.segment_at_hint(a.arc[e] - widen, a.seg[e]),
+                                       m.segment_at_hint(b.arc[e + 1] + widen, b.seg[e + 1]));
       double d = 0;  // bound of |u_j - t_j|, t_j the tangent at the trailing end
-      const int i1 = m.segment_at(b.arc[e] + widen);
-      for (int i = m.segment_at(a.arc[e] - widen); i <= i1; ++i) {
+      const int i1 = m.segment_at_hint(b.arc[e] + widen, b.seg[e]);
+      for (int i = m.segment_at_hint(a.arc[e] - widen, a.seg[e]); i <= i1; ++i) {
         const P t = m.direction(i);
         const double ta = (t - a.u[e]).norm(), tb = (t - b.u[e]).norm();
         d = std::max(d, std::min(0.5 * (ta + tb + shift), std::min(ta, tb) + spread));

@@ -166,8 +166,8 @@ double arm_joint_bound(const Hrmd& model, const FollowTheLeader3d& motion, doubl
     // behind a point on a node is taken (segments within 1e-6 L of L): every segment the
     // backbone covers stays well inside or well outside that tolerance, so the inverse never
     // sees a link at its edge.
-    const int c1 = motion.segment_at(b.arc[size_t(n)] + widen);
-    for (int i = motion.segment_at(a.arc[0] - widen); i <= c1; ++i) {
+    const int c1 = motion.segment_at_hint(b.arc[size_t(n)] + widen, b.seg[size_t(n)]);
+    for (int i = motion.segment_at_hint(a.arc[0] - widen, a.seg[0]); i <= c1; ++i) {
       const double e = std::abs(motion.node_arc(i + 1) - motion.node_arc(i) - L);
       if (e > 0.5e-6 * L && e <= 2e-6 * L) return give_up;
     }
@@ -175,15 +175,16 @@ double arm_joint_bound(const Hrmd& model, const FollowTheLeader3d& motion, doubl
     for (int k = 0; k < n; ++k) {
       const size_t e = size_t(k);
       const double shift = detail::link_shift(b.arc[e] - a.arc[e] + b.arc[e + 1] - a.arc[e + 1] + 2 * slack, shortest, longest);
-      const double spread = detail::spread_chord(motion, motion.segment_at(a.arc[e] - widen), motion.segment_at(b.arc[e + 1] + widen));
+      const double spread = detail::spread_chord(motion, motion.segment_at_hint(a.arc[e] - widen, a.seg[e]),
+                                                motion.segment_at_hint(b.arc[e + 1] + widen, b.seg[e + 1]));
       if (k == 0) {
         // Against the heading (the base frame's x axis) of any base segment between the samples
         // (with positions()' node rule); those segments in the base plane, well inside the
         // inverse's 1e-6 L (interpolated base points are then too).
-        const int g = motion.segment_at(b.arc[0]);
+        const int g = motion.segment_at_hint(b.arc[0], b.seg[0]);
         const double len_g = motion.node_arc(g + 1) - motion.node_arc(g);
-        const int h0 = std::min(a.seg[0], motion.segment_at(a.arc[0] - widen));
-        const int h1 = std::max(b.seg[0], motion.segment_at(b.arc[0] + widen + 1e-9 * len_g));
+        const int h0 = std::min(a.seg[0], motion.segment_at_hint(a.arc[0] - widen, a.seg[0]));
+        const int h1 = std::max(b.seg[0], motion.segment_at_hint(b.arc[0] + widen + 1e-9 * len_g, b.seg[0]));
         for (int i = h0; i <= h1; ++i) {
           if (!(std::abs(P(i, 2) - z0) <= 0.5e-6 * L && std::abs(P(i + 1, 2) - z0) <= 0.5e-6 * L)) return give_up;
           const V3 d = motion.direction(i);

@@ -363,3 +363,30 @@ TEST_CASE("follow the leader: positions into a kept vector equal positions(s), b
   }
   CHECK(compared > 1000);
 }
+
+TEST_CASE("follow the leader: segment_at_hint is segment_at for any hint", "[stretch_bounds]") {
+  auto rng = hrmplan::test::make_rng(3306);
+  long compared = 0, hinted = 0;
+  for (int c = 0; c < 200; ++c) {
+    const int links = 3 + c % 7;
+    const double L = uniform(rng, 10, 200);
+    const FollowTheLeader3d m(chain3(rng, links, L, 5, links + 2, 0.9, c % 2 == 0, c % 3 == 0 ? 1e-6 : 0.0), links, L,
+                              NodeSpacing::any);
+    for (int k = 0; k < 60; ++k) {
+      // Node arcs exactly, a rounding or the bounds' 1e-6 L either side of them, anywhere, and
+      // beyond both ends.
+      const int node = int(uniform(rng, 0, m.nodes() - 1e-9));
+      const double off = k % 4 == 0 ? 0.0 : k % 4 == 1 ? 1e-6 * L * uniform(rng, -1, 1) : k % 4 == 2 ? 1e-15 * (k % 8 - 4) : 0.0;
+      const double x = k % 4 == 3 ? uniform(rng, -L, m.end_arc() + L) : m.node_arc(node) + off;
+      const int want = m.segment_at(x);
+      for (int hint = -2; hint <= m.nodes() + 1; ++hint) {
+        const int got = m.segment_at_hint(x, hint);
+        CHECK(got == want);
+        hinted += hint == want;
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared > 100000);
+  CHECK(hinted > 10000);
+}

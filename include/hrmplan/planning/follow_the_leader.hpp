@@ -207,6 +207,9 @@ public:
   /// Index i of the segment [path[i], path[i+1]] that holds arc x (a node belongs to the segment
   /// that leaves it, the last node to the last segment; clamped to [0, K-2]).
   int segment_at(Scalar x) const;
+  /// segment_at(x), the same index: `hint` when x lies on segment `hint` (checked in O(1)), else
+  /// the binary search. Any hint is allowed (e.g. the segment of a nearby position).
+  int segment_at_hint(Scalar x, int hint) const noexcept;
   /// The polyline point at arc x; x < 0 extends segment 0 backwards, x > end_arc() the last one.
   Point point_at(Scalar x) const;
   /// Arc of the first polyline point behind x (searching backwards) at exactly one link_length
@@ -229,8 +232,6 @@ public:
   VectorX backbone_arcs(Scalar tip) const;
 
 private:
-  // segment_at(x) when x lies on segment `hint` (checked in O(1)), else the binary search.
-  int segment_at_hint(Scalar x, int hint) const noexcept;
   // The first point walking backwards from `from` (on segment from.segment, at most at from.u)
   // at exactly one link from `p`; false when it would lie before path[0] (by `*short_by`).
   bool search_behind(const PathPosition<Scalar>& from, const Point& p, PathPosition<Scalar>& out,

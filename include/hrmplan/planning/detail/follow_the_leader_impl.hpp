@@ -492,7 +492,7 @@ Scalar FollowTheLeader<Scalar, Dim>::chord_behind(Scalar x) const {
 }
 
 template <class Scalar, int Dim>
-int FollowTheLeader<Scalar, Dim>::segment_at_hint(Scalar x, int hint) const noexcept {
+inline int FollowTheLeader<Scalar, Dim>::segment_at_hint(Scalar x, int hint) const noexcept {
   // segment_at() is upper_bound - 1 clamped to [0, last]: on a non-decreasing array that is
   // `hint` exactly when cumulative_[hint] <= x < cumulative_[hint + 1] (or hint is the last
   // segment and cumulative_[hint] <= x).

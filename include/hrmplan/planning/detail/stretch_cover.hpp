@@ -168,8 +168,8 @@ bool stretch_cover(const FollowTheLeader<double, Dim>& m, double x0, double x1, 
     const size_t e = size_t(j);
     const int b_seg = p1.seg[e];
     const double len_b = m.node_arc(b_seg + 1) - m.node_arc(b_seg);
-    c.first[e] = std::min(p0.seg[e], m.segment_at(p0.arc[e] - widen));
-    c.last[e] = std::max(b_seg, m.segment_at(p1.arc[e] + widen + 1e-9 * len_b));
+    c.first[e] = std::min(p0.seg[e], m.segment_at_hint(p0.arc[e] - widen, p0.seg[e]));
+    c.last[e] = std::max(b_seg, m.segment_at_hint(p1.arc[e] + widen + 1e-9 * len_b, b_seg));
   }
   c.base_arc = p0.arc[0];
   return true;
