@@ -823,7 +823,13 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
     std::vector<V> seed_path = grid_path;
     if (seed_path.empty()) seed_path = {tip, w1, end};
     const int K = detail::ref::waypoint_count<2>(options, seed_path, L);
-    detail::ref::Psabc<2, Evaluator> opt(eval, options, tip, u, L);
+    // max_evaluations > 0 as an iteration cap (each iteration evaluates `population` paths; < 0
+    // is unbounded in the plane).
+    ReferenceOptions popt = options;
+    if (options.max_evaluations > 0)
+      popt.max_iterations =
+          std::min(popt.max_iterations, std::max(0, (options.max_evaluations - popt.population) / popt.population));
+    detail::ref::Psabc<2, Evaluator> opt(eval, popt, tip, u, L);
     std::vector<double> lo, hi;  // every waypoint within the region
     for (int k = 0; k < K; ++k)
       for (int c = 0; c < 2; ++c) {

@@ -746,25 +746,36 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   auto grid_search = [&]() {
     grid_path.clear();
     grid_message.clear();
-    double h = options.grid_resolution > 0 ? options.grid_resolution : std::max(r, 0.05 * L) / 2;
-    for (int level = 0; level < 2 && grid_path.empty(); ++level) {
+    const bool automatic = !(options.grid_resolution > 0);
+    double h = automatic ? std::max(r, 0.05 * L) / 2 : options.grid_resolution;
+    // Coarse to fine (automatic resolution only): level -1 searches cells of kCoarseGridFactor h
+    // first; when it yields no path, for whatever reason, it leaves no trace (no message, no
+    // verdict) and levels 0 (h) and 1 (h / 2) run as without it, so a path the fine grid finds
+    // is still found.
+    res.grid_cells = 0;
+    res.grid_evaluations = 0;
+    for (int level = automatic ? -1 : 0; level < 2 && grid_path.empty(); ++level) {
+      const bool is_coarse = level < 0;
+      const double hl = is_coarse ? kCoarseGridFactor * h : h;
       const Clock::time_point tl = Clock::now();
-      Grid3 grid(world, lo, hi, rule.z0, h, r, cp.band, std::size_t(options.max_grid_cells));
+      Grid3 grid(world, lo, hi, rule.z0, hl, r, cp.band, std::size_t(options.max_grid_cells));
       GridOutcome3 go = grid.search(w1, end, air_budget, rule.start_on_floor, true, deadline);
       bool rule_blocks = false;
       if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
         // The budget cut branches: search off the plane by pure length (exact budget test), and
-        // if that fails too, without the budget, to tell the rule from the corridor.
+        // if that fails too, without the budget, to tell the rule from the corridor (not on the
+        // coarse level, which gives no verdict).
         go = grid.search(w1, end, air_budget, rule.start_on_floor, false, deadline);
-        if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
+        if (!is_coarse && !go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
           const GridOutcome3 free = grid.search(w1, end, kInf, false, false, deadline);
           rule_blocks = free.found;
           go.timed_out = free.timed_out;
           go.out_of_cells = free.out_of_cells;
         }
       }
-      res.grid_cells = grid.cells_touched();
-      res.grid_evaluations = grid.evaluations();
+      res.grid_cells += grid.cells_touched();
+      res.grid_evaluations += grid.evaluations();
+      if (is_coarse && !go.found) continue;
       if (go.found) {
         using detail::ref::shortcut;
         Path3 fp = go.floor_part, ap = go.air_part;
@@ -793,6 +804,7 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
         q = detail::ref::prune<3>(eval, q, deadline);
         // Every step keeps feasibility; the evaluator is the judge (a fillet could lengthen the off-plane end).
         grid_path = eval(q).feasible ? q : (eval(p).feasible ? p : Path3{});
+        if (grid_path.empty() && is_coarse) continue;  // the fine levels decide
         if (grid_path.empty()) grid_message = "internal: the grid path failed its own check";
         break;
       }
@@ -872,7 +884,12 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
         chi.push_back(pin ? rule.z0 : hi[c]);
       }
     }
-    detail::ref::Psabc<3, Evaluator3> opt(eval, options, tip, u, L);
+    // The evaluation budget as an iteration cap (each iteration evaluates `population` paths).
+    ReferenceOptions popt = options;
+    const int max_evals = options.max_evaluations < 0 ? kPsabcEvaluations3 : options.max_evaluations;
+    if (max_evals > 0)
+      popt.max_iterations = std::min(popt.max_iterations, std::max(0, (max_evals - popt.population) / popt.population));
+    detail::ref::Psabc<3, Evaluator3> opt(eval, popt, tip, u, L);
     opt.set_end(end);
     const detail::ref::PsabcOutcome<3> po = opt.run(x0, clo, chi, deadline);
     res.iterations = po.iterations;

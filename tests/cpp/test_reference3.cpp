@@ -393,3 +393,99 @@ TEST_CASE("far obstacles leave the 3-D grid and the reference path unchanged", "
   CHECK(r1.grid_cells == r0.grid_cells);
   check_path(scene, far_world, r1);
 }
+
+namespace {
+
+// The target inside a hollow box of six solid walls (as in "a closed corridor"), the wall facing
+// the start replaced by four boxes around a square window of side s centred at (yc, zc): the
+// only way in.
+std::vector<Shape3> boxed_window(const V3& c, double s, double yc, double zc) {
+  std::vector<Shape3> shapes;
+  auto add = [&](const V3& centre, const V3& size) {
+    Box b;
+    b.center = centre;
+    b.size = size;
+    shapes.push_back(b);
+  };
+  for (int k = 0; k < 3; ++k)
+    for (int sgn : {-1, 1}) {
+      if (k == 0 && sgn < 0) continue;  // the window's wall
+      V3 size = V3::Constant(320), centre = c;
+      size[k] = 20;
+      centre[k] += sgn * 150;
+      add(centre, size);
+    }
+  const double x = c.x() - 150, lo = -160, hi = 160;
+  const double y0 = c.y() + yc - s / 2, y1 = c.y() + yc + s / 2, z0 = c.z() + zc - s / 2, z1 = c.z() + zc + s / 2;
+  add(V3(x, 0.5 * (c.y() + lo + y0), c.z()), V3(20, y0 - (c.y() + lo), 320));  // y below the window
+  add(V3(x, 0.5 * (y1 + c.y() + hi), c.z()), V3(20, c.y() + hi - y1, 320));    // y above it
+  add(V3(x, 0.5 * (y0 + y1), 0.5 * (c.z() + lo + z0)), V3(20, s, z0 - (c.z() + lo)));  // below, in the window's column
+  add(V3(x, 0.5 * (y0 + y1), 0.5 * (z1 + c.z() + hi)), V3(20, s, c.z() + hi - z1));    // above it
+  return shapes;
+}
+
+}  // namespace
+
+TEST_CASE("coarse to fine: the automatic grid finds every path the fine grid finds", "[reference3]") {
+  // Windows a little wider than the tip ball at random places: the coarse cells (2 h) often miss
+  // them. The automatic resolution must then give exactly what the fine resolution h alone
+  // gives (the coarse level leaves no trace), and whenever the fine grid finds a path, so does
+  // the automatic one; a path found on the coarse level passes the independent check.
+  const Scene3 scene = open_scene(V3(0, 0, 0), V3(600, 0, 0));
+  const double L = scene.robot.link_length;
+  std::mt19937_64 rng(2027);
+  int fallback_found = 0, coarse_found = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const double s = test::uniform(rng, 56.0, 80.0), yc = test::uniform(rng, -40, 40), zc = test::uniform(rng, -40, 40);
+    const std::vector<Shape3> shapes = boxed_window(V3(600, 0, 0), s, yc, zc);
+    const CollisionWorld3 world(shapes);
+    ReferenceOptions o = safe();
+    o.method = ReferenceMethod::grid;
+    const ReferenceResult3 a = plan_reference_path(scene, world, o);
+    o.grid_resolution = std::max(a.tip_radius, 0.05 * L) / 2;  // the automatic h, without the coarse level
+    const ReferenceResult3 e = plan_reference_path(scene, world, o);
+    INFO("trial " << trial << " s " << s << " yc " << yc << " zc " << zc << ": " << a.message << " / " << e.message);
+    if (e.found) CHECK(a.found);
+    if (a.found) check_path(scene, world, a);
+    if (a.grid_cells > e.grid_cells) {  // the coarse level found nothing and the fine levels ran
+      CHECK(a.found == e.found);
+      CHECK(a.waypoints == e.waypoints);
+      CHECK(a.message == e.message);
+      fallback_found += e.found;
+    } else {
+      REQUIRE(a.found);  // found on the coarse level
+      ++coarse_found;
+    }
+  }
+  // Both branches were exercised.
+  CHECK(fallback_found > 0);
+  CHECK(coarse_found > 0);
+}
+
+TEST_CASE("the PS-ABC evaluation budget: 336 in space by default, a count, never the clock", "[reference3]") {
+  auto [scene, shapes] = extruded(test::cavity_scene(), 600.0);
+  const CollisionWorld3 world(shapes);
+  ReferenceOptions o = safe();
+  o.method = ReferenceMethod::psabc;
+  o.seed = 3;
+  const ReferenceResult3 d = plan_reference_path(scene, world, o);
+  REQUIRE(d.found);
+  CHECK(d.iterations == (kPsabcEvaluations3 - o.population) / o.population);
+  CHECK(d.evaluations == kPsabcEvaluations3);
+  check_path(scene, world, d);
+  o.max_evaluations = 100;  // the colony (16) and 5 iterations of 16
+  const ReferenceResult3 b = plan_reference_path(scene, world, o);
+  CHECK(b.iterations == 5);
+  CHECK(b.evaluations == 96);
+  o.max_evaluations = 0;  // unbounded: max_iterations decides
+  o.max_iterations = 24;
+  const ReferenceResult3 u = plan_reference_path(scene, world, o), u2 = plan_reference_path(scene, world, o);
+  CHECK(u.iterations == 24);
+  CHECK(u.evaluations == 16 * 25);
+  CHECK(u.waypoints == u2.waypoints);
+  // The budget is the same run cut short: the first 20 iterations at max_iterations = 20
+  // reproduce the default run bit for bit.
+  o.max_evaluations = -1;
+  o.max_iterations = 20;
+  CHECK(plan_reference_path(scene, world, o).waypoints == d.waypoints);
+}

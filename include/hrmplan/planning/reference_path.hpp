@@ -82,6 +82,12 @@ struct ReferenceOptions {
   double time_limit = 10.0;        ///< wall-clock budget of the whole call, seconds (> 0): a safety stop
                                    ///< far above what max_iterations takes (outcomes do not depend on the clock)
   int max_iterations = 60;         ///< PS-ABC iterations (>= 0; 0 = no optimisation)
+  /// PS-ABC cost evaluations, a budget besides max_iterations: PS-ABC evaluates its initial
+  /// colony (population paths) and then runs at most (max_evaluations - population) / population
+  /// iterations (each evaluates population paths). < 0: automatic, unbounded in the plane and
+  /// kPsabcEvaluations3 (planning/reference_path3.hpp) in space; 0: unbounded. A count, never
+  /// the clock: the same seed gives the same path.
+  int max_evaluations = -1;
   int population = 16;             ///< PS-ABC individuals (>= 2)
   int waypoints = 0;               ///< PS-ABC intermediate waypoints (0 = automatic: the grid path's
                                    ///< corners plus one per 1.5 link lengths of path, within [3, 32])

@@ -61,6 +61,19 @@ namespace hrmplan {
 /// may use (see the file comment).
 inline constexpr double kOffPlaneReachFraction = 0.9;
 
+/// Coarse-to-fine grid (automatic grid_resolution only): the grid search first runs on cells
+/// this many times the automatic size; only when that yields no path do the automatic size
+/// and its half run, as they would without it (see the file comment).
+inline constexpr double kCoarseGridFactor = 2.0;
+
+/// The automatic PS-ABC budget in space (ReferenceOptions::max_evaluations < 0): 336 cost
+/// evaluations, the initial colony and 20 iterations at the default population of 16. A 3-D
+/// evaluation costs 0.1-0.5 ms of exact point queries (against 12 us in the plane), and on the
+/// bundled 3-D scenes the 40 further iterations of the plane's default of 60 lowered the cost by
+/// 0.1-0.9 % for 3-4 times the time (bench/RESULTS.md, "The 3-D reference: coarse to fine, a
+/// PS-ABC budget").
+inline constexpr int kPsabcEvaluations3 = 336;
+
 /// A planned (or given) 3-D tip reference path (the fields of ReferenceResult, with Points3).
 struct ReferenceResult3 {
   bool found = false;          ///< a collision-free path for the tip ball obeying the base-plane rule was found
