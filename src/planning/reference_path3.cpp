@@ -752,8 +752,6 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     // first; when it yields no path, for whatever reason, it leaves no trace (no message, no
     // verdict) and levels 0 (h) and 1 (h / 2) run as without it, so a path the fine grid finds
     // is still found.
-    res.grid_cells = 0;
-    res.grid_evaluations = 0;
     for (int level = automatic ? -1 : 0; level < 2 && grid_path.empty(); ++level) {
       const bool is_coarse = level < 0;
       const double hl = is_coarse ? kCoarseGridFactor * h : h;

@@ -38,9 +38,17 @@
 /// exact), and once more without the budget to tell "the base-plane rule makes the target
 /// unreachable" from "no corridor". `max_grid_cells` bounds the number of cells the search may
 /// touch (the region's own cell count is not bounded: cells are stored in a hash map).
+/// **Coarse to fine** (automatic grid_resolution only): the search first runs on cells of
+/// kCoarseGridFactor (2) times the automatic size h; a path found there is used. When it finds
+/// none (no corridor at that size, the budget, the cell bound, anything), it leaves no trace and
+/// the grid of size h runs, then h / 2 when h found nothing, exactly as without the coarse level:
+/// every path the fine grid finds is still found, with the same result. An explicit
+/// grid_resolution runs that resolution (and its half) only.
 /// The grid path is shortcut (in its on-plane and off-plane parts separately, so the departure
 /// point stays), pruned, filleted, and PS-ABC refines it (automatic method; the waypoints on
 /// the plane keep z = z0 exactly, infeasibility includes breaking the rule), the lower cost wins.
+/// PS-ABC's budget in space is max_iterations and, by default, kPsabcEvaluations3 cost
+/// evaluations (ReferenceOptions::max_evaluations): counts, never the clock.
 ///
 /// Messages: "no corridor ..." when no corridor admits the ball (plan_dse retries smaller tip
 /// margins on that prefix), "time limit ..." when the time limit stopped the search, "the
@@ -95,8 +103,8 @@ struct ReferenceResult3 {
   double floor_arc = 0;
   double z0 = 0;               ///< the base plane's height (start_backbone row 0)
   double off_plane_budget = 0; ///< the longest off-plane end allowed (see the file comment)
-  int grid_cells = 0;          ///< grid cells the search touched
-  int grid_evaluations = 0;    ///< exact clearance evaluations of grid cells
+  int grid_cells = 0;          ///< grid cells the search touched (summed over every grid it ran: coarse, h, h / 2, each region)
+  int grid_evaluations = 0;    ///< exact clearance evaluations of grid cells (summed the same way)
   /// True when found.
   explicit operator bool() const { return found; }
 };
