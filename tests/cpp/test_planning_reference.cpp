@@ -383,3 +383,20 @@ TEST_CASE("far obstacles leave the grid region and the reference path unchanged"
   CHECK(r1.cost == r0.cost);
   check_valid(far, r1, kTip);
 }
+
+TEST_CASE("max_evaluations caps PS-ABC in the plane too; unbounded by default there", "[reference]") {
+  const Scene scene = hrmplan::test::cavity_scene();
+  ReferenceOptions o = options(ReferenceMethod::automatic, 5);
+  const ReferenceResult d = hrmplan::plan_reference_path(scene, o);
+  CHECK(d.iterations == o.max_iterations);  // the automatic budget leaves the plane's 60 iterations
+  CHECK(d.evaluations == o.population * (o.max_iterations + 1));
+  o.max_evaluations = 100;  // the colony (16) and 5 iterations of 16
+  const ReferenceResult b = hrmplan::plan_reference_path(scene, o);
+  check_valid(scene, b, kTip);
+  CHECK(b.iterations == (100 - o.population) / o.population);
+  CHECK(b.evaluations <= 100);
+  // The same as asking for those iterations.
+  o.max_evaluations = -1;
+  o.max_iterations = b.iterations;
+  CHECK(hrmplan::plan_reference_path(scene, o).waypoints == b.waypoints);
+}
