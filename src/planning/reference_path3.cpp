@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <queue>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -141,6 +143,12 @@ struct FloorRule {
 /// plane, except that the clearance integral takes the nearest obstacle at each sample (not a
 /// sum over primitives) and samples provably farther than r_tip + band (a neighbour sample's
 /// exact distance minus the arc between them) are not queried: their integrand is 0 either way.
+///
+/// A segment's terms depend only on its two ends and its threshold, and PS-ABC's onlooker moves
+/// change one waypoint (two segments) of a path evaluated before: each segment's terms are kept,
+/// keyed by the exact bits of (a, b, threshold), and reused, the same numbers added in the same
+/// order, so a cost is bit for bit what evaluating afresh gives (one evaluator per call: no
+/// state is shared between calls or threads).
 class Evaluator3 {
 public:
   Evaluator3(const World3& world, const CostParams3& params, const FloorRule& rule)
@@ -148,39 +156,20 @@ public:
 
   ReferenceCost operator()(const Path3& pts) const {
     ReferenceCost c;
-    const double r = p_.r_tip, reach = p_.r_tip + p_.band, L = p_.link_length;
+    const double r = p_.r_tip, L = p_.link_length;
     // The first segment starts where the robot is: it may begin closer than r_tip (never closer
     // than the start tip already is) as long as it does not approach further.
     const double d0 = world_.point_distance(pts.front());
     const double thr0 = std::min(r, d0);
     double violation = 0.0, clear_int = 0.0, min_d = kInf;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-      const V& a = pts[k];
-      const V& b = pts[k + 1];
-      const double len = (b - a).norm();
-      c.length += len;
       const double thr = k == 0 ? thr0 : r;
-      const double ds = world_.segment_distance(a, b, thr);
-      if (!(ds >= thr)) violation += thr - ds + (ds <= 0.0 ? r : 0.0);
-      const int n = int(std::clamp(std::ceil(len / p_.step), 1.0, double(1 << 16)));
-      double acc = 0.0, pen = 0.0, last_s = 0.0, last_d = -kInf;
-      for (int i = 0; i <= n; ++i) {
-        const double s = len * double(i) / n;
-        double dp = last_d - (s - last_s);  // a lower bound (Lipschitz)
-        if (!(dp >= reach)) {
-          dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach + L);
-          if (std::isinf(dp)) dp = reach + L;
-          last_s = s;
-          last_d = dp;
-          min_d = std::min(min_d, dp);
-        }
-        const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
-        const double deficit = std::max(0.0, reach - dp) / p_.band;
-        acc += wgt * deficit * deficit;
-        pen += wgt * std::max(0.0, thr - dp);
-      }
-      clear_int += acc * len / n;
-      violation += pen * len / n / L;
+      const Segment& sg = segment(pts[k], pts[k + 1], thr);
+      c.length += sg.len;
+      if (!(sg.ds >= thr)) violation += thr - sg.ds + (sg.ds <= 0.0 ? r : 0.0);
+      min_d = std::min(min_d, sg.min_d);
+      clear_int += sg.clear;
+      violation += sg.pen;
     }
     // The base-plane rule: the part after the path first leaves z = z0 fits in the budget.
     const double off = c.length - rule_.arc(pts);
@@ -196,9 +185,67 @@ public:
   }
 
 private:
+  /// One segment's terms: its length, its proof value (segment_distance), the smallest sampled
+  /// distance, and its shares of the clearance integral and of the violation.
+  struct Segment {
+    double len = 0, ds = 0, min_d = kInf, clear = 0, pen = 0;
+  };
+  struct Key {
+    double v[7];
+    bool operator==(const Key& o) const { return std::memcmp(v, o.v, sizeof v) == 0; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 1469598103934665603ULL;
+      for (double x : k.v) {
+        std::uint64_t b;
+        std::memcpy(&b, &x, 8);
+        h = (h ^ b) * 1099511628211ULL;
+      }
+      return std::size_t(h ^ (h >> 32));
+    }
+  };
+  // At most this many kept segments (a cleared cache only costs recomputation).
+  static constexpr std::size_t kMaxKept = std::size_t(1) << 14;
+
+  const Segment& segment(const V& a, const V& b, double thr) const {
+    Key key;
+    for (int i = 0; i < 3; ++i) key.v[i] = a[i], key.v[3 + i] = b[i];
+    key.v[6] = thr;
+    auto it = kept_.find(key);
+    if (it != kept_.end()) return it->second;
+    if (kept_.size() >= kMaxKept) kept_.clear();
+    Segment sg;
+    const double reach = p_.r_tip + p_.band, L = p_.link_length;
+    const double len = (b - a).norm();
+    sg.len = len;
+    sg.ds = world_.segment_distance(a, b, thr);
+    const int n = int(std::clamp(std::ceil(len / p_.step), 1.0, double(1 << 16)));
+    double acc = 0.0, pen = 0.0, last_s = 0.0, last_d = -kInf;
+    for (int i = 0; i <= n; ++i) {
+      const double s = len * double(i) / n;
+      double dp = last_d - (s - last_s);  // a lower bound (Lipschitz)
+      if (!(dp >= reach)) {
+        dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach + L);
+        if (std::isinf(dp)) dp = reach + L;
+        last_s = s;
+        last_d = dp;
+        sg.min_d = std::min(sg.min_d, dp);
+      }
+      const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
+      const double deficit = std::max(0.0, reach - dp) / p_.band;
+      acc += wgt * deficit * deficit;
+      pen += wgt * std::max(0.0, thr - dp);
+    }
+    sg.clear = acc * len / n;
+    sg.pen = pen * len / n / L;
+    return kept_.emplace(key, sg).first->second;
+  }
+
   const World3& world_;
   CostParams3 p_;
   FloorRule rule_;
+  mutable std::unordered_map<Key, Segment, KeyHash> kept_;
 };
 
 double exact_min_distance(const World3& world, const Path3& pts, double tol) {

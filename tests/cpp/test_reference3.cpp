@@ -473,6 +473,9 @@ TEST_CASE("the PS-ABC evaluation budget: 336 in space by default, a count, never
   CHECK(d.iterations == (kPsabcEvaluations3 - o.population) / o.population);
   CHECK(d.evaluations == kPsabcEvaluations3);
   check_path(scene, world, d);
+  // The planner's evaluator keeps segment terms between evaluations; a fresh evaluation of the
+  // returned path gives its cost bit for bit.
+  CHECK(evaluate_reference_path(scene, world, d.waypoints, o).total == d.cost);
   o.max_evaluations = 100;  // the colony (16) and 5 iterations of 16
   const ReferenceResult3 b = plan_reference_path(scene, world, o);
   CHECK(b.iterations == 5);
