@@ -141,8 +141,8 @@ struct FloorRule {
 
 /// Exact feasibility (tip ball and base-plane rule) and the cost J of a 3-D polyline. As in the
 /// plane, except that the clearance integral takes the nearest obstacle at each sample (not a
-/// sum over primitives) and samples provably farther than r_tip + band (a neighbour sample's
-/// exact distance minus the arc between them) are not queried: their integrand is 0 either way.
+/// sum over primitives), queried only up to r_tip + band (reach): beyond it the integrand is 0
+/// either way. The cost's min_distance is the smallest sample distance, capped at reach.
 ///
 /// A segment's terms depend only on its two ends and its threshold, and PS-ABC's onlooker moves
 /// change one waypoint (two segments) of a path evaluated before: each segment's terms are kept,
@@ -174,7 +174,7 @@ public:
     // The base-plane rule: the part after the path first leaves z = z0 fits in the budget.
     const double off = c.length - rule_.arc(pts);
     if (off > rule_.budget) violation += (off - rule_.budget) / L;
-    c.min_distance = min_d;  // sampled (callers needing it exactly use exact_min_distance)
+    c.min_distance = min_d;  // sampled, capped at reach (callers needing it exactly use exact_min_distance)
     c.clearance = p_.w_clear * clear_int;
     detail::ref::turning_terms<3>(p_, pts, c);
     c.violation = violation;
@@ -221,17 +221,15 @@ private:
     sg.len = len;
     sg.ds = world_.segment_distance(a, b, thr);
     const int n = int(std::clamp(std::ceil(len / p_.step), 1.0, double(1 << 16)));
-    double acc = 0.0, pen = 0.0, last_s = 0.0, last_d = -kInf;
+    double acc = 0.0, pen = 0.0;
     for (int i = 0; i <= n; ++i) {
-      const double s = len * double(i) / n;
-      double dp = last_d - (s - last_s);  // a lower bound (Lipschitz)
-      if (!(dp >= reach)) {
-        dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach + L);
-        if (std::isinf(dp)) dp = reach + L;
-        last_s = s;
-        last_d = dp;
-        sg.min_d = std::min(sg.min_d, dp);
-      }
+      // Only distances below reach enter the integrand and the violation (both terms are 0 at
+      // reach and beyond, and thr <= r_tip <= reach): the query's cutoff is reach, and a sample
+      // at least that far counts as reach. Cheaper than an exact distance up to reach + L with
+      // Lipschitz skips of the next samples (which gave the same terms, bit for bit).
+      double dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach);
+      if (std::isinf(dp)) dp = reach;
+      sg.min_d = std::min(sg.min_d, dp);
       const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
       const double deficit = std::max(0.0, reach - dp) / p_.band;
       acc += wgt * deficit * deficit;
