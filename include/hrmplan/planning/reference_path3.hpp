@@ -76,7 +76,7 @@ inline constexpr double kCoarseGridFactor = 2.0;
 
 /// The automatic PS-ABC budget in space (ReferenceOptions::max_evaluations < 0): 336 cost
 /// evaluations, the initial colony and 20 iterations at the default population of 16. A 3-D
-/// evaluation costs 0.1-0.5 ms of exact point queries (against 12 us in the plane), and on the
+/// evaluation costs 0.1-0.3 ms of exact point queries (against 12 us in the plane), and on the
 /// bundled 3-D scenes the 40 further iterations of the plane's default of 60 lowered the cost by
 /// 0.1-0.9 % for 3-4 times the time (bench/RESULTS.md, "The 3-D reference: coarse to fine, a
 /// PS-ABC budget").
