@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <queue>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -139,8 +141,14 @@ struct FloorRule {
 
 /// Exact feasibility (tip ball and base-plane rule) and the cost J of a 3-D polyline. As in the
 /// plane, except that the clearance integral takes the nearest obstacle at each sample (not a
-/// sum over primitives) and samples provably farther than r_tip + band (a neighbour sample's
-/// exact distance minus the arc between them) are not queried: their integrand is 0 either way.
+/// sum over primitives), queried only up to r_tip + band (reach): beyond it the integrand is 0
+/// either way. The cost's min_distance is the smallest sample distance, capped at reach.
+///
+/// A segment's terms depend only on its two ends and its threshold, and PS-ABC's onlooker moves
+/// change one waypoint (two segments) of a path evaluated before: each segment's terms are kept,
+/// keyed by the exact bits of (a, b, threshold), and reused, the same numbers added in the same
+/// order, so a cost is bit for bit what evaluating afresh gives (one evaluator per call: no
+/// state is shared between calls or threads).
 class Evaluator3 {
 public:
   Evaluator3(const World3& world, const CostParams3& params, const FloorRule& rule)
@@ -148,44 +156,25 @@ public:
 
   ReferenceCost operator()(const Path3& pts) const {
     ReferenceCost c;
-    const double r = p_.r_tip, reach = p_.r_tip + p_.band, L = p_.link_length;
+    const double r = p_.r_tip, L = p_.link_length;
     // The first segment starts where the robot is: it may begin closer than r_tip (never closer
     // than the start tip already is) as long as it does not approach further.
     const double d0 = world_.point_distance(pts.front());
     const double thr0 = std::min(r, d0);
     double violation = 0.0, clear_int = 0.0, min_d = kInf;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-      const V& a = pts[k];
-      const V& b = pts[k + 1];
-      const double len = (b - a).norm();
-      c.length += len;
       const double thr = k == 0 ? thr0 : r;
-      const double ds = world_.segment_distance(a, b, thr);
-      if (!(ds >= thr)) violation += thr - ds + (ds <= 0.0 ? r : 0.0);
-      const int n = int(std::clamp(std::ceil(len / p_.step), 1.0, double(1 << 16)));
-      double acc = 0.0, pen = 0.0, last_s = 0.0, last_d = -kInf;
-      for (int i = 0; i <= n; ++i) {
-        const double s = len * double(i) / n;
-        double dp = last_d - (s - last_s);  // a lower bound (Lipschitz)
-        if (!(dp >= reach)) {
-          dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach + L);
-          if (std::isinf(dp)) dp = reach + L;
-          last_s = s;
-          last_d = dp;
-          min_d = std::min(min_d, dp);
-        }
-        const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
-        const double deficit = std::max(0.0, reach - dp) / p_.band;
-        acc += wgt * deficit * deficit;
-        pen += wgt * std::max(0.0, thr - dp);
-      }
-      clear_int += acc * len / n;
-      violation += pen * len / n / L;
+      const Segment& sg = segment(pts[k], pts[k + 1], thr);
+      c.length += sg.len;
+      if (!(sg.ds >= thr)) violation += thr - sg.ds + (sg.ds <= 0.0 ? r : 0.0);
+      min_d = std::min(min_d, sg.min_d);
+      clear_int += sg.clear;
+      violation += sg.pen;
     }
     // The base-plane rule: the part after the path first leaves z = z0 fits in the budget.
     const double off = c.length - rule_.arc(pts);
     if (off > rule_.budget) violation += (off - rule_.budget) / L;
-    c.min_distance = min_d;  // sampled (callers needing it exactly use exact_min_distance)
+    c.min_distance = min_d;  // sampled, capped at reach (callers needing it exactly use exact_min_distance)
     c.clearance = p_.w_clear * clear_int;
     detail::ref::turning_terms<3>(p_, pts, c);
     c.violation = violation;
@@ -196,9 +185,65 @@ public:
   }
 
 private:
+  /// One segment's terms: its length, its proof value (segment_distance), the smallest sampled
+  /// distance, and its shares of the clearance integral and of the violation.
+  struct Segment {
+    double len = 0, ds = 0, min_d = kInf, clear = 0, pen = 0;
+  };
+  struct Key {
+    double v[7];
+    bool operator==(const Key& o) const { return std::memcmp(v, o.v, sizeof v) == 0; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 1469598103934665603ULL;
+      for (double x : k.v) {
+        std::uint64_t b;
+        std::memcpy(&b, &x, 8);
+        h = (h ^ b) * 1099511628211ULL;
+      }
+      return std::size_t(h ^ (h >> 32));
+    }
+  };
+  // At most this many kept segments (a cleared cache only costs recomputation).
+  static constexpr std::size_t kMaxKept = std::size_t(1) << 14;
+
+  const Segment& segment(const V& a, const V& b, double thr) const {
+    Key key;
+    for (int i = 0; i < 3; ++i) key.v[i] = a[i], key.v[3 + i] = b[i];
+    key.v[6] = thr;
+    auto it = kept_.find(key);
+    if (it != kept_.end()) return it->second;
+    if (kept_.size() >= kMaxKept) kept_.clear();
+    Segment sg;
+    const double reach = p_.r_tip + p_.band, L = p_.link_length;
+    const double len = (b - a).norm();
+    sg.len = len;
+    sg.ds = world_.segment_distance(a, b, thr);
+    const int n = int(std::clamp(std::ceil(len / p_.step), 1.0, double(1 << 16)));
+    double acc = 0.0, pen = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      // Only distances below reach enter the integrand and the violation (both terms are 0 at
+      // reach and beyond, and thr <= r_tip <= reach): the query's cutoff is reach, and a sample
+      // at least that far counts as reach. Cheaper than an exact distance up to reach + L with
+      // Lipschitz skips of the next samples (which gave the same terms, bit for bit).
+      double dp = world_.point_distance(V(a + (double(i) / n) * (b - a)), reach);
+      if (std::isinf(dp)) dp = reach;
+      sg.min_d = std::min(sg.min_d, dp);
+      const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
+      const double deficit = std::max(0.0, reach - dp) / p_.band;
+      acc += wgt * deficit * deficit;
+      pen += wgt * std::max(0.0, thr - dp);
+    }
+    sg.clear = acc * len / n;
+    sg.pen = pen * len / n / L;
+    return kept_.emplace(key, sg).first->second;
+  }
+
   const World3& world_;
   CostParams3 p_;
   FloorRule rule_;
+  mutable std::unordered_map<Key, Segment, KeyHash> kept_;
 };
 
 double exact_min_distance(const World3& world, const Path3& pts, double tol) {
@@ -746,25 +791,34 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   auto grid_search = [&]() {
     grid_path.clear();
     grid_message.clear();
-    double h = options.grid_resolution > 0 ? options.grid_resolution : std::max(r, 0.05 * L) / 2;
-    for (int level = 0; level < 2 && grid_path.empty(); ++level) {
+    const bool automatic = !(options.grid_resolution > 0);
+    double h = automatic ? std::max(r, 0.05 * L) / 2 : options.grid_resolution;
+    // Coarse to fine (automatic resolution only): level -1 searches cells of kCoarseGridFactor h
+    // first; when it yields no path, for whatever reason, it leaves no trace (no message, no
+    // verdict) and levels 0 (h) and 1 (h / 2) run as without it, so a path the fine grid finds
+    // is still found.
+    for (int level = automatic ? -1 : 0; level < 2 && grid_path.empty(); ++level) {
+      const bool is_coarse = level < 0;
+      const double hl = is_coarse ? kCoarseGridFactor * h : h;
       const Clock::time_point tl = Clock::now();
-      Grid3 grid(world, lo, hi, rule.z0, h, r, cp.band, std::size_t(options.max_grid_cells));
+      Grid3 grid(world, lo, hi, rule.z0, hl, r, cp.band, std::size_t(options.max_grid_cells));
       GridOutcome3 go = grid.search(w1, end, air_budget, rule.start_on_floor, true, deadline);
       bool rule_blocks = false;
       if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
         // The budget cut branches: search off the plane by pure length (exact budget test), and
-        // if that fails too, without the budget, to tell the rule from the corridor.
+        // if that fails too, without the budget, to tell the rule from the corridor (not on the
+        // coarse level, which gives no verdict).
         go = grid.search(w1, end, air_budget, rule.start_on_floor, false, deadline);
-        if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
+        if (!is_coarse && !go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
           const GridOutcome3 free = grid.search(w1, end, kInf, false, false, deadline);
           rule_blocks = free.found;
           go.timed_out = free.timed_out;
           go.out_of_cells = free.out_of_cells;
         }
       }
-      res.grid_cells = grid.cells_touched();
-      res.grid_evaluations = grid.evaluations();
+      res.grid_cells += grid.cells_touched();
+      res.grid_evaluations += grid.evaluations();
+      if (is_coarse && !go.found) continue;
       if (go.found) {
         using detail::ref::shortcut;
         Path3 fp = go.floor_part, ap = go.air_part;
@@ -793,6 +847,7 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
         q = detail::ref::prune<3>(eval, q, deadline);
         // Every step keeps feasibility; the evaluator is the judge (a fillet could lengthen the off-plane end).
         grid_path = eval(q).feasible ? q : (eval(p).feasible ? p : Path3{});
+        if (grid_path.empty() && is_coarse) continue;  // the fine levels decide
         if (grid_path.empty()) grid_message = "internal: the grid path failed its own check";
         break;
       }
@@ -872,7 +927,12 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
         chi.push_back(pin ? rule.z0 : hi[c]);
       }
     }
-    detail::ref::Psabc<3, Evaluator3> opt(eval, options, tip, u, L);
+    // The evaluation budget as an iteration cap (each iteration evaluates `population` paths).
+    ReferenceOptions popt = options;
+    const int max_evals = options.max_evaluations < 0 ? kPsabcEvaluations3 : options.max_evaluations;
+    if (max_evals > 0)
+      popt.max_iterations = std::min(popt.max_iterations, std::max(0, (max_evals - popt.population) / popt.population));
+    detail::ref::Psabc<3, Evaluator3> opt(eval, popt, tip, u, L);
     opt.set_end(end);
     const detail::ref::PsabcOutcome<3> po = opt.run(x0, clo, chi, deadline);
     res.iterations = po.iterations;
