@@ -2219,6 +2219,11 @@ class TrajectoryTable:
         As Trajectory.sample, from the tables.
         """
     @property
+    def capped_segments(self) -> int:
+        """
+        segments kept at the depth cap (12 halvings) still beyond the tolerance
+        """
+    @property
     def duration(self) -> float:
         """
         total time (s)
@@ -2237,6 +2242,11 @@ class TrajectoryTable:
     def segments(self) -> int:
         """
         number of polynomial pieces
+        """
+    @property
+    def within_tolerance(self) -> bool:
+        """
+        True when no segment hit the depth cap beyond the tolerance
         """
 def arc_node_chain(center: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, start: typing.SupportsFloat | typing.SupportsIndex, span: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """

@@ -203,12 +203,17 @@ void bind_trajectory(py::module_& m) {
                              "largest midpoint deviation of an angle from Trajectory.sample (rad)")
       .def_property_readonly("max_length_error", &TrajectoryTable::max_length_error,
                              "largest midpoint deviation of a length (plan unit)")
+      .def_property_readonly("capped_segments", &TrajectoryTable::capped_segments,
+                             "segments kept at the depth cap (12 halvings) still beyond the tolerance")
+      .def_property_readonly("within_tolerance", &TrajectoryTable::within_tolerance,
+                             "True when no segment hit the depth cap beyond the tolerance")
       .def("sample",
            [](const TrajectoryTable& tab, const py::object& t) { return sample_dict(tab, t); },
            "t"_a, "As Trajectory.sample, from the tables.")
       .def("__repr__", [](const TrajectoryTable& t) {
         std::ostringstream os;
-        os << "TrajectoryTable(duration=" << t.duration() << ", segments=" << t.segments() << ")";
+        os << "TrajectoryTable(duration=" << t.duration() << ", segments=" << t.segments()
+           << (t.within_tolerance() ? "" : ", NOT within tolerance: capped_segments=" + std::to_string(t.capped_segments())) << ")";
         return os.str();
       });
 

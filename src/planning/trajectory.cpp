@@ -258,6 +258,7 @@ struct Side {
   const double* fp = nullptr;   // [tip, base, joints...]
   const double* fpp = nullptr;  // the same order
   double xcap = kInf;
+  double xcable = kInf;  // the cable limit's own cap on x (path states; kInf elsewhere)
   explicit operator bool() const { return fp != nullptr; }
 };
 
@@ -317,14 +318,25 @@ struct Evaluator {
   SidePool pool;
   std::size_t nq;  // accelerated quantities: tip, base, the active joints
 
+  // check_bends(): the joint limit (with the readers' 1e-4 rad slack), the cable model's max bend,
+  // and the angle below which neither can be reached on a pair (cos^2 of it above cos max_bend).
+  double bend_qlim, bend_max, bend_plain;
+
   Evaluator(const TrajectoryModel& t, const Limits& l) : tm(t), lim(l), pool(2 + t.active.size()), nq(2 + t.active.size()) {
     len.resize(tm.cables.cables());
     dlen.resize(tm.cables.cables());
+    bend_qlim = tm.robot.joint_limit + 1e-4;
+    bend_max = tm.arm.cables().max_bend_angle();
+    const double cm = std::cos(bend_max);
+    bend_plain = std::min(bend_qlim, cm > 0 ? std::acos(std::sqrt(cm)) : 0.0);
+    if (tm.dimension() == 2) bend_plain = std::min(bend_qlim, bend_max);
+    bend_plain = std::nextafter(bend_plain, 0.0);
   }
 
   // The motion's state at s from one side, with the base on `base_segment`.
   Side eval(double s, int side, int base_segment) {
     joint_state(tm, s, side, base_segment, w);
+    check_bends(s);
     const int na = int(tm.active.size());
     double* fp = pool.take();
     double* fpp = fp + nq;
@@ -342,14 +354,41 @@ struct Evaluator {
     };
     cap(lim.v_base, w.lambda[0]);
     for (int k = 0; k < na; ++k) cap(lim.v_joint, fp[2 + k]);
+    double xcable = kInf;
     if (std::isfinite(lim.v_cable)) {
       tm.cables.length_rates(w.q, w.dq, len, dlen);
-      for (Eigen::Index c = 0; c < dlen.size(); ++c) cap(lim.v_cable, dlen[c]);
+      const double big = dlen.cwiseAbs().maxCoeff();
+      if (big > 0) xcable = (lim.v_cable / big) * (lim.v_cable / big);
+      xc = std::min(xc, xcable);
     }
-    return {fp, fpp, xc};
+    return {fp, fpp, xc, xcable};
   }
 
   double accel_limit(int i) const { return i == 0 ? lim.a_tip : i == 1 ? lim.a_base : lim.a_joint; }
+
+  // Refuses a plan whose joints at this state leave the robot's joint limit (beyond its 1e-4 rad
+  // reading slack), or bend a pair to the cable model's max_bend_angle() or beyond: there a
+  // crossing's cable length passes through 0 and its rate jumps (the formula is not physical), and
+  // above 90 degrees the follow-the-leader motion is not continuous either (scene.hpp), so no
+  // timing could keep the rates. (Checked at every state the timing evaluates.)
+  void check_bends(double s) const {
+    const int pairs = tm.robot.links;
+    // A pair bends by acos(cos q1 cos q2) >= max(|q1|, |q2|) (in the plane: |q| of its pitch), so
+    // below `plain` on both angles neither limit can be reached and no cosine is needed.
+    for (int k = 0; k < pairs; ++k) {
+      const double q1 = w.q[2 * k], q2 = w.q[2 * k + 1];
+      const double big = std::max(std::abs(q1), std::abs(q2));
+      if (big < bend_plain) continue;
+      const double c = std::cos(q1) * std::cos(q2);  // cos of the pair's bend
+      if (big <= bend_qlim && (tm.dimension() == 2 ? big < bend_max : c > std::cos(bend_max))) continue;
+      const double max_bend = bend_max;
+      const int j = std::abs(q1) >= std::abs(q2) ? 2 * k : 2 * k + 1;
+      raise("time_parameterize: the plan bends arm joint ", j, " to ", w.q[j], " rad (pair ", k, "'s bend ",
+            std::acos(std::max(-1.0, std::min(1.0, c))), " rad) at tip arc s = ", s, "; the robot's joint_limit is ",
+            bend_qlim - 1e-4, " and the cable model holds below a bend of ", max_bend,
+            " rad: no timing can keep the limits of a motion beyond them (a reached plan keeps its joints within the limit)");
+    }
+  }
 };
 
 // A linear constraint alpha x + beta u <= c on (x = s_dot^2 at the interval start, u = s_ddot).
@@ -1189,7 +1228,14 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   // rates (the backbone inverse, coupled through the links' roll) bend sharply enough between
   // the midpoint and the ends to need the thorough check below (eighth points, cap riding).
   const bool thorough = model->dimension() == 3;
-  for (int round = 0; round < options.max_refinements; ++round) {
+  // After max_refinements rounds, up to 16 more check the intervals again and, where
+  // one still breaks a limit, lower the caps at its ends 1 % below their x (no more splits):
+  // near a passage where a rate cap falls steeply (a link almost square to the segment behind
+  // it) the 12 rounds could end with intervals of L / 65536 still 2e-4 over a cable limit.
+  // (None when max_refinements is 0: the grid as it is, unchecked.)
+  const int repair_rounds = options.max_refinements > 0 ? 16 : 0;
+  for (int round = 0; round < options.max_refinements + repair_rounds; ++round) {
+    const bool repair = round >= options.max_refinements;
     next.clear();
     next.reserve(grid.size() * 2);
     bool split = false;
@@ -1244,6 +1290,29 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         }
         bad |= rides;
       }
+      // In the plane the cable rates have no Hermite check (their f'' would need the cable
+      // Jacobian's derivative): where a cable runs within 80 % of its limit at an end or the
+      // midpoint, the quarter and eighth points are evaluated and checked as well (a cable rate
+      // peaking between the checked points broke its limit by 1.3 % on a long decelerating piece).
+      if (!bad && !thorough && std::isfinite(lim.v_cable)) {
+        constexpr double kNear = 0.8 * 0.8;
+        const bool near = x[i] >= gi.right.xcable * kNear || x[i + 1] >= grid[i + 1].left.xcable * kNear ||
+                          xm >= mid.xcable * kNear;
+        if (near) {
+          // (As in space, a long interval that rides the cable cap at an end or a probe is split
+          // too: x is linear on it, the cap curved, and the chord can cross the cap between them.)
+          const double riding = 0.998 * check * check;
+          bool rides = x[i] >= gi.right.xcable * riding || x[i + 1] >= grid[i + 1].left.xcable * riding ||
+                       xm >= mid.xcable * riding;
+          for (int k : {2, 6, 1, 3, 5, 7}) {
+            const double xq = x[i] + k * (x[i + 1] - x[i]) / 8;
+            const Side probe = probe_at(k);
+            rides |= xq >= probe.xcable * riding;
+            if ((bad = breaks(probe, xq))) break;
+          }
+          bad |= rides && !repair && D > L / 256;
+        }
+      }
       for (double tq : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
         if (bad) break;
         const double xq = x[i] + tq * (x[i + 1] - x[i]);
@@ -1267,7 +1336,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
       // limit changes inside it (an acceleration switch, a rate curve bending away) its middle
       // keeps below every limit. Such an interval is split too, down to L / 256, so that at
       // every instant some limit is within a few per cent of tight.
-      if (!bad && D > L / 256) {
+      if (!bad && !repair && D > L / 256) {
         double tight = mid.xcap > 0 && std::isfinite(mid.xcap) ? std::sqrt(std::max(xm, 0.0) / mid.xcap) : 0.0;
         for (std::size_t q = 0; q < ev.nq; ++q) {
           const double A = ev.accel_limit(int(q)) * scale;
@@ -1275,7 +1344,18 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         }
         bad = tight < kTightEnough;
       }
-      if (bad) {
+      if (bad && repair) {
+        // Not split again (the grid would double where a cap falls steeply): the interval's two
+        // ends are capped 1 % below their x, and the passes run again.
+        split = true;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        for (std::size_t e : {i, i + 1}) {
+          GridPoint& ge = grid[e];
+          ge.xcap = std::min(ge.xcap, 0.99 * x[e]);
+          ge.memo_k_next = ge.memo_k = nan;
+        }
+        next.push_back(std::move(gi));
+      } else if (bad) {
         split = true;
         GridPoint g = make_point(sm, false, -1, gi.base_segment, &mid);
         g.half_after = gi.half_after;
@@ -1707,6 +1787,7 @@ TrajectoryTable::TrajectoryTable(const Trajectory& tr, double tolerance) {
     detail::raise("TrajectoryTable: tolerance must be a finite number > 0, got ", tolerance);
   const detail::TrajectoryModel& tm = *tr.model_;
   const double L = tm.robot.link_length;
+  tolerance_ = tolerance;
   joints_ = 2 * tm.robot.links;
   cables_ = tm.cables.cables();
   quantities_ = 3 + joints_ + cables_;
@@ -1748,12 +1829,14 @@ TrajectoryTable::TrajectoryTable(const Trajectory& tr, double tolerance) {
       state(0.5 * (a + b), 0, mid);
       double ea, el;
       midpoint_error(c.data(), h, ea, el);
-      if ((ea > tolerance || el > tolerance * L) && depth < 12) {
+      const bool off = ea > tolerance || el > tolerance * L;
+      if (off && depth < 12) {
         const detail::TableState m = mid;
         self(state, a, 0.5 * (a + b), l, m, depth + 1, self);
         self(state, 0.5 * (a + b), b, m, r, depth + 1, self);
         return;
       }
+      if (off) ++capped_;  // kept beyond the tolerance at the depth cap: said by within_tolerance()
       max_angle_error_ = std::max(max_angle_error_, ea);
       max_length_error_ = std::max(max_length_error_, el);
     }

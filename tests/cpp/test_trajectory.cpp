@@ -10,8 +10,10 @@
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
+#include "support/random.hpp"
 #include "support/table_deviation.hpp"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -323,6 +325,8 @@ TEST_CASE("TrajectoryTable: its samples are Trajectory::sample's within the tole
     const double L = plan.robot.link_length;
     const Trajectory tr = time_parameterize(plan);
     const TrajectoryTable table(tr);
+    CHECK(table.within_tolerance());
+    CHECK(table.capped_segments() == 0);
     CHECK(table.max_angle_error() <= 1e-9);
     CHECK(table.max_length_error() <= 1e-9 * L);
     const test::TableDeviation d = test::table_deviation(tr, table, 5);
@@ -337,4 +341,159 @@ TEST_CASE("TrajectoryTable: its samples are Trajectory::sample's within the tole
     CHECK(d.length_rate <= 1e-6 * *lim.cable_rate);
     CHECK(d.base_rate <= 1e-6 * *lim.base_speed);
   }
+}
+
+namespace {
+
+// A planar plan whose start backbone lies along +x and whose path then changes its heading by
+// turns[i] at each node after the start tip (one link apart).
+Plan heading_plan(int links, double L, const std::vector<double>& turns) {
+  Plan p;
+  p.status = PlanStatus::reached;
+  p.robot.links = links;
+  p.robot.link_length = L;
+  const int K = links + 1 + int(turns.size());
+  p.path.resize(K, 2);
+  Eigen::Vector2d x(0, 0);
+  double h = 0;
+  for (int i = 0; i < K; ++i) {
+    p.path.row(i) = x.transpose();
+    if (i >= links) h += turns[std::size_t(i - links)];
+    x += L * Eigen::Vector2d(std::cos(h), std::sin(h));
+  }
+  return p;
+}
+
+// Independent: the largest |relative link angle| of the motion's backbones at n + 1 tip arcs,
+// from the backbone points alone (FollowTheLeader::backbone).
+double brute_max_joint(const Plan& plan, int n) {
+  const FollowTheLeaderd m(plan.path, plan.robot.links, plan.robot.link_length);
+  double qm = 0;
+  for (int k = 0; k <= n; ++k) {
+    const FollowTheLeaderd::Points bb = m.backbone(m.length() * k / n);
+    Eigen::Vector2d prev = bb.row(1) - bb.row(0);
+    for (Eigen::Index j = 2; j < bb.rows(); ++j) {
+      const Eigen::Vector2d e = bb.row(j) - bb.row(j - 1);
+      qm = std::max(qm, std::abs(std::atan2(prev.x() * e.y() - prev.y() * e.x(), prev.dot(e))));
+      prev = e;
+    }
+  }
+  return qm;
+}
+
+// The largest ratio of each rate to its limit over samples every period / per (the exact
+// sample()): tip speed, base speed, yaw rate, joint rates, cable rates (0 for an absent limit).
+std::array<double, 5> dense_rate_ratios(const Trajectory& tr, int per) {
+  const TrajectoryLimits& lim = tr.limits();
+  std::array<double, 5> r{};
+  TrajectorySample s;
+  const double T = lim.control_period;
+  const auto n = static_cast<long long>(std::ceil(tr.duration() / T * per));
+  auto ratio = [](double v, const std::optional<double>& l) { return l ? v / *l : 0.0; };
+  for (long long k = 0; k <= n; ++k) {
+    tr.sample(std::min(tr.duration(), double(k) * T / per), s);
+    r[0] = std::max(r[0], ratio(s.s_dot, lim.tip_speed));
+    r[1] = std::max(r[1], ratio(std::abs(s.base_velocity[0]), lim.base_speed));
+    r[2] = std::max(r[2], ratio(std::abs(s.base_velocity[1]), lim.base_yaw_rate));
+    r[3] = std::max(r[3], ratio(max_abs(s.arm_joint_rates), lim.joint_rate));
+    r[4] = std::max(r[4], ratio(max_abs(s.cable_rates), lim.cable_rate));
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("time_parameterize: a plan that bends a joint past its limit is refused (a reviewer's 1.84x cable rate)", "[trajectory]") {
+  // The reviewer's case: two 1.5 rad corners one link apart bend a joint to 1.96 rad, past the
+  // robot's joint limit (pi/2) and past the cable model's max bend (90 degrees), where a
+  // crossing's cable length passes through 0 and its rate jumps (the timing then broke the cable
+  // limit by 1.84x between two grid points). Such a plan is refused, naming the joint and where.
+  const Plan plan = heading_plan(6, 17.116629129500602,
+                                 {1.5, 1.5, 1.6763523436382459e-06, -1.0567383180312975, -1.5, 0, 0, 0, 0, 0, 0, 0});
+  REQUIRE(brute_max_joint(plan, 20000) > M_PI / 2 + 0.3);  // independent: the plan is past the limit
+  TrajectoryLimits lim;
+  lim.tip_speed = 100;
+  lim.joint_rate = 0.486234;
+  lim.cable_rate = 3.97806;
+  lim.control_period = 0.00381599;
+  TrajectoryOptions o;
+  o.margin = 0;
+  CHECK_THROWS_WITH(time_parameterize(plan, lim, o),
+                    Catch::Contains("bends arm joint") && Catch::Contains("joint_limit is 1.57") && Catch::Contains("at tip arc s ="));
+  // The same corners two links apart stay within the limit: timed, and every dense sample keeps
+  // every rate (cable rates included) within its limit.
+  const Plan ok = heading_plan(6, 17.116629129500602, {1.5, 0, 1.5, 0, -1.0567383180312975, 0, -1.5, 0, 0, 0, 0, 0, 0, 0});
+  REQUIRE(brute_max_joint(ok, 20000) < M_PI / 2 - 1e-3);
+  const Trajectory tr = time_parameterize(ok, lim, o);
+  const auto r = dense_rate_ratios(tr, 20);
+  CAPTURE(r[0], r[3], r[4]);
+  for (double v : r) CHECK(v <= 1 + 1e-9);  // (1.00018 before the repair rounds)
+}
+
+TEST_CASE("time_parameterize: seeded random planar plans with sharp corners keep every rate at dense samples", "[trajectory]") {
+  // Sharp heading changes (up to 1.5 rad, some in series), tight cable and joint rate limits,
+  // margins 0 and small; samples every 1/20 of the control period from the exact sample(). A
+  // plan whose joints leave the limit (by an independent scan of its backbones) must be refused.
+  auto rng = test::make_rng(1212);
+  int timed = 0, refused = 0;
+  for (int c = 0; c < (test::kSanitized ? 4 : 16); ++c) {
+    const int links = 4 + int(test::uniform(rng, 0, 5));
+    const double L = std::exp(test::uniform(rng, std::log(15.0), std::log(300.0)));
+    std::vector<double> turns;
+    const int nodes = 3 + int(test::uniform(rng, 0, 6));
+    for (int i = 0; i < nodes; ++i) {
+      const double u = test::uniform(rng, 0, 1);
+      const double t = u < 0.45 ? test::uniform(rng, 1.0, 1.5) : u < 0.8 ? test::uniform(rng, 0, 0.6) : 0.0;
+      turns.push_back(test::uniform(rng, 0, 1) < 0.5 ? t : -t);
+    }
+    turns.push_back(0);
+    turns.push_back(0);
+    const Plan plan = heading_plan(links, L, turns);
+    const double sc = L / 128.5;
+    TrajectoryLimits lim;
+    lim.tip_speed = test::uniform(rng, 20, 150) * sc;
+    lim.joint_rate = test::uniform(rng, 0.1, 0.8);
+    lim.cable_rate = test::uniform(rng, 1, 15) * sc;
+    lim.base_yaw_rate = test::uniform(rng, 0.2, 1.0);
+    lim.control_period = std::exp(test::uniform(rng, std::log(5e-4), std::log(0.01)));
+    TrajectoryOptions o;
+    const double margins[] = {0, 0, 1e-5, 1e-4, 1e-3};
+    o.margin = margins[int(test::uniform(rng, 0, 5))];
+    const double qmax = brute_max_joint(plan, 20000);
+    CAPTURE(c, links, L, qmax, o.margin, lim.control_period);
+    if (qmax > M_PI / 2 + 1e-3) {
+      CHECK_THROWS_WITH(time_parameterize(plan, lim, o), Catch::Contains("bends arm joint"));
+      ++refused;
+      continue;
+    }
+    if (qmax > M_PI / 2 - 1e-3) continue;  // at the limit within the scan's resolution: either answer
+    const Trajectory tr = time_parameterize(plan, lim, o);
+    const auto r = dense_rate_ratios(tr, 20);
+    CAPTURE(r[0], r[2], r[3], r[4]);
+    // The checks flag a state halfway into the margin: every rate within 1 - margin / 2 of its
+    // limit, to 1e-9 (measured: at most 1 + 5e-10 at margin 0, 1 - 4.99e-5 at margin 1e-4; before
+    // this session's fixes cable rates reached 1.84x, and 1.0002 at margin 0).
+    for (double v : r) CHECK(v <= 1 - 0.5 * o.margin + 1e-9);
+    ++timed;
+  }
+  CHECK(timed >= 4);
+  CHECK(refused >= 2);
+}
+
+TEST_CASE("TrajectoryTable: a table that stops at its depth cap beyond the tolerance says so", "[trajectory]") {
+  // 1e-17 rad (and x L) is below the rounding of the exact states: every piece halves 12 times
+  // and stays beyond it, which the table must report (not only through max_*_error).
+  const Plan plan = corner_plan(0, 0.8, 2, 3, 128.5);
+  const Trajectory tr = time_parameterize(plan);
+  const TrajectoryTable table(tr, 1e-17);
+  CHECK(table.tolerance() == 1e-17);
+  CHECK_FALSE(table.within_tolerance());
+  CHECK(table.capped_segments() > 0);
+  CHECK(table.capped_segments() <= table.segments());
+  CHECK(std::max(table.max_angle_error(), table.max_length_error() / 128.5) > 1e-17);
+  // The default tolerance on the same trajectory: within it, nothing capped.
+  const TrajectoryTable ok(tr);
+  CHECK(ok.within_tolerance());
+  CHECK(ok.capped_segments() == 0);
+  CHECK(ok.max_angle_error() <= 1e-9);
 }

@@ -113,7 +113,9 @@ struct TrajectoryLimits {
 /// Settings of the timing computation (none changes the contract, only resolution).
 struct TrajectoryOptions {
   double grid_step = 0.0;      ///< initial s grid step between passages (plan unit); <= 0: L/16
-  int max_refinements = 12;    ///< rounds of midpoint refinement (>= 0)
+  /// Rounds of midpoint refinement (>= 0); after them up to 16 repair rounds lower the caps where
+  /// an interval still breaks a limit (none when 0: the initial grid, unchecked between points).
+  int max_refinements = 12;
   double margin = 1e-4;        ///< limits are enforced at (1 - margin) of their value, in [0, 0.1)
 };
 

@@ -23,7 +23,10 @@
 /// bends. At construction every piece is checked at its midpoint against the exact state and
 /// halved (up to 12 times) while a value, or a derivative times the piece's length, is off by
 /// more than `tolerance` (rad for angles, x L for lengths); max_angle_error() and
-/// max_length_error() report the largest midpoint deviations kept. The tests (test_trajectory.cpp,
+/// max_length_error() report the largest midpoint deviations kept. A piece still off after the
+/// 12 halvings is kept as it is and counted: capped_segments() > 0 (within_tolerance() false)
+/// says that the table is worse than its tolerance there, by the max_*_error() figures; a caller
+/// that needs the tolerance must check it (or ask a Trajectory::sample instead). The tests (test_trajectory.cpp,
 /// test_trajectory3.cpp) compare it with Trajectory::sample() at 2 x 10^4 random times per plan and
 /// at every piece's start: on planar plans with turns in place, the bundled cavity and random 3-D
 /// plans the values keep within 9.1e-10 rad and 8.1e-10 L, the rates within 1.3e-7 of their limits.
@@ -49,6 +52,12 @@ public:
   /// (rad) and lengths (plan unit).
   double max_angle_error() const noexcept { return max_angle_error_; }
   double max_length_error() const noexcept { return max_length_error_; }
+  /// Segments kept at the depth cap (12 halvings) with their midpoint still beyond `tolerance`.
+  std::size_t capped_segments() const noexcept { return capped_; }
+  /// True when every segment's midpoint is within `tolerance` (no segment hit the depth cap).
+  bool within_tolerance() const noexcept { return capped_ == 0; }
+  /// The tolerance the table was built for.
+  double tolerance() const noexcept { return tolerance_; }
   /// Number of polynomial pieces.
   std::size_t segments() const noexcept { return segments_.size(); }
 
@@ -73,7 +82,8 @@ private:
   std::vector<Piece> pieces_;
   std::vector<Segment> segments_;
   std::vector<double> coef_;
-  double duration_ = 0, max_angle_error_ = 0, max_length_error_ = 0;
+  double duration_ = 0, max_angle_error_ = 0, max_length_error_ = 0, tolerance_ = 0;
+  std::size_t capped_ = 0;
 };
 
 }  // namespace hrmplan
