@@ -734,7 +734,13 @@ void Trajectory::sample(double t, TrajectorySample& out) const {
     out.s = s;
     out.s_dot = sd;
     out.s_ddot = p.sdd;
-    const double h = detail::joint_state(tm, s, +1, p.base_segment, w);
+    // From the right, but within the motion's node tolerance (1e-9 L) before the piece's end from
+    // the left: a point that reaches a node at the end (a passage, a stop, the motion's end) is
+    // still on its segment there, and side +1 would take the next one's derivatives (the base
+    // speed at the last samples before a stop then changed by 1.24 x acceleration x period).
+    const double L = tm.robot.link_length;
+    const int side = (s > p.s0 && s >= s_end - 1e-9 * L) ? -1 : +1;
+    const double h = detail::joint_state(tm, s, side, p.base_segment, w);
     out.base << w.P(0, 0), w.P(0, 1), h;
     out.base_velocity << w.lambda[0] * sd, 0.0;
     out.arm_joints = w.q;

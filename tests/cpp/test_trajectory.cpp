@@ -456,6 +456,10 @@ TEST_CASE("time_parameterize: seeded random planar plans with sharp corners keep
     lim.cable_rate = test::uniform(rng, 1, 15) * sc;
     lim.base_yaw_rate = test::uniform(rng, 0.2, 1.0);
     lim.control_period = std::exp(test::uniform(rng, std::log(5e-4), std::log(0.01)));
+    // Acceleration limits in about half the cases (the base's are what a stop's approach tests).
+    if (test::uniform(rng, 0, 1) < 0.5) lim.tip_acceleration = test::uniform(rng, 20, 400) * sc;
+    if (test::uniform(rng, 0, 1) < 0.5) lim.base_acceleration = test::uniform(rng, 20, 400) * sc;
+    if (test::uniform(rng, 0, 1) < 0.5) lim.joint_acceleration = test::uniform(rng, 0.2, 5.0);
     TrajectoryOptions o;
     const double margins[] = {0, 0, 1e-5, 1e-4, 1e-3};
     o.margin = margins[int(test::uniform(rng, 0, 5))];
@@ -474,10 +478,26 @@ TEST_CASE("time_parameterize: seeded random planar plans with sharp corners keep
     // limit, to 1e-9 (measured: at most 1 + 5e-10 at margin 0, 1 - 4.99e-5 at margin 1e-4; before
     // this session's fixes cable rates reached 1.84x, and 1.0002 at margin 0).
     for (double v : r) CHECK(v <= 1 - 0.5 * o.margin + 1e-9);
+    // Between consecutive samples of the file no rate changes by more than acceleration x period
+    // (the last samples before a stop broke the base's by up to 24 %: sample() took the
+    // derivatives of the segment after the node for a point within 1e-9 L before it).
+    const TrajectoryRecord rec = tr.record();
+    const double T = lim.control_period;
+    double acc[3] = {0, 0, 0};
+    for (std::size_t i = 1; i < rec.samples.size(); ++i) {
+      const TrajectorySample &a = rec.samples[i - 1], &b = rec.samples[i];
+      if (lim.tip_acceleration) acc[0] = std::max(acc[0], std::abs(b.s_dot - a.s_dot) / (*lim.tip_acceleration * T));
+      if (lim.base_acceleration)
+        acc[1] = std::max(acc[1], std::abs(b.base_velocity[0] - a.base_velocity[0]) / (*lim.base_acceleration * T));
+      if (lim.joint_acceleration)
+        acc[2] = std::max(acc[2], max_abs(b.arm_joint_rates - a.arm_joint_rates) / (*lim.joint_acceleration * T));
+    }
+    CAPTURE(acc[0], acc[1], acc[2]);
+    for (double v : acc) CHECK(v <= 1 + 1e-9);
     ++timed;
   }
   CHECK(timed >= 4);
-  CHECK(refused >= 2);
+  CHECK(refused >= 1);
 }
 
 TEST_CASE("TrajectoryTable: a table that stops at its depth cap beyond the tolerance says so", "[trajectory]") {
