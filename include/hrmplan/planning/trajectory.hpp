@@ -27,6 +27,10 @@
 /// space, where the joint rates bend more sharply, the evaluated eighth points of intervals
 /// longer than L / 256, which are split while they ride a rate cap. A check flags a state halfway
 /// into `margin`, so a peak between checked points has the other half to stay within the limit.
+/// In the plane the cable rates have no Hermite check: where a cable runs within 80 % of its
+/// limit at an end or the midpoint, the quarter and eighth points are evaluated, and a long
+/// interval riding the cable cap is split. After the refinement rounds, up to 16 repair rounds
+/// lower the caps at the ends of an interval that still breaks a limit (1 % below its x each).
 /// The ends of the motion are evaluated from the inside (one-sided). Every rate limit caps x at the grid points (and, refined, at the midpoints);
 /// every acceleration limit, f_ddot = f' s_ddot + f'' s_dot^2, is imposed at both ends of each
 /// interval (from the inside, so the one-sided derivatives at passages both count). A backward
@@ -224,7 +228,10 @@ private:
 /// Times a plan's motion (see the file comment).
 /// \param plan a planar plan with status reached and a path with motion (length() > 0).
 /// \throws InvalidArgument for a failed plan, a plan without motion, or bad limits/options
-///   (naming the value).
+///   (naming the value); and for a plan that bends an arm joint beyond the robot's joint_limit
+///   (+1e-4 rad) or a pair to the cable model's max_bend_angle() at a state the timing evaluates
+///   (naming the joint, its angle and s): there the cable lengths are not physical (a crossing's
+///   rate changes sign) and no timing can keep the limits.
 Trajectory time_parameterize(const Plan& plan, const TrajectoryLimits& limits = TrajectoryLimits::defaults(),
                              const TrajectoryOptions& options = {});
 
