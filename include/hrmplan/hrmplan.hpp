@@ -20,6 +20,7 @@
 #include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
+#include "hrmplan/planning/trajectory_usage.hpp"
 #include "hrmplan/scene/scene.hpp"
 #include "hrmplan/kinematics/hrm_model.hpp"
 #include "hrmplan/kinematics/poe_chain.hpp"

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'PlannerResult3', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'ReferenceResult3', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'TrajectoryTable', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_length_rates', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_local', 'plan_reference', 'plan_reference3', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'reference_floor_arc', 'safety_envelope', 'swept_region', 'time_parameterize', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
+__all__: list[str] = ['Arc', 'Box', 'CableInverseReport', 'CableLayout', 'Circle', 'CollisionWorld3', 'CornerVolume3', 'Cylinder', 'Distance3', 'FollowTheLeader', 'FollowTheLeader3', 'FormatError', 'Hrm', 'InvalidArgument', 'LimitPeak', 'Mesh', 'MotionSweep3', 'NodePrediction', 'NodeSpacing', 'Plan', 'Plan3', 'PlanFrame', 'PlanFrame3', 'PlanStats', 'PlanStatus', 'PlanarRobot', 'PlannerResult', 'PlannerResult3', 'Polygon', 'Polyline', 'ReferenceCost', 'ReferenceResult', 'ReferenceResult3', 'Scene', 'Scene3', 'Sphere', 'SweepRegion', 'Trajectory', 'TrajectoryLimits', 'TrajectoryRecord', 'TrajectoryTable', 'TrajectoryUsage', 'arc_node_chain', 'arm_joints_of_backbone', 'backbone_of_arm_joints', 'cable_jacobian', 'cable_length_rates', 'cable_lengths', 'chain_corner_distances', 'chain_safety_envelopes', 'chain_swept_regions', 'check_plan_matches_scene', 'corner_sweep', 'envelope_area', 'evaluate_reference_path', 'follow_the_leader_backbone', 'follow_the_leader_frames', 'format_plan', 'format_scene', 'format_trajectory', 'format_trajectory_csv', 'joints_from_cable_lengths', 'kinematics_isa', 'link_sweep', 'max_expanded_size', 'max_incursion', 'motion_clearance', 'parse_limits', 'parse_plan', 'parse_scene', 'parse_trajectory', 'plan', 'plan_arm', 'plan_dse', 'plan_file', 'plan_frames', 'plan_local', 'plan_reference', 'plan_reference3', 'plan_reference_path', 'planar_backbone', 'planar_joints', 'predict_nodes', 'project_onto_polyline', 'read_limits', 'read_mesh', 'read_plan', 'read_scene', 'read_trajectory', 'reference_floor_arc', 'safety_envelope', 'swept_region', 'time_parameterize', 'trajectory_usage', 'universal_joint_cable_length', 'universal_joint_transform', 'validate_plan', 'validate_scene', 'write_plan', 'write_scene', 'write_trajectory', 'write_trajectory_csv']
 class InvalidArgument(ValueError):
     pass
 class FormatError(ValueError):
@@ -2248,6 +2248,63 @@ class TrajectoryTable:
         """
         True when no segment hit the depth cap beyond the tolerance
         """
+class LimitPeak:
+    """
+    The peak use of one limit (planning/trajectory_usage.hpp).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def index(self) -> int:
+        """
+        the joint or cable (-1 for the base and the tip)
+        """
+    @property
+    def ratio(self) -> float:
+        """
+        peak |value| / limit (1 = at the limit)
+        """
+    @property
+    def t(self) -> float:
+        """
+        time of the sample where it occurs (s)
+        """
+class TrajectoryUsage:
+    """
+    The peak use of every limit a trajectory record sets (None: not set): rates over the samples, accelerations as changes between consecutive samples over limit x control_period.
+    """
+    def as_dict(self) -> dict:
+        """
+        The set limits' peaks as {name: {'ratio', 't', 'index'}} (JSON-ready).
+        """
+    def worst(self) -> tuple[LimitPeak, str]:
+        """
+        (LimitPeak, name): the largest ratio of the set limits and its key (e.g. 'joint_rate'); name '' when none is set.
+        """
+    @property
+    def base_acceleration(self) -> LimitPeak | None:
+        ...
+    @property
+    def base_speed(self) -> LimitPeak | None:
+        ...
+    @property
+    def base_yaw_rate(self) -> LimitPeak | None:
+        ...
+    @property
+    def cable_rate(self) -> LimitPeak | None:
+        ...
+    @property
+    def joint_acceleration(self) -> LimitPeak | None:
+        ...
+    @property
+    def joint_rate(self) -> LimitPeak | None:
+        ...
+    @property
+    def tip_acceleration(self) -> LimitPeak | None:
+        ...
+    @property
+    def tip_speed(self) -> LimitPeak | None:
+        ...
 def arc_node_chain(center: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, start: typing.SupportsFloat | typing.SupportsIndex, span: typing.SupportsFloat | typing.SupportsIndex, link_length: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     Nodes (K, 2) of a circular arc cut into chords of one link length (Fig. 7d), from angle start over span (rad).
@@ -2567,6 +2624,10 @@ def time_parameterize(plan: Plan, limits: typing.Any = None, grid_step: typing.S
 def time_parameterize(plan: Plan3, limits: typing.Any = None, grid_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_refinements: typing.SupportsInt | typing.SupportsIndex = 12, margin: typing.SupportsFloat | typing.SupportsIndex = 0.0001) -> Trajectory:
     """
     Times a reached 3-D plan's motion (all 2 links arm joints limited; the base turns in place about +z where it passes a node while every joint keeps the backbone still). Raises InvalidArgument as for a planar plan, and for a path that lifts the base off its plane.
+    """
+def trajectory_usage(record: TrajectoryRecord) -> TrajectoryUsage:
+    """
+    How close a record comes to each of its limits (TrajectoryUsage; planning/trajectory_usage.hpp).
     """
 def universal_joint_cable_length(theta_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], theta_n: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], phi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rho: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """

@@ -438,14 +438,24 @@ def _retime(sub) -> None:
             _core.write_trajectory_csv(args.output, record)
         else:
             _core.write_trajectory(args.output, record)
+        # The quality of the timing as a controller plays it back: the peak use of each limit.
+        usage = _core.trajectory_usage(record)
+        peak, worst = usage.worst()
         summary = {"plan": args.plan, "trajectory": args.output, "duration_s": traj.duration,
-                   "samples": len(record), "control_period_s": limits.control_period, "limits": repr(limits)}
+                   "samples": len(record), "control_period_s": limits.control_period, "limits": repr(limits),
+                   "limit_usage": usage.as_dict()}
         if args.json:
             print(json.dumps(summary, indent=2))
         else:
             print(f"hrmplan retime {args.plan} -> {args.output}")
             print(f"duration {traj.duration:.3f} s, {len(record)} samples every {limits.control_period * 1e3:g} ms")
             print(f"  {limits!r}")
+            uses = ", ".join(f"{name.replace('_', ' ')} {e['ratio'] * 100:.2f} %" for name, e in usage.as_dict().items())
+            print(f"  peak use of the limits: {uses}")
+        if worst and peak.ratio > 1.0 + 1e-6:
+            where = f" ({'joint' if 'joint' in worst else 'cable'} {peak.index})" if peak.index >= 0 else ""
+            print(f"hrmplan retime: warning: {worst}{where} reaches {peak.ratio * 100:.4f} % of its limit at "
+                  f"t = {peak.t:.4f} s", file=sys.stderr)
         return EXIT_OK
 
     p.set_defaults(run=run)

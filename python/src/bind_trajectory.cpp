@@ -4,6 +4,7 @@
 #include "hrmplan/io/trajectory_io.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
+#include "hrmplan/planning/trajectory_usage.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -258,6 +259,46 @@ void bind_trajectory(py::module_& m) {
   m.def("write_trajectory_csv",
         [](const std::filesystem::path& p, const TrajectoryRecord& r) { write_trajectory_csv(p.string(), r); }, "path"_a,
         "record"_a, py::call_guard<py::gil_scoped_release>(), "Writes the CSV form atomically.");
+  py::class_<LimitPeak>(m, "LimitPeak", "The peak use of one limit (planning/trajectory_usage.hpp).")
+      .def_readonly("ratio", &LimitPeak::ratio, "peak |value| / limit (1 = at the limit)")
+      .def_readonly("t", &LimitPeak::t, "time of the sample where it occurs (s)")
+      .def_readonly("index", &LimitPeak::index, "the joint or cable (-1 for the base and the tip)")
+      .def("__repr__", [](const LimitPeak& p) {
+        std::ostringstream os;
+        os << "LimitPeak(ratio=" << p.ratio << ", t=" << p.t << ", index=" << p.index << ")";
+        return os.str();
+      });
+  py::class_<TrajectoryUsage>(m, "TrajectoryUsage",
+                              "The peak use of every limit a trajectory record sets (None: not set): rates over the "
+                              "samples, accelerations as changes between consecutive samples over limit x control_period.")
+      .def_readonly("base_speed", &TrajectoryUsage::base_speed)
+      .def_readonly("base_acceleration", &TrajectoryUsage::base_acceleration)
+      .def_readonly("base_yaw_rate", &TrajectoryUsage::base_yaw_rate)
+      .def_readonly("tip_speed", &TrajectoryUsage::tip_speed)
+      .def_readonly("tip_acceleration", &TrajectoryUsage::tip_acceleration)
+      .def_readonly("joint_rate", &TrajectoryUsage::joint_rate)
+      .def_readonly("joint_acceleration", &TrajectoryUsage::joint_acceleration)
+      .def_readonly("cable_rate", &TrajectoryUsage::cable_rate)
+      .def("worst", &TrajectoryUsage::worst,
+           "(LimitPeak, name): the largest ratio of the set limits and its key (e.g. 'joint_rate'); name '' when none is set.")
+      .def("as_dict", [](const TrajectoryUsage& u) {
+        py::dict d;
+        const std::pair<const std::optional<LimitPeak>*, const char*> all[] = {
+            {&u.base_speed, "base_speed"}, {&u.base_acceleration, "base_acceleration"}, {&u.base_yaw_rate, "base_yaw_rate"},
+            {&u.tip_speed, "tip_speed"}, {&u.tip_acceleration, "tip_acceleration"}, {&u.joint_rate, "joint_rate"},
+            {&u.joint_acceleration, "joint_acceleration"}, {&u.cable_rate, "cable_rate"}};
+        for (const auto& [peak, name] : all)
+          if (*peak) {
+            py::dict e;
+            e["ratio"] = (*peak)->ratio;
+            e["t"] = (*peak)->t;
+            e["index"] = (*peak)->index;
+            d[name] = e;
+          }
+        return d;
+      }, "The set limits' peaks as {name: {'ratio', 't', 'index'}} (JSON-ready).");
+  m.def("trajectory_usage", &trajectory_usage, "record"_a, py::call_guard<py::gil_scoped_release>(),
+        "How close a record comes to each of its limits (TrajectoryUsage; planning/trajectory_usage.hpp).");
   m.def("read_limits", [](const std::filesystem::path& p) { return read_limits(p.string()); }, "path"_a,
         "Reads a limits JSON file (the keys of a trajectory's `limits`, top level or under \"limits\").");
   m.def("parse_limits", &parse_limits, "text"_a, "source_name"_a = "<limits>", "Parses limits JSON text.");

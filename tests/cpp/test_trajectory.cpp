@@ -10,6 +10,7 @@
 #include "hrmplan/planning/dse_planner.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
+#include "hrmplan/planning/trajectory_usage.hpp"
 #include "support/random.hpp"
 #include "support/table_deviation.hpp"
 
@@ -517,4 +518,74 @@ TEST_CASE("TrajectoryTable: a table that stops at its depth cap beyond the toler
   CHECK(ok.within_tolerance());
   CHECK(ok.capped_segments() == 0);
   CHECK(ok.max_angle_error() <= 1e-9);
+}
+
+TEST_CASE("trajectory_usage: peaks of a hand-made record", "[trajectory]") {
+  TrajectoryRecord r;
+  r.limits.base_speed = 10.0;
+  r.limits.joint_rate = 0.5;
+  r.limits.joint_acceleration = 2.0;
+  r.limits.cable_rate = 4.0;
+  r.limits.control_period = 0.01;
+  const double rates[3][2] = {{0.0, 0.0}, {0.01, -0.02}, {0.03, -0.045}};  // joint rates per sample
+  const double cable[3] = {1.0, -3.0, 2.0}, u[3] = {2.0, -9.0, 5.0};
+  for (int i = 0; i < 3; ++i) {
+    TrajectorySample x;
+    x.t = 0.01 * i;
+    x.base_velocity = Eigen::Vector2d(u[i], 7.0);  // yaw rate 7: no yaw limit set, not measured
+    x.arm_joint_rates = Eigen::Vector2d(rates[i][0], rates[i][1]);
+    x.cable_rates = Eigen::VectorXd::Constant(1, cable[i]);
+    r.samples.push_back(x);
+  }
+  const TrajectoryUsage use = trajectory_usage(r);
+  REQUIRE(use.base_speed);
+  CHECK(use.base_speed->ratio == Approx(0.9));
+  CHECK(use.base_speed->t == Approx(0.01));
+  CHECK_FALSE(use.base_yaw_rate);
+  CHECK_FALSE(use.base_acceleration);
+  CHECK_FALSE(use.tip_speed);
+  REQUIRE(use.joint_rate);
+  CHECK(use.joint_rate->ratio == Approx(0.09));  // |-0.045| / 0.5
+  CHECK(use.joint_rate->index == 1);
+  REQUIRE(use.joint_acceleration);
+  // changes: (0.01, -0.02), (0.02, -0.025); over 2 x 0.01: the largest is 0.025 / 0.02
+  CHECK(use.joint_acceleration->ratio == Approx(1.25));
+  CHECK(use.joint_acceleration->index == 1);
+  CHECK(use.joint_acceleration->t == Approx(0.02));
+  REQUIRE(use.cable_rate);
+  CHECK(use.cable_rate->ratio == Approx(0.75));
+  CHECK(use.cable_rate->index == 0);
+  const auto [peak, name] = use.worst();
+  CHECK(name == "joint_acceleration");
+  CHECK(peak.ratio == Approx(1.25));
+  r.samples[2].cable_rates.resize(2);
+  CHECK_THROWS_WITH(trajectory_usage(r), Catch::Contains("samples[2] has 2 joint rates and 2 cable rates"));
+  CHECK(trajectory_usage(TrajectoryRecord{}).worst().second == "");
+}
+
+TEST_CASE("trajectory_usage: a timed plan uses its binding limit to 1 - margin and none beyond", "[trajectory]") {
+  const std::vector<std::pair<std::string, Plan>> plans = {
+      {"corner 0.8 (turn in place)", corner_plan(2, 0.8, 10)},
+      {"two-pillars", read_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.plan.json")}};
+  for (const auto& [name, plan] : plans) {
+    CAPTURE(name);
+    const Trajectory tr = time_parameterize(plan);
+    const TrajectoryRecord rec = tr.record();
+    const TrajectoryUsage use = trajectory_usage(rec);
+    const TrajectoryLimits& lim = rec.limits;
+    // An independent sweep of the samples for the rates.
+    double joint = 0, cable = 0, speed = 0;
+    for (const TrajectorySample& x : rec.samples) {
+      joint = std::max(joint, x.arm_joint_rates.cwiseAbs().maxCoeff() / *lim.joint_rate);
+      cable = std::max(cable, x.cable_rates.cwiseAbs().maxCoeff() / *lim.cable_rate);
+      speed = std::max(speed, std::abs(x.s_dot) / *lim.tip_speed);
+    }
+    CHECK(use.joint_rate->ratio == joint);
+    CHECK(use.cable_rate->ratio == cable);
+    CHECK(use.tip_speed->ratio == speed);
+    const auto [peak, worst] = use.worst();
+    CAPTURE(worst, peak.ratio, peak.t);
+    CHECK(peak.ratio <= 1.0 + 1e-9);
+    CHECK(peak.ratio >= 1.0 - 2e-4);  // time-optimal: some limit is tight (at 1 - margin)
+  }
 }

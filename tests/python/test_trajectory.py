@@ -287,6 +287,31 @@ def test_cli_retime_3d_plan(cavity3d, tmp_path, capsys):
     assert summary["duration_s"] == pytest.approx(tr.duration, rel=1e-12)
     rec = hrmplan.read_trajectory(out)
     assert len(rec) == len(tr.sample_times) and len(rec.arrays()["arm_joints"][0]) == 16
+    # The quality report: the peak use of every default limit, none beyond it, one at 1 - margin.
+    use = summary["limit_usage"]
+    assert set(use) == {"base_speed", "base_acceleration", "base_yaw_rate", "tip_speed", "tip_acceleration",
+                        "joint_rate", "joint_acceleration", "cable_rate"}
+    assert max(e["ratio"] for e in use.values()) == pytest.approx(1.0, abs=2e-4)
+    assert all(e["ratio"] <= 1.0 + 1e-9 for e in use.values())
+
+
+def test_trajectory_usage_matches_a_numpy_sweep():
+    """trajectory_usage against the samples' own arrays (rates and consecutive changes)."""
+    rec = hrmplan.time_parameterize(hrmplan.read_plan(PLAN), hrmplan.TrajectoryLimits.defaults()).samples()
+    a, lim = rec.arrays(), rec.limits
+    use = hrmplan.trajectory_usage(rec)
+    assert use.joint_rate.ratio == np.abs(a["arm_joint_rates"]).max() / lim.joint_rate
+    assert use.cable_rate.ratio == np.abs(a["cable_rates"]).max() / lim.cable_rate
+    assert use.base_speed.ratio == np.abs(a["base_velocity"][:, 0]).max() / lim.base_speed
+    dq = np.abs(np.diff(a["arm_joint_rates"], axis=0)).max()
+    assert use.joint_acceleration.ratio == pytest.approx(dq / (lim.joint_acceleration * lim.control_period), rel=1e-12)
+    peak, name = use.worst()
+    assert name in use.as_dict() and peak.ratio == use.as_dict()[name]["ratio"] <= 1.0 + 1e-9
+    bare = hrmplan.TrajectoryLimits(tip_speed=50.0)
+    rec2 = hrmplan.time_parameterize(hrmplan.read_plan(PLAN), bare).samples()
+    u2 = hrmplan.trajectory_usage(rec2)
+    assert u2.joint_rate is None and set(u2.as_dict()) == {"tip_speed"}
+    assert u2.tip_speed.ratio == pytest.approx(1.0, abs=2e-4)
 
 
 @pytest.mark.parametrize("which", ["corner", "cavity3d"])
