@@ -2244,6 +2244,11 @@ class TrajectoryTable:
         number of polynomial pieces
         """
     @property
+    def tolerance(self) -> float:
+        """
+        the tolerance it was built with (rad, x L for lengths)
+        """
+    @property
     def within_tolerance(self) -> bool:
         """
         True when no segment hit the depth cap beyond the tolerance
@@ -2522,14 +2527,16 @@ def plan_reference(scene: Scene, *, method: str = 'auto', seed: typing.SupportsI
     """
     The same on a Scene (read_scene / parse_scene): its robot, tolerance, obstacles and walls; a reference the scene carries is ignored. Options as above.
     """
-def plan_reference3(scene: Scene3, world: typing.Any = None, *, use_scene_reference: bool = False, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_grid_cells: typing.SupportsInt | typing.SupportsIndex = 250000) -> ReferenceResult3:
+def plan_reference3(scene: Scene3, world: typing.Any = None, *, use_scene_reference: bool = False, method: str = 'auto', seed: typing.SupportsInt | typing.SupportsIndex = 0, time_limit: typing.SupportsFloat | typing.SupportsIndex = 10.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 60, population: typing.SupportsInt | typing.SupportsIndex = 16, waypoints: typing.SupportsInt | typing.SupportsIndex = 0, tip_margin: typing.SupportsFloat | typing.SupportsIndex = -1.0, clearance_band: typing.SupportsFloat | typing.SupportsIndex = -1.0, w_clearance: typing.SupportsFloat | typing.SupportsIndex = 1.0, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_excess: typing.SupportsFloat | typing.SupportsIndex = 20.0, turn_allowance: typing.SupportsFloat | typing.SupportsIndex = 0.8, grid_resolution: typing.SupportsFloat | typing.SupportsIndex = -1.0, max_grid_cells: typing.SupportsInt | typing.SupportsIndex = 250000, max_evaluations: typing.SupportsInt | typing.SupportsIndex = -1) -> ReferenceResult3:
     """
     Plans the 3-D tip reference path of a Scene3 (C++ plan_reference_path; reference_for_scene with
     use_scene_reference=True), on the obstacles at their true size, under the base-plane rule: the
     path stays in the base plane z = z0 except for an end of at most 0.9 links link_length (the
     base never leaves the plane). world: the scene's CollisionWorld3 (built from the scene when None;
     pass one to reuse it). Options as in plan_reference, plus max_grid_cells (cells the lazy 3-D grid
-    may touch). "No path" is a result (found False; message starts with "no corridor", "time limit"
+    may touch) and max_evaluations (PS-ABC cost evaluations, a count: < 0 automatic, 336 = the
+    colony of 16 and 20 iterations, so more max_iterations also need max_evaluations = 0, unbounded,
+    or a larger count). "No path" is a result (found False; message starts with "no corridor", "time limit"
     or "the base-plane rule"), not an exception. Releases the GIL.
     Returns a ReferenceResult3 (waypoints as an (M, 3) array).
     """

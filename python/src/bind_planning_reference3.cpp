@@ -55,11 +55,12 @@ void bind_reference3(py::module_& m) {
   auto plan = [](const Scene3& scene, const py::object& world, bool use_scene_reference, const std::string& method,
                  std::uint64_t seed, double time_limit, int max_iterations, int population, int waypoints,
                  double tip_margin, double clearance_band, double w_clearance, double w_turn, double w_excess,
-                 double turn_allowance, double grid_resolution, int max_grid_cells) {
+                 double turn_allowance, double grid_resolution, int max_grid_cells, int max_evaluations) {
     ReferenceOptions o = reference_options(method, seed, time_limit, max_iterations, population, waypoints, tip_margin,
                                            clearance_band, w_clearance, w_turn, w_excess, turn_allowance,
                                            grid_resolution);
     o.max_grid_cells = max_grid_cells;
+    o.max_evaluations = max_evaluations;
     std::optional<CollisionWorld3> own;
     const CollisionWorld3* w = nullptr;
     if (world.is_none()) {
@@ -77,14 +78,16 @@ void bind_reference3(py::module_& m) {
         "population"_a = d.population, "waypoints"_a = d.waypoints, "tip_margin"_a = d.tip_margin,
         "clearance_band"_a = d.clearance_band, "w_clearance"_a = d.w_clearance, "w_turn"_a = d.w_turn,
         "w_excess"_a = d.w_excess, "turn_allowance"_a = d.turn_allowance, "grid_resolution"_a = d.grid_resolution,
-        "max_grid_cells"_a = d.max_grid_cells,
+        "max_grid_cells"_a = d.max_grid_cells, "max_evaluations"_a = d.max_evaluations,
         R"doc(
 Plans the 3-D tip reference path of a Scene3 (C++ plan_reference_path; reference_for_scene with
 use_scene_reference=True), on the obstacles at their true size, under the base-plane rule: the
 path stays in the base plane z = z0 except for an end of at most 0.9 links link_length (the
 base never leaves the plane). world: the scene's CollisionWorld3 (built from the scene when None;
 pass one to reuse it). Options as in plan_reference, plus max_grid_cells (cells the lazy 3-D grid
-may touch). "No path" is a result (found False; message starts with "no corridor", "time limit"
+may touch) and max_evaluations (PS-ABC cost evaluations, a count: < 0 automatic, 336 = the
+colony of 16 and 20 iterations, so more max_iterations also need max_evaluations = 0, unbounded,
+or a larger count). "No path" is a result (found False; message starts with "no corridor", "time limit"
 or "the base-plane rule"), not an exception. Releases the GIL.
 Returns a ReferenceResult3 (waypoints as an (M, 3) array).)doc");
   m.def("reference_floor_arc", [](const Points3& path, double z0, double tol) { return floor_arc(path, z0, tol); },

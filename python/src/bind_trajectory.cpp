@@ -208,6 +208,8 @@ void bind_trajectory(py::module_& m) {
                              "segments kept at the depth cap (12 halvings) still beyond the tolerance")
       .def_property_readonly("within_tolerance", &TrajectoryTable::within_tolerance,
                              "True when no segment hit the depth cap beyond the tolerance")
+      .def_property_readonly("tolerance", &TrajectoryTable::tolerance,
+                             "the tolerance it was built with (rad, x L for lengths)")
       .def("sample",
            [](const TrajectoryTable& tab, const py::object& t) { return sample_dict(tab, t); },
            "t"_a, "As Trajectory.sample, from the tables.")

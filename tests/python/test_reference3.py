@@ -86,3 +86,15 @@ def test_nearest_point_matches_the_checker():
     np.testing.assert_allclose(cut["distance"][~far], want[~far], atol=1e-6)
     with pytest.raises(Exception):
         world.nearest_point(np.zeros((3, 2)))
+
+
+def test_psabc_budget_is_a_count_the_caller_can_lift():
+    """max_iterations beyond the automatic budget needs max_evaluations (0: unbounded), never silently."""
+    scene = hrmplan.read_scene(SCENE3)
+    world = hrmplan.CollisionWorld3(scene)
+    auto = hrmplan.plan_reference3(scene, world, seed=2, max_iterations=30)
+    assert auto.found and auto.evaluations <= 336 and auto.iterations == (336 - 16) // 16
+    free = hrmplan.plan_reference3(scene, world, seed=2, max_iterations=30, max_evaluations=0)
+    assert free.found and free.iterations == 30 and free.evaluations == 16 * 31
+    capped = hrmplan.plan_reference3(scene, world, seed=2, max_iterations=30, max_evaluations=16 * 6)
+    assert capped.iterations == 5

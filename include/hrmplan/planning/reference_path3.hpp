@@ -42,7 +42,10 @@
 /// kCoarseGridFactor (2) times the automatic size h; a path found there is used. When it finds
 /// none (no corridor at that size, the budget, the cell bound, anything), it leaves no trace and
 /// the grid of size h runs, then h / 2 when h found nothing, exactly as without the coarse level:
-/// every path the fine grid finds is still found, with the same result. An explicit
+/// whenever the fine grid finds a path, a path is still found (the fine one itself when the coarse
+/// level finds none). A coarse path can be costlier than the fine grid's where the coarse cells
+/// miss a narrow opening (a reviewer saw up to 2.1x on random gate scenes; the median over 144
+/// random 3-D scenes is 1.0003). An explicit
 /// grid_resolution runs that resolution (and its half) only.
 /// The grid path is shortcut (in its on-plane and off-plane parts separately, so the departure
 /// point stays), pruned, filleted, and PS-ABC refines it (automatic method; the waypoints on
