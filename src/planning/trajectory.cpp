@@ -1319,6 +1319,26 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
           bad |= rides && !repair && D > L / 256;
         }
       }
+      // The Hermite checks below trust a cubic of each f' between the ends. Near a near-singular
+      // passage (a link almost square to the segment behind it) f' bends too sharply for it, and a
+      // joint rate peaked 3 % over its limit between checked points (a planner plan). The midpoint
+      // is evaluated anyway: where the cubic misses a base or joint f' there by more than 1e-3 of
+      // the rate limit, the eighth points are evaluated and checked exactly as well.
+      if (!bad) {
+        const Side& l = gi.right;
+        const Side& r = grid[i + 1].left;
+        const double sx = std::sqrt(std::max(xm, 0.0));
+        bool poor = false;
+        for (std::size_t q = 1; q < ev.nq && !poor; ++q) {
+          const double V = q == 1 ? lim.v_base : lim.v_joint;
+          if (!std::isfinite(V)) continue;
+          const double fh = 0.5 * (l.fp[q] + r.fp[q]) + 0.125 * D * (l.fpp[q] - r.fpp[q]);
+          poor = std::abs(fh - mid.fp[q]) * sx > 1e-3 * V;
+        }
+        if (poor)
+          for (int k : {2, 6, 1, 3, 5, 7})
+            if ((bad = breaks(probe_at(k), x[i] + k * (x[i + 1] - x[i]) / 8))) break;
+      }
       for (double tq : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
         if (bad) break;
         const double xq = x[i] + tq * (x[i + 1] - x[i]);

@@ -589,3 +589,30 @@ TEST_CASE("trajectory_usage: a timed plan uses its binding limit to 1 - margin a
     CHECK(peak.ratio >= 1.0 - 2e-4);  // time-optimal: some limit is tight (at 1 - margin)
   }
 }
+
+TEST_CASE("time_parameterize: joint rates keep their limit before a near-singular passage (a reviewer's planner plans)", "[trajectory]") {
+  // Two plans of the planner on random scenes (planar and 3-D, default limits and margin): a link
+  // almost square to the segment behind it makes a joint's f' bend too sharply for the Hermite
+  // check between grid points, and the joint rate peaked 3.2 % (planar, t = 67.915 s) and 0.66 %
+  // (3-D, t = 27.926 s) over its limit. Checked on the record (trajectory_usage) and densely
+  // (20 samples per period) around the old peaks.
+  const std::pair<const char*, double> cases[] = {{"near-singular-passage.plan.json", 67.9152},
+                                                  {"near-singular-passage3.plan.json", 27.9258}};
+  for (const auto& [file, t_old] : cases) {
+    CAPTURE(file);
+    const AnyPlan plan = read_any_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/regressions/" + file);
+    const Trajectory tr = std::visit([](const auto& p) { return time_parameterize(p); }, plan);
+    const auto [peak, name] = trajectory_usage(tr.record()).worst();
+    CAPTURE(name, peak.ratio, peak.t);
+    CHECK(peak.ratio <= 1.0 + 1e-9);
+    const double limit = *tr.limits().joint_rate, dt = tr.limits().control_period / 20;
+    double dense = 0;
+    TrajectorySample s;
+    for (double t = std::max(0.0, t_old - 1.0); t <= std::min(tr.duration(), t_old + 1.0); t += dt) {
+      tr.sample(t, s);
+      dense = std::max(dense, s.arm_joint_rates.cwiseAbs().maxCoeff() / limit);
+    }
+    CHECK(dense <= 1.0 + 1e-9);
+    CHECK(dense >= 0.99);  // the joint rate binds there (the window is not empty of the peak)
+  }
+}

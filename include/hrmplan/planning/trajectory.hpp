@@ -29,7 +29,10 @@
 /// into `margin`, so a peak between checked points has the other half to stay within the limit.
 /// In the plane the cable rates have no Hermite check: where a cable runs within 80 % of its
 /// limit at an end or the midpoint, the quarter and eighth points are evaluated, and a long
-/// interval riding the cable cap is split. After the refinement rounds, up to 16 repair rounds
+/// interval riding the cable cap is split. Where the cubic Hermite of a base or joint f' misses
+/// its evaluated midpoint by more than 1e-3 of the rate limit (near a near-singular passage, where
+/// f' bends too sharply for it), the eighth points are evaluated and checked exactly in both
+/// dimensions. After the refinement rounds, up to 16 repair rounds
 /// lower the caps at the ends of an interval that still breaks a limit (1 % below its x each).
 /// The ends of the motion are evaluated from the inside (one-sided). Every rate limit caps x at the grid points (and, refined, at the midpoints);
 /// every acceleration limit, f_ddot = f' s_ddot + f'' s_dot^2, is imposed at both ends of each
