@@ -285,11 +285,7 @@ void bind_trajectory(py::module_& m) {
            "(LimitPeak, name): the largest ratio of the set limits and its key (e.g. 'joint_rate'); name '' when none is set.")
       .def("as_dict", [](const TrajectoryUsage& u) {
         py::dict d;
-        const std::pair<const std::optional<LimitPeak>*, const char*> all[] = {
-            {&u.base_speed, "base_speed"}, {&u.base_acceleration, "base_acceleration"}, {&u.base_yaw_rate, "base_yaw_rate"},
-            {&u.tip_speed, "tip_speed"}, {&u.tip_acceleration, "tip_acceleration"}, {&u.joint_rate, "joint_rate"},
-            {&u.joint_acceleration, "joint_acceleration"}, {&u.cable_rate, "cable_rate"}};
-        for (const auto& [peak, name] : all)
+        for (const auto& [name, peak] : u.named())
           if (*peak) {
             py::dict e;
             e["ratio"] = (*peak)->ratio;

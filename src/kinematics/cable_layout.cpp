@@ -17,10 +17,13 @@ CableLayout::CableLayout(double rho_, double h_, std::vector<double> hole_angles
 }
 
 bool CableLayout::validate(bool throw_on_error) const {
-  auto fail = [&](auto&&... args) {
-    if (throw_on_error) detail::raise<InvalidArgument>("CableLayout: ", args...);
-    return false;
-  };
+  const std::string why = problem();
+  if (!why.empty() && throw_on_error) detail::raise<InvalidArgument>(why);
+  return why.empty();
+}
+
+std::string CableLayout::problem() const {
+  auto fail = [](auto&&... args) { return detail::concat("CableLayout: ", args...); };
   // Upper bound: eq. (4) squares rho and h (core/numeric_range.hpp), which must stay finite.
   if (!(std::isfinite(rho) && rho > 0.0 && rho <= max_planar_magnitude<double>()))
     return fail("rho = ", rho, ": expected a finite value in (0, ", max_planar_magnitude_text<double>(), "]");
@@ -64,7 +67,7 @@ bool CableLayout::validate(bool throw_on_error) const {
                   " and hole_angles[", std::max(a, b), "] = ", hole_angles[std::max(a, b)],
                   " are the same hole (modulo 2 pi): expected distinct angles");
   }
-  return true;
+  return {};
 }
 
 int CableLayout::min_universal_joints() const {

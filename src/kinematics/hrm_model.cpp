@@ -55,15 +55,8 @@ std::string HrmParameters::problem() const {
   if (!std::isfinite(cables.rho)) return concat("cables.rho: must be finite, got ", cables.rho);
   if (!std::isfinite(cables.h)) return concat("cables.h: must be finite, got ", cables.h);
   if (!cables.hole_angles.empty() || !cables.end_joint.empty()) {
-    try {
-      cables.validate(true);
-    } catch (const InvalidArgument& e) {
-      // The layout's message already carries the "[hrmplan] " prefix the caller adds again.
-      std::string what = e.what();
-      const std::string prefix = "[hrmplan] ";
-      if (what.compare(0, prefix.size(), prefix) == 0) what.erase(0, prefix.size());
-      return concat("cables: ", what);
-    }
+    const std::string why = cables.problem();
+    if (!why.empty()) return concat("cables: ", why);
     if (cables.min_universal_joints() > universal_joints)
       return concat("cables.end_joint: a cable ends at joint ", cables.min_universal_joints() - 1, " but the arm has ",
                     universal_joints, " universal joints");

@@ -20,13 +20,20 @@ std::optional<LimitPeak> start(const std::optional<double>& limit) {
 
 }  // namespace
 
+std::array<std::pair<const char*, const std::optional<LimitPeak>*>, 8> TrajectoryUsage::named() const {
+  return {{{"base_speed", &base_speed},
+           {"base_acceleration", &base_acceleration},
+           {"base_yaw_rate", &base_yaw_rate},
+           {"tip_speed", &tip_speed},
+           {"tip_acceleration", &tip_acceleration},
+           {"joint_rate", &joint_rate},
+           {"joint_acceleration", &joint_acceleration},
+           {"cable_rate", &cable_rate}}};
+}
+
 std::pair<LimitPeak, std::string> TrajectoryUsage::worst() const {
   std::pair<LimitPeak, std::string> w{LimitPeak{}, ""};
-  const std::pair<const std::optional<LimitPeak>*, const char*> all[] = {
-      {&base_speed, "base_speed"}, {&base_acceleration, "base_acceleration"}, {&base_yaw_rate, "base_yaw_rate"},
-      {&tip_speed, "tip_speed"},   {&tip_acceleration, "tip_acceleration"},   {&joint_rate, "joint_rate"},
-      {&joint_acceleration, "joint_acceleration"}, {&cable_rate, "cable_rate"}};
-  for (const auto& [peak, name] : all)
+  for (const auto& [name, peak] : named())
     if (*peak && (w.second.empty() || (*peak)->ratio > w.first.ratio)) w = {**peak, name};
   return w;
 }

@@ -6,6 +6,7 @@
 /// documented there. Owned by the cable-kinematics module (kinematics/cable_kinematics.hpp),
 /// which also documents the frames and the hole-angle convention.
 
+#include <string>
 #include <vector>
 
 namespace hrmplan {
@@ -46,6 +47,8 @@ struct CableLayout {
   ///        returning false.
   /// \return true when valid.
   bool validate(bool throw_on_error = true) const;
+  /// validate()'s finding as text ("CableLayout: rho = ...: expected ..."), "" when valid.
+  std::string problem() const;
 
   /// Number of cables (size of `hole_angles`).
   int cables() const { return static_cast<int>(hole_angles.size()); }

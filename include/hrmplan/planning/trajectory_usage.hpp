@@ -18,6 +18,7 @@
 
 #include "hrmplan/planning/trajectory.hpp"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,6 +36,9 @@ struct LimitPeak {
 struct TrajectoryUsage {
   std::optional<LimitPeak> base_speed, base_acceleration, base_yaw_rate, tip_speed, tip_acceleration,
       joint_rate, joint_acceleration, cable_rate;
+
+  /// Every limit's peak (null when not set) with its formats.md key, in TrajectoryLimits' order.
+  std::array<std::pair<const char*, const std::optional<LimitPeak>*>, 8> named() const;
 
   /// The largest ratio of all the set limits, and its name (formats.md's key, e.g. "joint_rate");
   /// {0, ""} when the record sets no limit.
