@@ -826,9 +826,7 @@ ReferenceResult plan_reference_path(const Scene& scene, const ReferenceOptions& 
     // max_evaluations > 0 as an iteration cap (each iteration evaluates `population` paths; < 0
     // is unbounded in the plane).
     ReferenceOptions popt = options;
-    if (options.max_evaluations > 0)
-      popt.max_iterations =
-          std::min(popt.max_iterations, std::max(0, (options.max_evaluations - popt.population) / popt.population));
+    popt.max_iterations = detail::ref::iterations_within(options, options.max_evaluations);
     detail::ref::Psabc<2, Evaluator> opt(eval, popt, tip, u, L);
     std::vector<double> lo, hi;  // every waypoint within the region
     for (int k = 0; k < K; ++k)

@@ -3,18 +3,17 @@
 #include "hrmplan/planning/reference_path3.hpp"
 
 #include "hrmplan/core/error.hpp"
+#include "hrmplan/planning/detail/bit_memo.hpp"
 
 #include "detail/reference_common.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <queue>
 #include <string>
 #include <tuple>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -164,7 +163,7 @@ public:
     double violation = 0.0, clear_int = 0.0, min_d = kInf;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
       const double thr = k == 0 ? thr0 : r;
-      const Segment& sg = segment(pts[k], pts[k + 1], thr);
+      const Segment sg = segment(pts[k], pts[k + 1], thr);
       c.length += sg.len;
       if (!(sg.ds >= thr)) violation += thr - sg.ds + (sg.ds <= 0.0 ? r : 0.0);
       min_d = std::min(min_d, sg.min_d);
@@ -190,31 +189,12 @@ private:
   struct Segment {
     double len = 0, ds = 0, min_d = kInf, clear = 0, pen = 0;
   };
-  struct Key {
-    double v[7];
-    bool operator==(const Key& o) const { return std::memcmp(v, o.v, sizeof v) == 0; }
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 1469598103934665603ULL;
-      for (double x : k.v) {
-        std::uint64_t b;
-        std::memcpy(&b, &x, 8);
-        h = (h ^ b) * 1099511628211ULL;
-      }
-      return std::size_t(h ^ (h >> 32));
-    }
-  };
-  // At most this many kept segments (a cleared cache only costs recomputation).
+  // At most this many kept segments (a cleared memo only costs recomputation).
   static constexpr std::size_t kMaxKept = std::size_t(1) << 14;
 
-  const Segment& segment(const V& a, const V& b, double thr) const {
-    Key key;
-    for (int i = 0; i < 3; ++i) key.v[i] = a[i], key.v[3 + i] = b[i];
-    key.v[6] = thr;
-    auto it = kept_.find(key);
-    if (it != kept_.end()) return it->second;
-    if (kept_.size() >= kMaxKept) kept_.clear();
+  Segment segment(const V& a, const V& b, double thr) const {
+    const detail::BitMemo<7, Segment>::Key key{a[0], a[1], a[2], b[0], b[1], b[2], thr};
+    if (const Segment* known = kept_.find(key)) return *known;
     Segment sg;
     const double reach = p_.r_tip + p_.band, L = p_.link_length;
     const double len = (b - a).norm();
@@ -237,13 +217,14 @@ private:
     }
     sg.clear = acc * len / n;
     sg.pen = pen * len / n / L;
-    return kept_.emplace(key, sg).first->second;
+    kept_.put(key, sg);
+    return sg;
   }
 
   const World3& world_;
   CostParams3 p_;
   FloorRule rule_;
-  mutable std::unordered_map<Key, Segment, KeyHash> kept_;
+  mutable detail::BitMemo<7, Segment> kept_{kMaxKept};
 };
 
 double exact_min_distance(const World3& world, const Path3& pts, double tol) {
@@ -929,9 +910,8 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     }
     // The evaluation budget as an iteration cap (each iteration evaluates `population` paths).
     ReferenceOptions popt = options;
-    const int max_evals = options.max_evaluations < 0 ? kPsabcEvaluations3 : options.max_evaluations;
-    if (max_evals > 0)
-      popt.max_iterations = std::min(popt.max_iterations, std::max(0, (max_evals - popt.population) / popt.population));
+    popt.max_iterations = detail::ref::iterations_within(
+        options, options.max_evaluations < 0 ? kPsabcEvaluations3 : options.max_evaluations);
     detail::ref::Psabc<3, Evaluator3> opt(eval, popt, tip, u, L);
     opt.set_end(end);
     const detail::ref::PsabcOutcome<3> po = opt.run(x0, clo, chi, deadline);

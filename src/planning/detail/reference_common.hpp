@@ -554,6 +554,13 @@ std::vector<double> encode_seed(const Path<N>& path, const Vec<N>& tip, int K) {
   return x;
 }
 
+/// PS-ABC's iterations within a budget of cost evaluations: the colony (population paths)
+/// first, then `population` an iteration; a budget <= 0 leaves max_iterations as it is.
+inline int iterations_within(const ReferenceOptions& options, int max_evaluations) {
+  if (max_evaluations <= 0) return options.max_iterations;
+  return std::min(options.max_iterations, std::max(0, (max_evaluations - options.population) / options.population));
+}
+
 /// The automatic waypoint count: the seed's corners plus one per 1.5 link lengths, in [3, 32].
 template <int N>
 int waypoint_count(const ReferenceOptions& options, const Path<N>& seed_path, double link_length) {
