@@ -53,7 +53,7 @@ from .check import (_ANGLE_EPS, _FRAME_TOL, _HALF_PI, _SPACING_TOL, DEFAULT_SAMP
                     _point_segment, _sample_s, _uncertified_problem, _validate_path, _wrap, ftl_backbones)
 
 __all__ = ["check_plan3", "read_scene3", "read_plan3", "read_mesh", "Scene3", "Plan3", "Mesh",
-           "arm_backbone", "arm_joints_from_backbone", "segment_segment_distance", "segment_triangle_distance",
+           "arm_backbone", "arm_joints_from_backbone", "cable_lengths", "segment_segment_distance", "segment_triangle_distance",
            "segment_sphere_clearance", "segment_cylinder_distance", "segment_box_distance",
            "point_cylinder_signed", "point_box_signed", "segment_mesh_distance", "DISTANCE_TOL"]
 
@@ -65,6 +65,7 @@ CERTIFY_RESOLUTION = 0.005
 
 _BASE_PLANE_TOL = 1e-6     # formats.md: base plane within 1e-6 L
 _FRAME_BB_TOL = 2e-4       # a frame's backbone spacing is a format rule within 2e-4 relative (as planar)
+_CABLE_TOL = 1e-6          # a frame's cable_lengths against the cable model, in link lengths
 _POLE_EPS = 1e-7           # second angle within 1e-7 rad of +-pi/2: the first is taken as 0
 _JOINT_LIMIT_SLACK = 1e-4  # joint_limit up to pi/2 + 1e-4 reads as pi/2 (as the planar reader)
 _PAPER_ROBOT = dict(links=8, link_length=128.5, half_width=25.0, joint_limit=math.pi / 2)
@@ -392,6 +393,32 @@ def arm_joints_from_backbone(backbones, heading) -> np.ndarray:
     return q
 
 
+def cable_lengths(q, link_length: float) -> np.ndarray:
+    """The cable lengths (N, 24) of the arm joints ``q`` (N, 2 links): the paper's cable layout
+    (README "Conventions": 3 cables per universal joint 120 degrees apart, cable 3k + i ending at
+    joint min(k, links - 1) with its hole at k 15 + i 120 degrees in the arm's y-z plane from +y
+    towards +z; rho = h = 20 for 128.5 links, scaled with ``link_length``). Each joint a cable
+    crosses adds the straight distance between its hole on the proximal disk, at -h along the
+    arm's x axis, and on the distal disk, at +h along the next link's x axis, turned by the
+    pair's rotation about the joint centre (paper eqs. (2)-(4), written here as a rotation of
+    points rather than eq. (4)'s closed form). At q = 0 a cable is 2h per joint it crosses."""
+    q = np.atleast_2d(np.asarray(q, float))
+    links = q.shape[1] // 2
+    rho = h = 20.0 * link_length / 128.5
+    k, i = np.divmod(np.arange(24), 3)
+    psi = np.radians(k * 15.0 + i * 120.0)
+    end = np.minimum(k, links - 1)
+    hole = np.c_[np.zeros(24), rho * np.cos(psi), rho * np.sin(psi)]      # (24, 3) in a disk's plane
+    out = np.zeros((len(q), 24))
+    for j in range(links):
+        a1, a2 = _pair_axes(j)
+        R = _rot(a1, q[:, 2 * j]) @ _rot(a2, q[:, 2 * j + 1])
+        distal = np.einsum("nab,cb->nca", R, hole + [h, 0.0, 0.0])      # (N, 24, 3)
+        seg = np.linalg.norm(distal - (hole - [h, 0.0, 0.0]), axis=2)
+        out += np.where(end >= j, seg, 0.0)
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # Scenes and plans
 
@@ -433,7 +460,7 @@ class Plan3:
     half_width: float
     joint_limit: float
     path: np.ndarray
-    frames: list = field(default_factory=list)   # (s, backbone (links+1, 3), base (3,), arm_joints (2 links,))
+    frames: list = field(default_factory=list)   # (s, backbone (links+1, 3), base (3,), arm_joints (2 links,), cable_lengths (24,) or None)
     min_clearance: float | None = None
 
 
@@ -623,10 +650,10 @@ def read_plan3(source, scene: Scene3 | None = None) -> Plan3:
         if len(js) != 2 * links:
             jn.fail(f"expected 2 x links = {2 * links} angles, got {len(js)}")
         q = np.array([j.number() for j in js])
+        cables = None
         if (cn := f.get("cable_lengths")) is not None:
-            for c in cn.items():
-                c.number()
-        frames.append((s, bb, base, q))
+            cables = np.array([c.number() for c in cn.items()])
+        frames.append((s, bb, base, q, cables))
     min_clear = None
     if (st := root.get("stats")) is not None:
         st.obj()
@@ -1131,7 +1158,8 @@ def check_plan3(scene, plan, samples_per_link: int = DEFAULT_SAMPLES_PER_LINK, *
 
 def _check_frames(pl: Plan3, path, cum, links, L, total, z0, problems) -> float:
     """Frames are samples of the motion: backbone and base point within 1e-4 L, the heading of
-    the base's segment (either one at a node), arm_joints reproducing the backbone."""
+    the base's segment (either one at a node), arm_joints reproducing the backbone, and
+    cable_lengths, where a frame has them, the model's at its arm_joints within 1e-6 L."""
     fs = np.array([f[0] for f in pl.frames])
     fbb = np.stack([f[1] for f in pl.frames])
     fbase = np.stack([f[2] for f in pl.frames])
@@ -1153,4 +1181,16 @@ def _check_frames(pl: Plan3, path, cum, links, L, total, z0, problems) -> float:
     for i in np.flatnonzero(err_fk > _FRAME_TOL):
         problems.append(f"frames[{i}].arm_joints give a backbone {err_fk[i]:.3g} link lengths from frames[{i}].backbone "
                         "(forward kinematics from the base frame; more than 1e-4)")
+    with_cables = [i for i, f in enumerate(pl.frames) if f[4] is not None]
+    if with_cables:
+        model = cable_lengths(fq[with_cables], L)
+        for row, i in enumerate(with_cables):
+            got = pl.frames[i][4]
+            if len(got) != model.shape[1]:
+                problems.append(f"frames[{i}].cable_lengths has {len(got)} lengths; the arm has {model.shape[1]} cables")
+                continue
+            c = int(np.argmax(np.abs(got - model[row])))
+            if abs(got[c] - model[row, c]) > _CABLE_TOL * L:
+                problems.append(f"frames[{i}].cable_lengths[{c}] is {got[c]:.9g}; the cable model gives {model[row, c]:.9g} "
+                                f"at frames[{i}].arm_joints (more than {_CABLE_TOL:g} link lengths apart)")
     return float(np.max(np.maximum(np.maximum(err_bb, err_base), err_fk)))

@@ -412,11 +412,14 @@ def _retime(sub) -> None:
     p.add_argument("--limits", metavar="LIMITS.json",
                    help="limits file: the keys of a trajectory's limits block (top level or under \"limits\"); "
                         "limits it leaves out are not enforced")
-    for key, unit in [("base-speed", "length/s"), ("base-acceleration", "length/s^2"), ("base-yaw-rate", "rad/s"),
-                      ("tip-speed", "length/s"), ("tip-acceleration", "length/s^2"), ("joint-rate", "rad/s"),
-                      ("joint-acceleration", "rad/s^2"), ("cable-rate", "length/s")]:
-        p.add_argument(f"--{key}", type=float, metavar="V", help=f"{key.replace('-', ' ')} limit ({unit}, plan unit)")
+    for key, unit in [("base-speed", "plan unit/s"), ("base-acceleration", "plan unit/s^2"), ("base-yaw-rate", "rad/s"),
+                      ("tip-speed", "plan unit/s"), ("tip-acceleration", "plan unit/s^2"), ("joint-rate", "rad/s"),
+                      ("joint-acceleration", "rad/s^2"), ("cable-rate", "plan unit/s")]:
+        p.add_argument(f"--{key}", type=float, metavar="V", help=f"{key.replace('-', ' ')} limit ({unit})")
     p.add_argument("--control-period", type=float, metavar="S", help="sample step in seconds (default 0.001)")
+    p.add_argument("--max-samples", type=int, default=None, metavar="N",
+                   help="refuse (exit 2, nothing written) a trajectory of more samples than N (default 2000000: "
+                        "33 min at 1 kHz); limits far below the defaults or in the wrong unit make such durations")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of text")
 
     def run(args) -> int:
@@ -433,7 +436,10 @@ def _retime(sub) -> None:
                 setattr(limits, key, value)
         limits.validate(units)
         traj = _core.time_parameterize(plan, limits)
-        record = traj.samples()
+        max_samples = _core.Trajectory.default_max_samples if args.max_samples is None else args.max_samples
+        if max_samples < 1:
+            raise _core.InvalidArgument(f"[hrmplan] --max-samples: expected an integer >= 1, got {max_samples}")
+        record = traj.samples(max_samples)
         if args.output.lower().endswith(".csv"):
             _core.write_trajectory_csv(args.output, record)
         else:

@@ -38,6 +38,13 @@ AnyScene scene_of(const py::object& obj) {
                                  std::string(py::str(py::type::of(obj).attr("__name__"))));
 }
 
+/// The default whole-call time limits (s), as `hrmplan plan`'s (cli.py DEFAULT_TIME_LIMIT[_3D]):
+/// safety stops far above what planning takes (planar: tens of ms; 3-D: up to a few seconds).
+constexpr double kDefaultTimeLimit = 10.0, kDefaultTimeLimit3 = 120.0;
+double time_limit_for(const std::optional<double>& given, bool space) {
+  return given ? *given : (space ? kDefaultTimeLimit3 : kDefaultTimeLimit);
+}
+
 PlannerOptions make_options(const std::string& method, std::uint64_t seed, double time_limit, long long max_iterations,
                             int max_backtracks, int max_nodes, double delta_theta, int tries, double clearance_margin,
                             double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
@@ -115,7 +122,7 @@ py::object run_plan(const AnyScene& scene, const PlannerOptions& o, std::chrono:
 const char* kOptionsDoc =
     "Options (keyword only): method 'dse' (dynamic safety envelopes, obstacles at true size) or 'expanded' "
     "(obstacles and walls grown by the maximum expanded size, centreline checks: the paper's Fig. 11b "
-    "baseline); seed (reference optimiser); time_limit (s, whole call); max_iterations (candidate node "
+    "baseline); seed (reference optimiser); time_limit (s, whole call; None: 10 s for a planar scene, 120 s for a 3-D one, as hrmplan plan); max_iterations (candidate node "
     "evaluations); max_backtracks; max_nodes (< 0: automatic); delta_theta (rad, rotation step of the next "
     "node about the tip node); tries (T, rotations each way); clearance_margin (scene unit, < 0: 0.01 "
     "link_length); joint_margin (rad, preferred room to the joint limit, the objective's; the hard floor is 1e-4); "
@@ -220,18 +227,18 @@ void bind_planner(py::module_& m) {
     m.def(
         "plan_local",
         [](const SceneT& scene, const py::object& reference, const std::string& method, std::uint64_t seed,
-           double time_limit, long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
+           const std::optional<double>& time_limit, long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
            double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
            bool verify, double desired_clearance, double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run) {
           const auto ref = to_points<D>(reference, "reference");
-          const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
+          const PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, D == 3), max_iterations, max_backtracks, max_nodes,
                                                 delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                                 look_ahead, look_ahead_tries, verify, -1.0, desired_clearance,
                                                 max_speed_gain, rank_candidates, optimize_moves, optimize_run);
           py::gil_scoped_release release;
           return plan_local(scene, ref, o);
         },
-        "scene"_a, "reference"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
+        "scene"_a, "reference"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = py::none(),
         "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
         "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
         "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "desired_clearance"_a = -1.0,
@@ -254,20 +261,20 @@ void bind_planner(py::module_& m) {
 
   m.def(
       "plan_dse",
-      [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
+      [](const py::object& scene, const std::string& method, std::uint64_t seed, const std::optional<double>& time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves, int optimize_run) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const AnyScene s = scene_of(scene);
-        const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
+        const PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, std::holds_alternative<Scene3>(s)), max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         return run_planner(s, o, started);
       },
-      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
+      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = py::none(), "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
@@ -279,20 +286,20 @@ void bind_planner(py::module_& m) {
 
   m.def(
       "plan",
-      [](const py::object& scene, const std::string& method, std::uint64_t seed, double time_limit,
+      [](const py::object& scene, const std::string& method, std::uint64_t seed, const std::optional<double>& time_limit,
          long long max_iterations, int max_backtracks, int max_nodes, double delta_theta, int tries,
          double clearance_margin, double joint_margin, double sweep_tolerance, bool look_ahead, int look_ahead_tries,
          bool verify, double reference_time_limit, double desired_clearance, double max_speed_gain, int rank_candidates,
          int optimize_moves, int optimize_run, double frame_step, bool frames, bool arm_joints) {
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds reading a scene file too
         const AnyScene s = scene_of(scene);
-        const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
+        const PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, std::holds_alternative<Scene3>(s)), max_iterations, max_backtracks, max_nodes,
                                               delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
                                               look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
                                               max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         return run_plan(s, o, started, frame_step, frames, arm_joints);
       },
-      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0, "max_iterations"_a = 20000,
+      "scene"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = py::none(), "max_iterations"_a = 20000,
       "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799, "tries"_a = 60,
       "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0, "look_ahead"_a = true,
       "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,
@@ -309,24 +316,30 @@ void bind_planner(py::module_& m) {
   m.def(
       "plan_file",
       [](const std::filesystem::path& scene_path, const std::filesystem::path& out_path, const std::string& method,
-         std::uint64_t seed, double time_limit, long long max_iterations, int max_backtracks, int max_nodes,
+         std::uint64_t seed, const std::optional<double>& time_limit, long long max_iterations, int max_backtracks, int max_nodes,
          double delta_theta, int tries, double clearance_margin, double joint_margin, double sweep_tolerance,
          bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double desired_clearance,
          double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run, double frame_step, bool frames,
          bool arm_joints) {
-        const PlannerOptions o = make_options(method, seed, time_limit, max_iterations, max_backtracks, max_nodes,
-                                              delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
-                                              look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
-                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
+        // Options are checked before anything is read (the dimension only picks the default time limit).
+        (void)make_options(method, seed, time_limit_for(time_limit, false), max_iterations, max_backtracks, max_nodes,
+                           delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance, look_ahead,
+                           look_ahead_tries, verify, reference_time_limit, desired_clearance, max_speed_gain,
+                           rank_candidates, optimize_moves, optimize_run);
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
         const AnyScene s = [&] {
           py::gil_scoped_release release;  // reading is pure C++
           return read_any_scene(scene_path.string());
         }();
+        const PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, std::holds_alternative<Scene3>(s)),
+                                              max_iterations, max_backtracks, max_nodes, delta_theta, tries,
+                                              clearance_margin, joint_margin, sweep_tolerance, look_ahead,
+                                              look_ahead_tries, verify, reference_time_limit, desired_clearance,
+                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         const std::string out = out_path.string();
         return run_plan(s, o, started, frame_step, frames, arm_joints, &out);
       },
-      "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = 10.0,
+      "scene_path"_a, "out_path"_a, py::kw_only(), "method"_a = "dse", "seed"_a = 0, "time_limit"_a = py::none(),
       "max_iterations"_a = 20000, "max_backtracks"_a = 400, "max_nodes"_a = -1, "delta_theta"_a = 0.0261799387799,
       "tries"_a = 60, "clearance_margin"_a = -1.0, "joint_margin"_a = 0.0872664625997, "sweep_tolerance"_a = -1.0,
       "look_ahead"_a = true, "look_ahead_tries"_a = 6, "verify"_a = true, "reference_time_limit"_a = -1.0, "desired_clearance"_a = -1.0,

@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <sstream>
 
 namespace hrmplan::python {
@@ -78,11 +79,21 @@ py::dict samples_dict(const std::vector<TrajectorySample>& ss, bool scalar) {
 template <class Source>
 py::dict sample_dict(const Source& src, const py::object& t) {
   const bool scalar = !py::isinstance<py::array>(t) && !py::isinstance<py::list>(t) && !py::isinstance<py::tuple>(t);
+  // Times are numbers: a string (numpy would parse "1") or an object array is refused.
+  const py::array raw = py::array::ensure(t);
+  if (!raw || py::isinstance<py::str>(t) || py::isinstance<py::bytes>(t) ||
+      std::string("biuf").find(raw.dtype().kind()) == std::string::npos)
+    throw InvalidArgument("[hrmplan] sample: t must be a number or a 1-D array of numbers (s), got " +
+                          std::string(py::str(py::type::of(t).attr("__name__"))));
   const auto ts = py::cast<py::array_t<double, py::array::c_style | py::array::forcecast>>(t);
   if (ts.ndim() > 1) throw InvalidArgument("[hrmplan] sample: t must be a number or a 1-D array, got ndim " + std::to_string(ts.ndim()));
   const auto n = std::size_t(ts.size());
-  std::vector<TrajectorySample> out(n);
   const double* p = ts.data();
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isnan(p[i]))
+      throw InvalidArgument(scalar ? std::string("[hrmplan] sample: t is NaN")
+                                   : "[hrmplan] sample: t[" + std::to_string(i) + "] is NaN");
+  std::vector<TrajectorySample> out(n);
   {
     py::gil_scoped_release release;
     TrajectorySample work;
@@ -177,18 +188,24 @@ void bind_trajectory(py::module_& m) {
       .def_property_readonly("dimension", &Trajectory::dimension, "2 for a planar plan's trajectory, 3 for a 3-D plan's")
       .def_property_readonly("passages", [](const Trajectory& t) { return t.passages(); },
                              "tip arc lengths s where a backbone point passes a node (the derivatives jump there)")
-      .def_property_readonly("sample_times", &Trajectory::sample_times, "0, T, 2T, ... and duration (s)")
+      .def_property_readonly("sample_times", [](const Trajectory& t) { return t.sample_times(); },
+                             "0, T, 2T, ... and duration (s); raises past Trajectory.default_max_samples")
+      .def_property_readonly("sample_count", &Trajectory::sample_count, "how many samples samples() gives, without making them")
+      .def_readonly_static("default_max_samples", &Trajectory::default_max_samples,
+                           "samples() refuses more samples than this by default (2e6: 33 min at 1 kHz)")
       .def("sample",
            [](const Trajectory& tr, const py::object& t) { return sample_dict(tr, t); },
            "t"_a,
            "The motion at time t (s; clamped to [0, duration]): a dict with t, s, s_dot, s_ddot, base [x, y, heading], "
            "base_velocity [u, r], arm_joints, arm_joint_rates, cable_lengths, cable_rates; for an array t every entry "
            "gets a leading N axis.")
-      .def("samples", [](const Trajectory& t) { return t.record(); }, py::call_guard<py::gil_scoped_release>(),
-           "The samples at the control period (TrajectoryRecord; .arrays() gives numpy arrays).")
+      .def("samples", [](const Trajectory& t, std::size_t max_samples) { return t.record(max_samples); },
+           "max_samples"_a = Trajectory::default_max_samples, py::call_guard<py::gil_scoped_release>(),
+           "The samples at the control period (TrajectoryRecord; .arrays() gives numpy arrays). Raises InvalidArgument, "
+           "naming the duration, when there would be more than max_samples.")
       .def("__repr__", [](const Trajectory& t) {
         std::ostringstream os;
-        os << "Trajectory(duration=" << t.duration() << ", samples=" << t.sample_times().size() << ")";
+        os << "Trajectory(duration=" << t.duration() << ", samples=" << t.sample_count() << ")";
         return os.str();
       });
 

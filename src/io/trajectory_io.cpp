@@ -5,6 +5,7 @@
 #include "detail/validate.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hrmplan {
@@ -66,6 +67,11 @@ void validate_trajectory(const TrajectoryRecord& r, const std::string& file) {
   }
   const double T = r.limits.control_period;
   if (!(std::isfinite(T) && T > 0)) fail(file, "limits.control_period", "must be a finite number > 0 (s), got " + fmt(T));
+  // The rest of TrajectoryLimits' checks (a base speed below 1 mm/s: likely m/s), named by key.
+  if (const std::string p = r.limits.problem(r.units); !p.empty()) {
+    const std::size_t colon = p.find(": ");
+    fail(file, p.substr(0, colon), p.substr(colon + 2));
+  }
   if (!(std::isfinite(r.duration) && r.duration >= 0)) fail(file, "duration", "must be a finite number >= 0 (s), got " + fmt(r.duration));
   if (r.samples.empty()) fail(file, "samples", "must hold at least one sample");
   const std::size_t nq = 2 * std::size_t(r.robot.links);
@@ -147,6 +153,9 @@ TrajectoryRecord parse_trajectory(const std::string& text, const std::string& fi
     s.t = sn.at("t").number();
     s.s = sn.at("s").number();
     s.s_dot = sn.at("s_dot").number();
+    // The format has no s_ddot (an extra key is read when a writer added one): NaN, not a made-up 0.
+    if (auto a = sn.get("s_ddot")) s.s_ddot = a->number();
+    else s.s_ddot = std::numeric_limits<double>::quiet_NaN();
     s.base = numbers(sn.at("base"), 3, "numbers [x, y, heading]");
     s.base_velocity = numbers(sn.at("base_velocity"), 2, "numbers [u, r]");
     s.arm_joints = numbers(sn.at("arm_joints"), nq, "angles (2 x links)");

@@ -39,6 +39,13 @@ HrmParameters plan_arm_parameters(const PlanarRobot& robot, const std::string& u
   // The cable routing plays no part in the joint angles; cables of the paper's arm that would
   // end beyond the last pair of a shorter arm end at its last pair instead.
   for (int& e : hp.cables.end_joint) e = std::min(e, robot.links - 1);
+  // The paper's cable geometry (rho = h = 20 mm for its 128.5 mm links) scaled with the link, so
+  // that the model is the same arm whatever the length unit (a plan in metres gets cable lengths
+  // in metres) and an arm of other links is the paper's arm drawn to that scale (the same bend
+  // limit 2 atan(h / rho)). The bundled 128.5 mm arm is scaled by exactly 1.
+  const double scale = robot.link_length / HrmParameters().link_length;
+  hp.cables.rho *= scale;
+  hp.cables.h *= scale;
   hp.validate();
   return hp;
 }
@@ -49,7 +56,7 @@ std::vector<PlanFrame3> plan_frames(const Points3& path, int links, double link_
   PlanarRobot robot;
   robot.links = links;
   robot.link_length = link_length;
-  const Hrmd arm(plan_arm_parameters(robot));
+  const Hrmd arm(plan_arm_parameters(robot));  // the model is unit-free (its cables scale with the link)
   const Eigen::VectorXd s = motion.frame_s(step);
   std::vector<PlanFrame3> frames(std::size_t(s.size()));
   const double z0 = path(0, 2);

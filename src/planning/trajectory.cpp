@@ -704,8 +704,10 @@ const FollowTheLeader3d& Trajectory::motion3() const {
 // ------------------------------------------------------------------ sampling
 
 namespace {
-// Sizes a sample (once) and returns t clamped to [0, duration] (NaN to 0).
+// Sizes a sample (once) and returns t clamped to [0, duration]. A NaN time is refused: clamped it
+// would be the start pose, a jump back that a control loop fed a bad clock must not command.
 double prepare_sample(TrajectorySample& out, Eigen::Index nq, Eigen::Index m, double t, double duration) {
+  if (t != t) detail::raise<InvalidArgument>("sample: t is NaN (a time in [0, duration = ", duration, "] s was expected)");
   if (out.arm_joints.size() != nq) out.arm_joints.resize(nq);
   if (out.arm_joint_rates.size() != nq) out.arm_joint_rates.resize(nq);
   if (out.cable_lengths.size() != m) out.cable_lengths.resize(m);
@@ -785,9 +787,26 @@ TrajectorySample Trajectory::sample(double t) const {
   return s;
 }
 
-std::vector<double> Trajectory::sample_times() const {
+std::size_t Trajectory::sample_count() const noexcept {
   const double T = limits_.control_period;
+  const double n = std::floor(duration_ / T);
+  if (!(n < 1e15)) return std::numeric_limits<std::size_t>::max();  // k below stays an exact integer
+  std::size_t c = 1;  // the duration
+  for (double k = std::max(0.0, n - 2); k <= n; ++k)
+    if (k * T < duration_ - 1e-9 * T) c = std::size_t(k) + 2;  // 0 .. k and the duration
+  return c;
+}
+
+std::vector<double> Trajectory::sample_times(std::size_t max_samples) const {
+  const double T = limits_.control_period;
+  const std::size_t count = sample_count();
+  if (count > max_samples)
+    detail::raise<InvalidArgument>("the trajectory lasts ", duration_, " s: ", count == std::numeric_limits<std::size_t>::max() ? std::string("more than 10^15") : std::to_string(count),
+                                   " samples at the control period ", T, " s, more than max_samples = ", max_samples,
+                                   " (raise it, use a longer control period, or sample(t) in the control loop; "
+                                   "limits far below the defaults, or in the wrong unit, make such durations)");
   std::vector<double> ts;
+  ts.reserve(count);
   const auto n = static_cast<long long>(std::floor(duration_ / T));
   for (long long k = 0; k <= n; ++k) {
     const double t = double(k) * T;
@@ -797,13 +816,13 @@ std::vector<double> Trajectory::sample_times() const {
   return ts;
 }
 
-TrajectoryRecord Trajectory::record() const {
+TrajectoryRecord Trajectory::record(std::size_t max_samples) const {
+  const std::vector<double> ts = sample_times(max_samples);
   TrajectoryRecord r;
   r.units = model_->units;
   r.robot = model_->robot;
   r.limits = limits_;
   r.duration = duration_;
-  const std::vector<double> ts = sample_times();
   r.samples.resize(ts.size());
   TrajectorySample work;
   for (std::size_t i = 0; i < ts.size(); ++i) {

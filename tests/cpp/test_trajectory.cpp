@@ -6,8 +6,10 @@
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/plan_io.hpp"
 #include "hrmplan/io/trajectory_io.hpp"
+#include "hrmplan/kinematics/cable_kinematics.hpp"
 #include "hrmplan/io/scene_io.hpp"
 #include "hrmplan/planning/dse_planner.hpp"
+#include "hrmplan/planning/plan.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
 #include "hrmplan/planning/trajectory_usage.hpp"
@@ -16,6 +18,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -271,6 +274,33 @@ TEST_CASE("time_parameterize: bad input is refused with a clear message", "[traj
   CHECK(std::isfinite(time_parameterize(plan, l).duration()));
 }
 
+TEST_CASE("Trajectory: a NaN time is refused, the sample count is known beforehand and capped", "[trajectory]") {
+  const Plan plan = corner_plan(2, 0.5, 4);
+  TrajectoryLimits lim = TrajectoryLimits::defaults();
+  const Trajectory tr = time_parameterize(plan, lim);
+  TrajectorySample s;
+  // A NaN clamped to 0 would command the start pose (a reviewer's finding): refused.
+  CHECK_THROWS_WITH(tr.sample(std::nan(""), s), Catch::Contains("t is NaN"));
+  CHECK_THROWS_AS(TrajectoryTable(tr, 1e-6).sample(std::nan(""), s), InvalidArgument);
+  tr.sample(std::numeric_limits<double>::infinity(), s);  // +inf is past the end: the end
+  CHECK(s.t == tr.duration());
+  for (double T : {1e-3, 0.05, 0.0137, 1.0, 100.0}) {
+    CAPTURE(T);
+    lim.control_period = T;
+    const Trajectory a = time_parameterize(plan, lim);
+    CHECK(a.sample_count() == a.sample_times().size());
+  }
+  // Far below the defaults the motion lasts hours: the file is refused, naming the duration.
+  lim = TrajectoryLimits::defaults();
+  lim.tip_acceleration = 1e-3;
+  const Trajectory slow = time_parameterize(plan, lim);
+  REQUIRE(slow.sample_count() > Trajectory::default_max_samples);
+  CHECK_THROWS_WITH(slow.record(), Catch::Contains("the trajectory lasts") && Catch::Contains("max_samples = 2000000"));
+  CHECK_THROWS_AS(slow.sample_times(), InvalidArgument);
+  CHECK_THROWS_AS(tr.record(tr.sample_count() - 1), InvalidArgument);
+  CHECK(tr.record(tr.sample_count()).samples.size() == tr.sample_count());
+}
+
 TEST_CASE("trajectory files: JSON round trip, CSV header with units, errors name the key path", "[trajectory][io]") {
   const Plan plan = read_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/two-pillars.plan.json");
   TrajectoryLimits lim = TrajectoryLimits::defaults();
@@ -286,6 +316,14 @@ TEST_CASE("trajectory files: JSON round trip, CSV header with units, errors name
     CHECK(back.samples[i].cable_rates == r.samples[i].cable_rates);
   }
   CHECK(format_trajectory(back) == text);
+  CHECK(std::isnan(back.samples[5].s_ddot));  // the format has no s_ddot: not a made-up 0
+  {
+    std::string ms = text;  // a base speed in m/s in a mm file (0.8 m/s written as 0.8)
+    const std::size_t at = ms.find("\"base_speed\"");
+    REQUIRE(at != std::string::npos);
+    ms.replace(at, ms.find(',', at) - at, "\"base_speed\": 0.8");
+    CHECK_THROWS_WITH(parse_trajectory(ms, "t.json"), Catch::Contains("t.json: limits.base_speed") && Catch::Contains("m/s"));
+  }
   const std::string csv = format_trajectory_csv(r);
   CHECK(csv.rfind("t [s],s [mm],s_dot [mm/s],base_x [mm]", 0) == 0);
   CHECK(csv.find("q15_rate [rad/s]") != std::string::npos);
@@ -615,4 +653,36 @@ TEST_CASE("time_parameterize: joint rates keep their limit before a near-singula
     CHECK(dense <= 1.0 + 1e-9);
     CHECK(dense >= 0.99);  // the joint rate binds there (the window is not empty of the peak)
   }
+}
+
+TEST_CASE("time_parameterize: the same plan in millimetres and in metres gives one motion (the cable model scales with the link)", "[trajectory]") {
+  // A reviewer's finding: the cables kept the paper's 20 mm geometry in a plan in metres, so its
+  // cable lengths came out 1000x too long and the cable rates capped the timing 150-400x slower.
+  const Hrmd arm_mm(plan_arm_parameters(corner_plan(0, 0, 0).robot, "mm"));
+  const CableKinematics<double> cables_mm(arm_mm.cables(), arm_mm.universal_joints());
+  for (double turn : {0.4, -1.1}) {
+    CAPTURE(turn);
+    const Plan mm = corner_plan(2, turn, 10);
+    Plan m = corner_plan(2, turn, 10, 8, 128.5e-3);
+    m.units = "m";
+    const Trajectory a = time_parameterize(mm, TrajectoryLimits::defaults("mm"));
+    const Trajectory b = time_parameterize(m, TrajectoryLimits::defaults("m"));
+    // Equal within the optimality tolerance (the refinement's decisions round differently).
+    CHECK(b.duration() == Approx(a.duration()).epsilon(2e-4));
+    const TrajectoryRecord rb = b.record();
+    const TrajectoryUsage ua = trajectory_usage(a.record()), ub = trajectory_usage(rb);
+    CHECK(ub.cable_rate->ratio == Approx(ua.cable_rate->ratio).margin(1e-3));
+    double worst = 0;
+    for (const TrajectorySample& s : rb.samples) {
+      REQUIRE(s.cable_lengths.size() == 24);
+      worst = std::max(worst, max_abs(s.cable_lengths - 1e-3 * cables_mm.lengths(s.arm_joints)));
+    }
+    CHECK(worst <= 1e-15);  // lengths up to 0.32 m
+  }
+  // The model's cables at rest are 2h per crossed joint: 40 mm (0.04 m) per joint for the paper's arm.
+  const Hrmd arm(plan_arm_parameters(corner_plan(0, 0, 0, 8, 128.5e-3).robot, "m"));
+  const CableKinematics<double> cables(arm.cables(), arm.universal_joints());
+  const Eigen::VectorXd rest = cables.lengths(Eigen::VectorXd::Zero(16));
+  CHECK(rest[0] == Approx(0.040).epsilon(1e-12));   // cable 0 ends at joint 0
+  CHECK(rest[23] == Approx(0.320).epsilon(1e-12));  // cable 23 crosses all 8 joints
 }

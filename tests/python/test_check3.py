@@ -563,6 +563,42 @@ def test_frames_must_follow_the_motion_and_reproduce_their_backbone():
     assert scene["dimension"] == 3
 
 
+def test_cable_lengths_against_the_model():
+    """check3's own cable model (holes turned by each pair's rotation) against the C++ one (eq. (4)
+    expanded), for the paper's arm in mm and in m and a shorter arm of other links: the cables
+    scale with the link (a reviewer found them fixed at the paper's 20 mm in a plan in metres)."""
+    g = rng(11)
+    for links, link_length, units in ((8, L, "mm"), (8, L * 1e-3, "m"), (5, 100.0, "mm")):
+        robot = hrmplan._core.PlanarRobot()
+        robot.links, robot.link_length = links, link_length
+        arm = hrmplan._core.plan_arm(robot, units)
+        Q = g.uniform(-1.3, 1.3, (300, 2 * links))
+        mine = c3.cable_lengths(Q, link_length)
+        assert mine.shape == (300, 24)
+        np.testing.assert_allclose(mine, hrmplan._core.cable_lengths(arm.cables, Q), rtol=0, atol=1e-12 * link_length)
+        rest = c3.cable_lengths(np.zeros((1, 2 * links)), link_length)[0]
+        h = 20.0 * link_length / 128.5
+        np.testing.assert_allclose(rest, 2 * h * (np.minimum(np.arange(24) // 3, links - 1) + 1), rtol=1e-13)
+
+
+def test_frames_cable_lengths_must_be_the_model_s():
+    plan = json.loads(PLAN3.read_text())
+    robot = hrmplan._core.PlanarRobot()
+    robot.links, robot.link_length = plan["robot"]["links"], plan["robot"]["link_length"]
+    cables = hrmplan._core.plan_arm(robot, "mm").cables
+    for f in plan["frames"]:
+        f["cable_lengths"] = hrmplan._core.cable_lengths(cables, np.array(f["arm_joints"])).tolist()
+    assert c3.check_plan3(str(SCENE3), plan, samples_per_link=2).ok
+    bad = copy.deepcopy(plan)
+    bad["frames"][3]["cable_lengths"][17] += 5.0
+    r = c3.check_plan3(str(SCENE3), bad, samples_per_link=2)
+    assert not r.ok and any(p.startswith("frames[3].cable_lengths[17] is ") for p in r.problems), r.problems
+    bad = copy.deepcopy(plan)
+    bad["frames"][2]["cable_lengths"] = bad["frames"][2]["cable_lengths"][:20]
+    r = c3.check_plan3(str(SCENE3), bad, samples_per_link=2)
+    assert any(p.startswith("frames[2].cable_lengths has 20 lengths") for p in r.problems), r.problems
+
+
 # ------------------------------------------------------------------------------ pictures
 
 

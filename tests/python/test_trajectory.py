@@ -155,6 +155,28 @@ def test_sample_scalar_and_array_agree(corner):
         np.testing.assert_array_equal(one["cable_rates"], many["cable_rates"][i])
 
 
+def test_sample_times_are_numbers_and_the_sample_count_is_capped(corner, tmp_path, capsys):
+    _, _, tr, _ = corner
+    for bad in ("1", b"1", np.array(["0.5"]), [0.1, "x"]):
+        with pytest.raises((hrmplan.InvalidArgument, TypeError, ValueError)):
+            tr.sample(bad)
+    with pytest.raises(hrmplan.InvalidArgument, match="t is NaN"):
+        tr.sample(float("nan"))  # clamped it would be the start pose
+    with pytest.raises(hrmplan.InvalidArgument, match=r"t\[2\] is NaN"):
+        tr.sample(np.array([0.0, 1.0, np.nan]))
+    assert tr.sample_count == len(tr.sample_times) == len(tr.samples())
+    assert hrmplan.Trajectory.default_max_samples == 2_000_000
+    with pytest.raises(hrmplan.InvalidArgument, match="the trajectory lasts .* more than max_samples = 10"):
+        tr.samples(10)
+    # the command line: a tip acceleration far below the defaults (hours of motion) is refused, nothing written
+    out = tmp_path / "slow.json"
+    assert main(["retime", str(PLAN), "-o", str(out), "--tip-acceleration", "1e-3"]) == 2
+    err = capsys.readouterr().err
+    assert "the trajectory lasts" in err and "max_samples = 2000000" in err and not out.exists()
+    assert main(["retime", str(PLAN), "-o", str(out), "--max-samples", "0"]) == 2
+    assert "--max-samples" in capsys.readouterr().err
+
+
 def test_bad_inputs():
     plan = corner_plan()
     plan.status = "failed"
@@ -185,6 +207,7 @@ def test_files_round_trip_and_csv(tmp_path):
     for k, v in rec.arrays().items():
         if k != "s_ddot":  # not a key of the file
             np.testing.assert_array_equal(back.arrays()[k], v)
+    assert np.isnan(back.arrays()["s_ddot"]).all()  # unknown, not a made-up 0
     j = json.loads(out.read_text())
     assert j["format"] == "hrmplan-trajectory/1" and j["limits"]["base_speed"] == 800.0
     j["samples"][4]["cable_rates"] = j["samples"][4]["cable_rates"][:-1]

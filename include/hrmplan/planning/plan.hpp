@@ -128,7 +128,10 @@ std::vector<PlanFrame3> plan_frames(const Points3& path, int links, double link_
 /// The arm model a plan's robot block means (formats.md: "the robot model"): one universal joint
 /// per link, link_length apart, the tip one link beyond the last pair, Table II's alternating
 /// pair orders, the paper's cable layout with cables that would end beyond the last pair ending at
-/// it. \throws InvalidArgument for a robot block the model rejects.
+/// it, its rho and h scaled by link_length / 128.5 (the paper's arm drawn to the robot's scale:
+/// cable lengths come out in the plan's own unit, and the bundled 128.5 mm arm is the paper's
+/// exactly). `units` only labels the model. \throws InvalidArgument for a robot block the model
+/// rejects.
 HrmParameters plan_arm_parameters(const PlanarRobot& robot, const std::string& units = "mm");
 
 }  // namespace hrmplan

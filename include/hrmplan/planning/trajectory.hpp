@@ -145,8 +145,10 @@ struct TrajectorySample {
   double t = 0;       ///< time (s)
   double s = 0;       ///< tip arc length (plan unit)
   double s_dot = 0;   ///< ds/dt (plan unit / s): the tip speed
-  double s_ddot = 0;  ///< d2s/dt2 (from the right at piece boundaries)
-  Eigen::Vector3d base = Eigen::Vector3d::Zero();           ///< base x, y (plan unit), heading (rad)
+  double s_ddot = 0;  ///< d2s/dt2 (from the right at piece boundaries); NaN in a sample read from a file (the format has none)
+  /// base x, y (plan unit), heading (rad, wrapped to (-pi, pi] as in the plan's frames: a controller
+  /// that integrates the yaw rate r should compare headings modulo 2 pi)
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
   Eigen::Vector2d base_velocity = Eigen::Vector2d::Zero();  ///< [u (length/s), r (rad/s)]
   Eigen::VectorXd arm_joints;       ///< 2 links arm joint angles (rad), the model's order
   Eigen::VectorXd arm_joint_rates;  ///< their rates (rad/s)
@@ -210,13 +212,21 @@ public:
 
   /// The motion at time t (clamped to [0, duration()]). Rates are exact derivatives (from the
   /// right where a link end passes a node). No allocation once `out` has its sizes.
+  /// \throws InvalidArgument for a NaN t (clamping it would command the start pose).
   void sample(double t, TrajectorySample& out) const;
   /// sample() into a new object.
   TrajectorySample sample(double t) const;
+  /// The default cap of sample_times() and record(): 2 x 10^6 samples, 33 min at 1 kHz (about
+  /// 2 GB as samples, 3 GB as JSON); a longer motion is meant for sample(t) in the loop.
+  static constexpr std::size_t default_max_samples = 2000000;
+  /// How many samples the file has (sample_times().size()), without making them.
+  std::size_t sample_count() const noexcept;
   /// The sample times of the file: 0, T, 2T, ... below duration, and duration.
-  std::vector<double> sample_times() const;
-  /// The samples at the control period, as a file holds them.
-  TrajectoryRecord record() const;
+  /// \throws InvalidArgument (naming the duration, the period and the count) when there would be
+  ///   more than `max_samples`.
+  std::vector<double> sample_times(std::size_t max_samples = default_max_samples) const;
+  /// The samples at the control period, as a file holds them. \throws as sample_times().
+  TrajectoryRecord record(std::size_t max_samples = default_max_samples) const;
 
 private:
   friend struct detail::TrajectoryBuilder;

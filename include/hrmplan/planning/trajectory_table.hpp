@@ -63,6 +63,7 @@ public:
 
   /// The motion at time t (clamped to [0, duration()]), as Trajectory::sample() gives it, from
   /// the tables (sample.work is left untouched). No allocation once `out` has its sizes.
+  /// \throws InvalidArgument for a NaN t.
   void sample(double t, TrajectorySample& out) const;
 
 private:

@@ -1,11 +1,13 @@
 #pragma once
 // TrajectoryTable against Trajectory::sample (test_trajectory.cpp, test_trajectory3.cpp).
 
+#include "hrmplan/core/error.hpp"
 #include "hrmplan/planning/trajectory.hpp"
 #include "hrmplan/planning/trajectory_table.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -17,7 +19,7 @@ struct TableDeviation {
 };
 
 /// At 20000 random times, at every piece's start (where the derivatives jump) and outside
-/// [0, duration] (clamped), NaN included. A random time whose s is within 1e-8 L of a passage
+/// [0, duration] (clamped); a NaN time is refused by both. A random time whose s is within 1e-8 L of a passage
 /// (but not on it) is skipped: there Trajectory::sample takes the derivatives after the passage
 /// (side +1 within the motion's 1e-9 L node tolerance) and the table those before it.
 inline TableDeviation table_deviation(const Trajectory& tr, const TrajectoryTable& table, unsigned seed) {
@@ -28,9 +30,16 @@ inline TableDeviation table_deviation(const Trajectory& tr, const TrajectoryTabl
   for (int k = 0; k < 20000; ++k) times.push_back(u(rng) * tr.duration());
   const std::size_t random_times = times.size();
   for (const auto& p : tr.pieces()) times.push_back(p.t0);
-  times.insert(times.end(), {-1.0, 0.0, tr.duration(), tr.duration() + 1, std::nan("")});
+  times.insert(times.end(), {-1.0, 0.0, tr.duration(), tr.duration() + 1});
   TableDeviation d;
   TrajectorySample e, a;
+  bool refused = false;
+  try {
+    table.sample(std::nan(""), a);
+  } catch (const InvalidArgument&) {
+    refused = true;
+  }
+  if (!refused) d.time = std::numeric_limits<double>::infinity();  // fails every caller's tolerance
   const double L = tr.robot().link_length;
   const std::vector<double>& ps = tr.passages();
   for (std::size_t i = 0; i < times.size(); ++i) {
