@@ -206,22 +206,17 @@ Verdict<typename Sp::V> check_deflection(const Sp& su, const typename Sp::Path& 
   return v;
 }
 
-/// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
-/// With `metrics` the verdict also carries the step's figures for the objective (the clearance
-/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
-/// reads only whether the step passes and its figures when it does (a contact's witness, which
-/// orients the next turn, is not needed: the clearance query may skip it).
+/// The first part of check_step(): the Space's rule and the step's clearance (the corner query),
+/// into `v` (its reason set when either fails). True when both pass.
 template <class Sp>
-Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
-                                   bool metrics = false, bool witness = true) {
-  Verdict<typename Sp::V> v;
-  const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
+bool check_step_clearance(const Sp& su, const typename Sp::Path& path, int i, bool metrics, bool witness,
+                          Verdict<typename Sp::V>& v) {
   // A Space's own rule first (cheap; the base plane in space).
   std::string rule = su.step_rule(path, i);
   if (!rule.empty()) {
     v.reason = Reason::rule;
     v.rule = std::move(rule);
-    return v;
+    return false;
   }
   const double cutoff = metrics ? std::max(su.margin, su.desired) : su.margin;
   // Collisions next: in clutter they are the common failure, and they give the witness. The
@@ -243,8 +238,17 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
     v.hit = h;
     v.has_witness = h.shape >= 0;
     v.value = h.distance;
-    return v;
+    return false;
   }
+  return true;
+}
+
+/// The second part of check_step() (its clearance passed): the joints, self clearance and, with
+/// `metrics`, the speed gain of the step, into `v`.
+template <class Sp>
+void check_step_bounds(const Sp& su, const typename Sp::Path& path, int i, bool self_check, bool metrics,
+                       Verdict<typename Sp::V>& v) {
+  const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
   // The joint, self-clearance and speed-gain bounds of the step place their backbones once.
   const BackboneSampleScope<Sp::Path::dimension> samples(path);
   const double jmax = su.step_joint(path, x0, x1);
@@ -252,7 +256,7 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   if (jmax > su.limit - kMinJointMargin) {
     v.reason = Reason::joint;
     v.value = jmax;
-    return v;
+    return;
   }
   if (self_check && su.hw > 0) {
     // Certified between its 8 samples (a thin overlap between samples is not missed).
@@ -260,11 +264,35 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
     if (d == d && d <= su.margin) {
       v.reason = Reason::self;
       v.value = d;
-      return v;
+      return;
     }
   }
   if (metrics) v.gain = step_speed_gain(su, path, x0, x1);
+}
+
+/// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
+/// With `metrics` the verdict also carries the step's figures for the objective (the clearance
+/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
+/// reads only whether the step passes and its figures when it does (a contact's witness, which
+/// orients the next turn, is not needed: the clearance query may skip it).
+template <class Sp>
+Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
+                                   bool metrics = false, bool witness = true) {
+  Verdict<typename Sp::V> v;
+  if (check_step_clearance(su, path, i, metrics, witness, v)) check_step_bounds(su, path, i, self_check, metrics, v);
   return v;
+}
+
+/// The clearance term of step_penalty() alone: the same bits as step_penalty()'s first term, and
+/// never above step_penalty() (its other terms are >= 0).
+template <class V>
+double clearance_penalty(const SpaceValues& su, const Verdict<V>& v) {
+  double p = 0;
+  if (su.desired > su.margin && v.clearance < su.desired) {
+    const double f = std::min(1.0, (su.desired - v.clearance) / (su.desired - su.margin));
+    p += 100 * f * f;
+  }
+  return p;
 }
 
 /// The objective's penalty of one admitted step (planning/dse_planner.hpp, "The objective"),
@@ -727,18 +755,43 @@ bool moved_slide(const Sp& su, const Points& P, int k, int m, int t, double step
 
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
 /// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
-/// false when any breaks a hard rule, or as soon as the partial sum shows that the move cannot
-/// beat `best` (pen - old_pen >= best: penalties are >= 0, so the full sum could not either; the
-/// same comparison the caller makes, so the moves kept are the same, with fewer queries).
+/// false when any breaks a hard rule, or when the penalties show that the move cannot beat
+/// `best` (pen - old_pen >= best). The corner queries run first: with the unchanged corners'
+/// clearance terms they give a lower bound of pen (every term of a step's penalty is >= 0 and
+/// floating-point addition is monotone, so a sum in the same order of terms no larger is no
+/// larger), and a move that cannot win on its clearances alone skips the joint, self and gain
+/// bounds. A false answer is false either way (which check said so is not read), and when the
+/// answer is true every step was checked as check_step() would and pen summed in order: the
+/// moves kept are the same as with the step-by-step checks, with fewer bounds.
 template <class Sp>
 bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1, int e1,
              double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
+  using Vd = Verdict<typename Sp::V>;
   out.clear();
   pen = 0;
+  // Lower bounds of the steps' penalties: the unchanged corners' clearance terms, 0 for the
+  // corners not queried yet.
+  thread_local std::vector<double> low;
+  low.assign(size_t(e1 - c0 + 1), 0.0);
+  for (int i = c1 + 1; i <= e1; ++i) low[size_t(i - c0)] = clearance_penalty(su, old.step[size_t(i - su.links)]);
+  const auto cannot_win = [&] {
+    double p = 0;
+    for (double t : low) p += t;
+    return !(p - old_pen < best);
+  };
+  if (cannot_win()) return false;
+  for (int i = c0; i <= std::min(c1, e1); ++i) {
+    Vd v;
+    if (!check_step_clearance(su, m, i, true, false, v)) return false;  // a failure only rejects the move
+    out.push_back(v);
+    low[size_t(i - c0)] = clearance_penalty(su, v);
+    if (cannot_win()) return false;
+  }
   for (int i = c0; i <= e1; ++i) {
-    Verdict<typename Sp::V> v;
+    Vd v;
     if (i <= c1) {
-      v = check_step(su, m, i, true, true, false);  // a failure only rejects the move
+      v = out[size_t(i - c0)];
+      check_step_bounds(su, m, i, true, true, v);
     } else {
       v = old.step[size_t(i - su.links)];
       const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
@@ -753,7 +806,8 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
       if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
     }
     if (v.reason != Reason::none) return false;
-    out.push_back(v);
+    if (i <= c1) out[size_t(i - c0)] = v;
+    else out.push_back(v);
     pen += step_penalty(su, v);
     if (!(pen - old_pen < best)) return false;
   }
