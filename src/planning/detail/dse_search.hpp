@@ -342,6 +342,7 @@ struct Search {
   std::vector<Lv> levels;
   int start_nodes = 0;
   double ref_length = 0;
+  int look_pass = 0;  ///< the look-ahead try that passed last (its order only)
   // Deepest failure, for the message.
   int deepest = -1;
   std::string deepest_msg;
@@ -390,7 +391,13 @@ struct Search {
     if (!lv.has_far || (lv.far - c1).norm() < 1e-6 * su.L) return v;
     const Dir u = su.dir_of(lv.far - c1);
     Vd first;
-    for (int k = 0; k <= 2 * su.opt.look_ahead_tries; ++k) {
+    // Whether some try passes does not depend on the order of the tries, and only the first
+    // try's failure is read: after it, the try that passed last time goes first (neighbouring
+    // corners of a corridor need similar turns).
+    const int tries = 2 * su.opt.look_ahead_tries;
+    const int again = look_pass > 0 && look_pass <= tries ? look_pass : 0;
+    for (int n = 0; n <= tries; ++n) {
+      const int k = n == 0 ? 0 : again == 0 ? n : n == 1 ? again : n <= again ? n - 1 : n;
       const V c2 = su.along(c1, su.look_dir(path, u, k), su.L);
       v = check_deflection(su, path, c2);
       if (v.reason == Reason::none) {
@@ -399,7 +406,10 @@ struct Search {
         v = check_step(su, path, path.nodes() - 2, false, false, k == 0);
         path.pop_node();
       }
-      if (v.reason == Reason::none) return v;
+      if (v.reason == Reason::none) {
+        if (k > 0) look_pass = k;
+        return v;
+      }
       if (k == 0) first = v;
     }
     first.reason = Reason::lookahead;
@@ -756,7 +766,7 @@ bool moved_slide(const Sp& su, const Points& P, int k, int m, int t, double step
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
 /// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
 /// false when any breaks a hard rule, or when the penalties show that the move cannot beat
-/// `best` (pen - old_pen >= best). The corner queries run first: with the unchanged corners'
+/// `best` (pen - old_pen >= best). The Space's rule and the corner queries run first: with the unchanged corners'
 /// clearance terms they give a lower bound of pen (every term of a step's penalty is >= 0 and
 /// floating-point addition is monotone, so a sum in the same order of terms no larger is no
 /// larger), and a move that cannot win on its clearances alone skips the joint, self and gain
@@ -780,6 +790,9 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
     return !(p - old_pen < best);
   };
   if (cannot_win()) return false;
+  // The Space's rule (cheap) on every step first: a move that breaks it needs no query.
+  for (int i = c0; i <= e1; ++i)
+    if (!su.step_rule(m, i).empty()) return false;
   for (int i = c0; i <= std::min(c1, e1); ++i) {
     Vd v;
     if (!check_step_clearance(su, m, i, true, false, v)) return false;  // a failure only rejects the move
