@@ -13,6 +13,7 @@
 #include "planning/detail/dse_search.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -21,6 +22,19 @@
 #include <tuple>
 
 namespace hrmplan {
+
+namespace detail {
+namespace {
+std::atomic<bool> g_search_shortcuts{true};
+std::atomic<long long> g_search_shortcut_count{0};
+}  // namespace
+void set_search_shortcuts(bool on) { g_search_shortcuts.store(on); }
+long long search_shortcut_count() { return g_search_shortcut_count.load(); }
+namespace dse {
+bool search_shortcuts() { return g_search_shortcuts.load(std::memory_order_relaxed); }
+void count_search_shortcut() { g_search_shortcut_count.fetch_add(1, std::memory_order_relaxed); }
+}  // namespace dse
+}  // namespace detail
 
 namespace {
 

@@ -295,4 +295,18 @@ Plan to_plan(const PlannerResult& result, const PlanOutputOptions& output = {});
 /// plan_dse() then to_plan().
 Plan plan_scene(const Scene& scene, const PlannerOptions& options = {}, const PlanOutputOptions& output = {});
 
+namespace detail {
+/// Test hook: whether planning calls (plane and space) started from now on take the search's
+/// exact shortcuts (default on): the post-optimisation re-checks a move's rule and corner
+/// queries before its joint, self and gain bounds and drops a move its clearances alone show
+/// cannot win, and the look-ahead tries the turn that passed last right after its first try.
+/// Either way the plans are the same, bit for bit, which tests prove by switching them off
+/// (then the re-checks run step by step and the look-ahead in its plain order). Not for
+/// production use.
+void set_search_shortcuts(bool on);
+/// Test hook: how many post-optimisation moves all planning calls so far dropped before their
+/// joint, self and gain bounds.
+long long search_shortcut_count();
+}  // namespace detail
+
 }  // namespace hrmplan

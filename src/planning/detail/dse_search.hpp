@@ -44,6 +44,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Clock = std::chrono::steady_clock;
 
+/// Whether the search takes its exact shortcuts (detail::set_search_shortcuts(), a test hook; on
+/// by default) and the count of moves they dropped (dse_planner.cpp).
+bool search_shortcuts();
+void count_search_shortcut();
+
 inline double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -142,6 +147,7 @@ struct SpaceValues {
   // The objective's search and post-optimisation budgets resolved (planning/dse_planner.hpp:
   // < 0 is automatic, per dimension).
   int rank_candidates = 0, optimize_moves = 0, optimize_run = 0;
+  bool shortcuts = true;  ///< the exact shortcuts of recheck() and the look-ahead (a test switch)
   SpaceValues(const PlanarRobot& robot, const PlannerOptions& o, Clock::time_point start, double max_deflection,
               int dimension)
       : opt(o) {
@@ -158,6 +164,7 @@ struct SpaceValues {
     tol = o.sweep_tolerance < 0 ? 0.001 * L : o.sweep_tolerance;
     expanded = max_expanded_size(robot);
     desired = o.desired_clearance < 0 ? 0.15 * L : o.desired_clearance;
+    shortcuts = search_shortcuts();
     t0 = start;
     deadline_ms = o.time_limit * 1000.0;
   }
@@ -395,7 +402,7 @@ struct Search {
     // try's failure is read: after it, the try that passed last time goes first (neighbouring
     // corners of a corridor need similar turns).
     const int tries = 2 * su.opt.look_ahead_tries;
-    const int again = look_pass > 0 && look_pass <= tries ? look_pass : 0;
+    const int again = su.shortcuts && look_pass > 0 && look_pass <= tries ? look_pass : 0;
     for (int n = 0; n <= tries; ++n) {
       const int k = n == 0 ? 0 : again == 0 ? n : n == 1 ? again : n <= again ? n - 1 : n;
       const V c2 = su.along(c1, su.look_dir(path, u, k), su.L);
@@ -763,6 +770,43 @@ bool moved_slide(const Sp& su, const Points& P, int k, int m, int t, double step
   return true;
 }
 
+/// Tail step i of a moved chain (its corner unchanged): the old figures with the Space's rule,
+/// joints, self clearance and speed gain of the moved chain.
+template <class Sp>
+Verdict<typename Sp::V> recheck_tail(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old,
+                                     int i) {
+  Verdict<typename Sp::V> v = old.step[size_t(i - su.links)];
+  const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
+  const BackboneSampleScope<Sp::Path::dimension> samples(m);  // shared by the three bounds
+  if (!su.step_rule(m, i).empty()) v.reason = Reason::rule;
+  v.joint = su.step_joint(m, x0, x1);
+  if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
+  if (v.reason == Reason::none && su.hw > 0) {
+    const double d = step_self_clearance(su, m, x0, x1);
+    if (d == d && d <= su.margin) v.reason = Reason::self;
+  }
+  if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
+  return v;
+}
+
+/// recheck() step by step, without its shortcuts (what the shortcuts must agree with; the test
+/// hook detail::set_search_shortcuts(false) selects it): each step fully checked in order, false
+/// as soon as the partial sum of penalties shows that the move cannot beat `best`.
+template <class Sp>
+bool recheck_stepwise(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1,
+                      int e1, double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
+  out.clear();
+  pen = 0;
+  for (int i = c0; i <= e1; ++i) {
+    const Verdict<typename Sp::V> v = i <= c1 ? check_step(su, m, i, true, true, false) : recheck_tail(su, m, old, i);
+    if (v.reason != Reason::none) return false;
+    out.push_back(v);
+    pen += step_penalty(su, v);
+    if (!(pen - old_pen < best)) return false;
+  }
+  return true;
+}
+
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
 /// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
 /// false when any breaks a hard rule, or when the penalties show that the move cannot beat
@@ -779,6 +823,7 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
   using Vd = Verdict<typename Sp::V>;
   out.clear();
   pen = 0;
+  if (!su.shortcuts) return recheck_stepwise(su, m, old, c0, c1, e1, old_pen, best, out, pen);
   // Lower bounds of the steps' penalties: the unchanged corners' clearance terms, 0 for the
   // corners not queried yet.
   thread_local std::vector<double> low;
@@ -789,16 +834,25 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
     for (double t : low) p += t;
     return !(p - old_pen < best);
   };
-  if (cannot_win()) return false;
+  if (cannot_win()) {
+    count_search_shortcut();
+    return false;
+  }
   // The Space's rule (cheap) on every step first: a move that breaks it needs no query.
   for (int i = c0; i <= e1; ++i)
-    if (!su.step_rule(m, i).empty()) return false;
+    if (!su.step_rule(m, i).empty()) {
+      count_search_shortcut();
+      return false;
+    }
   for (int i = c0; i <= std::min(c1, e1); ++i) {
     Vd v;
     if (!check_step_clearance(su, m, i, true, false, v)) return false;  // a failure only rejects the move
     out.push_back(v);
     low[size_t(i - c0)] = clearance_penalty(su, v);
-    if (cannot_win()) return false;
+    if (cannot_win()) {
+      count_search_shortcut();
+      return false;
+    }
   }
   for (int i = c0; i <= e1; ++i) {
     Vd v;
@@ -806,17 +860,7 @@ bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typena
       v = out[size_t(i - c0)];
       check_step_bounds(su, m, i, true, true, v);
     } else {
-      v = old.step[size_t(i - su.links)];
-      const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
-      const BackboneSampleScope<Sp::Path::dimension> samples(m);  // shared by the three bounds
-      if (!su.step_rule(m, i).empty()) v.reason = Reason::rule;
-      v.joint = su.step_joint(m, x0, x1);
-      if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
-      if (v.reason == Reason::none && su.hw > 0) {
-        const double d = step_self_clearance(su, m, x0, x1);
-        if (d == d && d <= su.margin) v.reason = Reason::self;
-      }
-      if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
+      v = recheck_tail(su, m, old, i);
     }
     if (v.reason != Reason::none) return false;
     if (i <= c1) out[size_t(i - c0)] = v;
