@@ -810,11 +810,11 @@ bool recheck_stepwise(const Sp& su, const typename Sp::Path& m, const ChainFigur
 /// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
 /// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
 /// false when any breaks a hard rule, or when the penalties show that the move cannot beat
-/// `best` (pen - old_pen >= best). The Space's rule and the corner queries run first: with the unchanged corners'
-/// clearance terms they give a lower bound of pen (every term of a step's penalty is >= 0 and
-/// floating-point addition is monotone, so a sum in the same order of terms no larger is no
-/// larger), and a move that cannot win on its clearances alone skips the joint, self and gain
-/// bounds. A false answer is false either way (which check said so is not read), and when the
+/// `best` (pen - old_pen >= best). The Space's rule and the corner queries run first: with the
+/// unchanged corners' clearance terms they give a lower bound of pen (every term of a step's
+/// penalty is >= 0 and floating-point addition is monotone, so a sum in the same order of terms
+/// no larger is no larger), and a move that cannot win on its clearances alone skips the joint,
+/// self and gain bounds. A false answer is false either way (which check said so is not read), and when the
 /// answer is true every step was checked as check_step() would and pen summed in order: the
 /// moves kept are the same as with the step-by-step checks, with fewer bounds.
 template <class Sp>
