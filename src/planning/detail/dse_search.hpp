@@ -44,6 +44,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Clock = std::chrono::steady_clock;
 
+/// Whether the search takes its exact shortcuts (detail::set_search_shortcuts(), a test hook; on
+/// by default) and the count of moves they dropped (dse_planner.cpp).
+bool search_shortcuts();
+void count_search_shortcut();
+
 inline double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -142,6 +147,7 @@ struct SpaceValues {
   // The objective's search and post-optimisation budgets resolved (planning/dse_planner.hpp:
   // < 0 is automatic, per dimension).
   int rank_candidates = 0, optimize_moves = 0, optimize_run = 0;
+  bool shortcuts = true;  ///< the exact shortcuts of recheck() and the look-ahead (a test switch)
   SpaceValues(const PlanarRobot& robot, const PlannerOptions& o, Clock::time_point start, double max_deflection,
               int dimension)
       : opt(o) {
@@ -158,6 +164,7 @@ struct SpaceValues {
     tol = o.sweep_tolerance < 0 ? 0.001 * L : o.sweep_tolerance;
     expanded = max_expanded_size(robot);
     desired = o.desired_clearance < 0 ? 0.15 * L : o.desired_clearance;
+    shortcuts = search_shortcuts();
     t0 = start;
     deadline_ms = o.time_limit * 1000.0;
   }
@@ -206,22 +213,17 @@ Verdict<typename Sp::V> check_deflection(const Sp& su, const typename Sp::Path& 
   return v;
 }
 
-/// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
-/// With `metrics` the verdict also carries the step's figures for the objective (the clearance
-/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
-/// reads only whether the step passes and its figures when it does (a contact's witness, which
-/// orients the next turn, is not needed: the clearance query may skip it).
+/// The first part of check_step(): the Space's rule and the step's clearance (the corner query),
+/// into `v` (its reason set when either fails). True when both pass.
 template <class Sp>
-Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
-                                   bool metrics = false, bool witness = true) {
-  Verdict<typename Sp::V> v;
-  const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
+bool check_step_clearance(const Sp& su, const typename Sp::Path& path, int i, bool metrics, bool witness,
+                          Verdict<typename Sp::V>& v) {
   // A Space's own rule first (cheap; the base plane in space).
   std::string rule = su.step_rule(path, i);
   if (!rule.empty()) {
     v.reason = Reason::rule;
     v.rule = std::move(rule);
-    return v;
+    return false;
   }
   const double cutoff = metrics ? std::max(su.margin, su.desired) : su.margin;
   // Collisions next: in clutter they are the common failure, and they give the witness. The
@@ -243,8 +245,17 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
     v.hit = h;
     v.has_witness = h.shape >= 0;
     v.value = h.distance;
-    return v;
+    return false;
   }
+  return true;
+}
+
+/// The second part of check_step() (its clearance passed): the joints, self clearance and, with
+/// `metrics`, the speed gain of the step, into `v`.
+template <class Sp>
+void check_step_bounds(const Sp& su, const typename Sp::Path& path, int i, bool self_check, bool metrics,
+                       Verdict<typename Sp::V>& v) {
+  const double x0 = path.node_arc(i), x1 = path.node_arc(i + 1);
   // The joint, self-clearance and speed-gain bounds of the step place their backbones once.
   const BackboneSampleScope<Sp::Path::dimension> samples(path);
   const double jmax = su.step_joint(path, x0, x1);
@@ -252,7 +263,7 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
   if (jmax > su.limit - kMinJointMargin) {
     v.reason = Reason::joint;
     v.value = jmax;
-    return v;
+    return;
   }
   if (self_check && su.hw > 0) {
     // Certified between its 8 samples (a thin overlap between samples is not missed).
@@ -260,11 +271,35 @@ Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, 
     if (d == d && d <= su.margin) {
       v.reason = Reason::self;
       v.value = d;
-      return v;
+      return;
     }
   }
   if (metrics) v.gain = step_speed_gain(su, path, x0, x1);
+}
+
+/// The other checks of the step from node i to the appended node i + 1 (its deflection passed).
+/// With `metrics` the verdict also carries the step's figures for the objective (the clearance
+/// then exact up to desired_clearance, and the step's speed gain). Without `witness` the caller
+/// reads only whether the step passes and its figures when it does (a contact's witness, which
+/// orients the next turn, is not needed: the clearance query may skip it).
+template <class Sp>
+Verdict<typename Sp::V> check_step(const Sp& su, const typename Sp::Path& path, int i, bool self_check,
+                                   bool metrics = false, bool witness = true) {
+  Verdict<typename Sp::V> v;
+  if (check_step_clearance(su, path, i, metrics, witness, v)) check_step_bounds(su, path, i, self_check, metrics, v);
   return v;
+}
+
+/// The clearance term of step_penalty() alone: the same bits as step_penalty()'s first term, and
+/// never above step_penalty() (its other terms are >= 0).
+template <class V>
+double clearance_penalty(const SpaceValues& su, const Verdict<V>& v) {
+  double p = 0;
+  if (su.desired > su.margin && v.clearance < su.desired) {
+    const double f = std::min(1.0, (su.desired - v.clearance) / (su.desired - su.margin));
+    p += 100 * f * f;
+  }
+  return p;
 }
 
 /// The objective's penalty of one admitted step (planning/dse_planner.hpp, "The objective"),
@@ -314,6 +349,7 @@ struct Search {
   std::vector<Lv> levels;
   int start_nodes = 0;
   double ref_length = 0;
+  int look_pass = 0;  ///< the look-ahead try that passed last (its order only)
   // Deepest failure, for the message.
   int deepest = -1;
   std::string deepest_msg;
@@ -362,7 +398,13 @@ struct Search {
     if (!lv.has_far || (lv.far - c1).norm() < 1e-6 * su.L) return v;
     const Dir u = su.dir_of(lv.far - c1);
     Vd first;
-    for (int k = 0; k <= 2 * su.opt.look_ahead_tries; ++k) {
+    // Whether some try passes does not depend on the order of the tries, and only the first
+    // try's failure is read: after it, the try that passed last time goes first (neighbouring
+    // corners of a corridor need similar turns).
+    const int tries = 2 * su.opt.look_ahead_tries;
+    const int again = su.shortcuts && look_pass > 0 && look_pass <= tries ? look_pass : 0;
+    for (int n = 0; n <= tries; ++n) {
+      const int k = n == 0 ? 0 : again == 0 ? n : n == 1 ? again : n <= again ? n - 1 : n;
       const V c2 = su.along(c1, su.look_dir(path, u, k), su.L);
       v = check_deflection(su, path, c2);
       if (v.reason == Reason::none) {
@@ -371,7 +413,10 @@ struct Search {
         v = check_step(su, path, path.nodes() - 2, false, false, k == 0);
         path.pop_node();
       }
-      if (v.reason == Reason::none) return v;
+      if (v.reason == Reason::none) {
+        if (k > 0) look_pass = k;
+        return v;
+      }
       if (k == 0) first = v;
     }
     first.reason = Reason::lookahead;
@@ -725,35 +770,101 @@ bool moved_slide(const Sp& su, const Points& P, int k, int m, int t, double step
   return true;
 }
 
-/// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
-/// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
-/// false when any breaks a hard rule, or as soon as the partial sum shows that the move cannot
-/// beat `best` (pen - old_pen >= best: penalties are >= 0, so the full sum could not either; the
-/// same comparison the caller makes, so the moves kept are the same, with fewer queries).
+/// Tail step i of a moved chain (its corner unchanged): the old figures with the Space's rule,
+/// joints, self clearance and speed gain of the moved chain.
 template <class Sp>
-bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1, int e1,
-             double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
+Verdict<typename Sp::V> recheck_tail(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old,
+                                     int i) {
+  Verdict<typename Sp::V> v = old.step[size_t(i - su.links)];
+  const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
+  const BackboneSampleScope<Sp::Path::dimension> samples(m);  // shared by the three bounds
+  if (!su.step_rule(m, i).empty()) v.reason = Reason::rule;
+  v.joint = su.step_joint(m, x0, x1);
+  if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
+  if (v.reason == Reason::none && su.hw > 0) {
+    const double d = step_self_clearance(su, m, x0, x1);
+    if (d == d && d <= su.margin) v.reason = Reason::self;
+  }
+  if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
+  return v;
+}
+
+/// recheck() step by step, without its shortcuts (what the shortcuts must agree with; the test
+/// hook detail::set_search_shortcuts(false) selects it): each step fully checked in order, false
+/// as soon as the partial sum of penalties shows that the move cannot beat `best`.
+template <class Sp>
+bool recheck_stepwise(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1,
+                      int e1, double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
   out.clear();
   pen = 0;
   for (int i = c0; i <= e1; ++i) {
-    Verdict<typename Sp::V> v;
-    if (i <= c1) {
-      v = check_step(su, m, i, true, true, false);  // a failure only rejects the move
-    } else {
-      v = old.step[size_t(i - su.links)];
-      const double x0 = m.node_arc(i), x1 = m.node_arc(i + 1);
-      const BackboneSampleScope<Sp::Path::dimension> samples(m);  // shared by the three bounds
-      if (!su.step_rule(m, i).empty()) v.reason = Reason::rule;
-      v.joint = su.step_joint(m, x0, x1);
-      if (v.reason == Reason::none && v.joint > su.limit - kMinJointMargin) v.reason = Reason::joint;
-      if (v.reason == Reason::none && su.hw > 0) {
-        const double d = step_self_clearance(su, m, x0, x1);
-        if (d == d && d <= su.margin) v.reason = Reason::self;
-      }
-      if (v.reason == Reason::none) v.gain = step_speed_gain(su, m, x0, x1);
-    }
+    const Verdict<typename Sp::V> v = i <= c1 ? check_step(su, m, i, true, true, false) : recheck_tail(su, m, old, i);
     if (v.reason != Reason::none) return false;
     out.push_back(v);
+    pen += step_penalty(su, v);
+    if (!(pen - old_pen < best)) return false;
+  }
+  return true;
+}
+
+/// Re-checks the steps [c0, e1] of a moved chain (full checks on [c0, c1], the rest without the
+/// unchanged corner query) into `out`, with `pen` the sum of their penalties (in that order);
+/// false when any breaks a hard rule, or when the penalties show that the move cannot beat
+/// `best` (pen - old_pen >= best). The Space's rule and the corner queries run first: with the
+/// unchanged corners' clearance terms they give a lower bound of pen (every term of a step's
+/// penalty is >= 0 and floating-point addition is monotone, so a sum in the same order of terms
+/// no larger is no larger), and a move that cannot win on its clearances alone skips the joint,
+/// self and gain bounds. A false answer is false either way (which check said so is not read), and when the
+/// answer is true every step was checked as check_step() would and pen summed in order: the
+/// moves kept are the same as with the step-by-step checks, with fewer bounds.
+template <class Sp>
+bool recheck(const Sp& su, const typename Sp::Path& m, const ChainFigures<typename Sp::V>& old, int c0, int c1, int e1,
+             double old_pen, double best, std::vector<Verdict<typename Sp::V>>& out, double& pen) {
+  using Vd = Verdict<typename Sp::V>;
+  out.clear();
+  pen = 0;
+  if (!su.shortcuts) return recheck_stepwise(su, m, old, c0, c1, e1, old_pen, best, out, pen);
+  // Lower bounds of the steps' penalties: the unchanged corners' clearance terms, 0 for the
+  // corners not queried yet.
+  thread_local std::vector<double> low;
+  low.assign(size_t(e1 - c0 + 1), 0.0);
+  for (int i = c1 + 1; i <= e1; ++i) low[size_t(i - c0)] = clearance_penalty(su, old.step[size_t(i - su.links)]);
+  const auto cannot_win = [&] {
+    double p = 0;
+    for (double t : low) p += t;
+    return !(p - old_pen < best);
+  };
+  if (cannot_win()) {
+    count_search_shortcut();
+    return false;
+  }
+  // The Space's rule (cheap) on every step first: a move that breaks it needs no query.
+  for (int i = c0; i <= e1; ++i)
+    if (!su.step_rule(m, i).empty()) {
+      count_search_shortcut();
+      return false;
+    }
+  for (int i = c0; i <= std::min(c1, e1); ++i) {
+    Vd v;
+    if (!check_step_clearance(su, m, i, true, false, v)) return false;  // a failure only rejects the move
+    out.push_back(v);
+    low[size_t(i - c0)] = clearance_penalty(su, v);
+    if (cannot_win()) {
+      count_search_shortcut();
+      return false;
+    }
+  }
+  for (int i = c0; i <= e1; ++i) {
+    Vd v;
+    if (i <= c1) {
+      v = out[size_t(i - c0)];
+      check_step_bounds(su, m, i, true, true, v);
+    } else {
+      v = recheck_tail(su, m, old, i);
+    }
+    if (v.reason != Reason::none) return false;
+    if (i <= c1) out[size_t(i - c0)] = v;
+    else out.push_back(v);
     pen += step_penalty(su, v);
     if (!(pen - old_pen < best)) return false;
   }
