@@ -1018,8 +1018,17 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
 
   // Jump clusters (non-stop passages): cap on s_dot so that each accelerated quantity's summed
   // jumps are <= half its limit x period, and the window where the acceleration limits halve.
+  // The window reaches 4 T cap beyond the cluster's first and last passage (the distance of four
+  // periods at twice the cap), and at least 2 tol: the seeds merge within tol, and an edge merged
+  // into its passage took the passage's place (a near-singular cluster's cap of 3e-6 mm/s gave a
+  // window of 1e-8 mm, its jump then fell inside an interval and broke the rule by 1.23 x a T).
   struct Window {
     double lo, hi, cap;  // cap on s_dot within [lo, hi]
+    double first, last;  // the cluster's passages (the cap itself holds there)
+  };
+  auto window_of = [&](double first, double last, double cc) {
+    const double reach = std::max(4 * lim.T * cc, 2 * tol);
+    return Window{first - reach, last + reach, cc, first, last};
   };
   std::vector<Window> windows;
   {
@@ -1054,18 +1063,14 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
           last = sd.s;
           continue;
         }
-        const double cc = cluster_cap();
-        windows.push_back({first - 4 * lim.T * cc, last + 4 * lim.T * cc, cc});
+        windows.push_back(window_of(first, last, cluster_cap()));
       }
       open = true;
       first = last = sd.s;
       jump_sum = jumps;
       vcap = std::min(l.xcap, r.xcap);
     }
-    if (open) {
-      const double cc = cluster_cap();
-      windows.push_back({first - 4 * lim.T * cc, last + 4 * lim.T * cc, cc});
-    }
+    if (open) windows.push_back(window_of(first, last, cluster_cap()));
   }
   // Window edges become grid seeds.
   for (const Window& wdw : windows) {
@@ -1077,6 +1082,8 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
     std::vector<Seed> merged;
     for (const Seed& sd : seeds) {
       if (!merged.empty() && sd.s - merged.back().s <= tol) {
+        // (A passage keeps its place: a window edge or an end within tol of it does not move it.)
+        if (sd.passage && !merged.back().passage && merged.back().s > 0) merged.back().s = sd.s;
         merged.back().passage |= sd.passage;
         if (sd.stop) merged.back().stop = true, merged.back().stop_node = sd.stop_node;
         continue;
@@ -1121,7 +1128,7 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
   auto passage_cap = [&](double s) {
     double c = kInf;
     for (const Window& wdw : windows)
-      if (s >= wdw.lo + 4 * lim.T * wdw.cap - tol && s <= wdw.hi - 4 * lim.T * wdw.cap + tol) c = std::min(c, wdw.cap);
+      if (s >= wdw.first - tol && s <= wdw.last + tol) c = std::min(c, wdw.cap);
     return c;
   };
 
@@ -1338,6 +1345,50 @@ Trajectory TrajectoryBuilder::timing(std::shared_ptr<TrajectoryModel> model, con
         if (poor)
           for (int k : {2, 6, 1, 3, 5, 7})
             if ((bad = breaks(probe_at(k), x[i] + k * (x[i + 1] - x[i]) / 8))) break;
+      }
+      // A base or joint rate that rides its cap at an end and still rises into the interval (the
+      // cap falls faster than the chord there: an L / 256 interval before a near-singular passage
+      // peaked 3e-4 over the joint rate at 1/16 of it, between the end and the first checked
+      // point). Where the rate's slope at an end would carry it past the check within an eighth,
+      // the eighth point next to that end is evaluated, and the cubic Hermite of
+      // g = (f' s_dot / V)^2 (exact values and s-derivatives at both) must keep within the check
+      // between them. (Arithmetic everywhere else: the slope is f' f'' x + f'^2 u at the end.)
+      if (!bad) {
+        const double c2 = check * check, h = D / 8;
+        for (int end = 0; end < 2 && !bad; ++end) {
+          const Side& e = end == 0 ? gi.right : grid[i + 1].left;
+          const double xe = end == 0 ? x[i] : x[i + 1];
+          bool rising = false;
+          for (std::size_t q = 1; q < ev.nq && !rising; ++q) {
+            const double V = q == 1 ? lim.v_base : lim.v_joint;
+            if (!std::isfinite(V)) continue;
+            const double g = e.fp[q] * e.fp[q] * xe / (V * V);
+            const double dg = 2 * e.fp[q] * (e.fpp[q] * xe + e.fp[q] * u) / (V * V);
+            rising = g + (end == 0 ? dg : -dg) * h > c2;
+          }
+          if (!rising) continue;
+          const int k = end == 0 ? 1 : 7;
+          const Side p = probe_at(k);
+          const double xp = x[i] + k * (x[i + 1] - x[i]) / 8;
+          // the sub-interval [sa, sa + h]: A at its start, B at its end
+          const Side& A = end == 0 ? e : p;
+          const Side& B = end == 0 ? p : e;
+          const double xa = end == 0 ? xe : xp, xb = end == 0 ? xp : xe;
+          for (std::size_t q = 1; q < ev.nq && !bad; ++q) {
+            const double V = q == 1 ? lim.v_base : lim.v_joint;
+            if (!std::isfinite(V)) continue;
+            const double iv = 1 / (V * V);
+            const double ga = A.fp[q] * A.fp[q] * xa * iv, gb = B.fp[q] * B.fp[q] * xb * iv;
+            const double da = 2 * A.fp[q] * (A.fpp[q] * xa + A.fp[q] * u) * iv;
+            const double db = 2 * B.fp[q] * (B.fpp[q] * xb + B.fp[q] * u) * iv;
+            for (int j = 1; j < 8 && !bad; ++j) {
+              const double tq = j / 8.0, t2 = tq * tq, t3 = t2 * tq;
+              const double G = (2 * t3 - 3 * t2 + 1) * ga + (t3 - 2 * t2 + tq) * h * da + (-2 * t3 + 3 * t2) * gb +
+                               (t3 - t2) * h * db;
+              bad = G > c2;
+            }
+          }
+        }
       }
       for (double tq : {0.125, 0.25, 0.375, 0.625, 0.75, 0.875}) {
         if (bad) break;

@@ -14,6 +14,7 @@
 #include "support/random.hpp"
 #include "support/table_deviation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -596,8 +597,14 @@ TEST_CASE("time_parameterize: joint rates keep their limit before a near-singula
   // check between grid points, and the joint rate peaked 3.2 % (planar, t = 67.915 s) and 0.66 %
   // (3-D, t = 27.926 s) over its limit. Checked on the record (trajectory_usage) and densely
   // (20 samples per period) around the old peaks.
+  // The riding-end-peak plans (3-D, session 10): an L / 256 interval before a passage where every
+  // backbone point passes a node at once, its start on the joint-rate cap and the rate still
+  // rising into it; the peak (3.2e-4 and 2.3e-4 over, at 1/16 of the interval) lay between the
+  // start and the first checked point.
   const std::pair<const char*, double> cases[] = {{"near-singular-passage.plan.json", 67.9152},
-                                                  {"near-singular-passage3.plan.json", 27.9258}};
+                                                  {"near-singular-passage3.plan.json", 27.9258},
+                                                  {"riding-end-peak3.plan.json", 28.4275},
+                                                  {"riding-end-peak3b.plan.json", 54.7644}};
   for (const auto& [file, t_old] : cases) {
     CAPTURE(file);
     const AnyPlan plan = read_any_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/regressions/" + file);
@@ -615,4 +622,54 @@ TEST_CASE("time_parameterize: joint rates keep their limit before a near-singula
     CHECK(dense <= 1.0 + 1e-9);
     CHECK(dense >= 0.99);  // the joint rate binds there (the window is not empty of the peak)
   }
+}
+
+TEST_CASE("time_parameterize: a jump window narrower than the seed tolerance keeps its passage in place (3-D planner plan)", "[trajectory]") {
+  // casing3-461 seed 1: at s = 899.5 all nine backbone points pass nodes at once, next to a corner
+  // of 89.5 degrees (node 11): joint 4's f' jumps from -350 rad/mm to 0 and the base's by 35000, so
+  // the jump rule caps s_dot at 2.9e-6 mm/s there and the window around the cluster is 4 T x that
+  // = 1.1e-8 mm wide, below the seeds' merge tolerance (1e-9 L = 1.3e-7 mm). The window's lower
+  // edge took the passage's place, the jump fell inside a piece (no grid point at 899.5) and
+  // the joint rate changed by 1.2258 x acceleration x period between two samples (t = 39.471 s).
+  const Plan3 plan = std::get<Plan3>(read_any_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/regressions/near-singular-cluster3.plan.json"));
+  const Trajectory tr = time_parameterize(plan);
+  // An independent look at the motion: the passage at s = 899.5 (every point at a node).
+  const FollowTheLeader3d m(plan.path, plan.robot.links, plan.robot.link_length);
+  const Eigen::VectorXd arcs = m.backbone_arcs(m.start_arc() + 899.5);
+  int at_nodes = 0;
+  for (Eigen::Index k = 0; k < arcs.size(); ++k)
+    for (int i = 0; i < m.nodes(); ++i) at_nodes += std::abs(arcs[k] - m.node_arc(i)) < 1e-6;
+  REQUIRE(at_nodes == plan.robot.links + 1);
+  // The timing has a grid point there (a piece starts at the passage) and s_dot keeps the jump
+  // rule there: the base speed's jump (its f' jump times s_dot) within half of acceleration x period.
+  const auto& ps = tr.pieces();
+  const auto at = std::find_if(ps.begin(), ps.end(), [](const detail::TrajectoryPiece& p) { return std::abs(p.s0 - 899.5) < 1e-9; });
+  REQUIRE(at != ps.end());
+  detail::MotionWork wl, wr;
+  detail::motion_derivatives(m, 899.5, -1, -1, wl);
+  detail::motion_derivatives(m, 899.5, +1, -1, wr);
+  const double lam_jump = std::abs(wl.lambda[0] - wr.lambda[0]);
+  CAPTURE(lam_jump, at->sd0);
+  CHECK(lam_jump > 1e4);  // (the base's f' jumps by 35000 there: near-singular)
+  const TrajectoryLimits& lim = tr.limits();
+  CHECK(at->sd0 * lam_jump <= 0.5 * *lim.base_acceleration * lim.control_period * (1 + 1e-9));
+  // The spec's rule on the record: no joint rate changes by more than acceleration x period.
+  const TrajectoryUsage use = trajectory_usage(tr.record());
+  CAPTURE(use.joint_acceleration->ratio, use.joint_acceleration->t);
+  CHECK(use.joint_acceleration->ratio <= 1.0 + 1e-9);
+  const auto [peak, name] = use.worst();
+  CAPTURE(name, peak.ratio, peak.t);
+  CHECK(peak.ratio <= 1.0 + 1e-9);
+  // and densely around the old break (20 samples per period: the rate's change over any period)
+  const double T = lim.control_period, dt = T / 20;
+  TrajectorySample s;
+  std::vector<Eigen::VectorXd> rates;
+  double worst = 0;
+  const double t_break = at->t0;
+  for (double t = std::max(0.0, t_break - 0.05); t <= std::min(tr.duration(), t_break + 0.05); t += dt) {
+    tr.sample(t, s);
+    rates.push_back(s.arm_joint_rates);
+    if (rates.size() > 20) worst = std::max(worst, (rates.back() - rates[rates.size() - 21]).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst / (*lim.joint_acceleration * T) <= 1.0 + 1e-9);
 }
