@@ -597,14 +597,16 @@ TEST_CASE("time_parameterize: joint rates keep their limit before a near-singula
   // check between grid points, and the joint rate peaked 3.2 % (planar, t = 67.915 s) and 0.66 %
   // (3-D, t = 27.926 s) over its limit. Checked on the record (trajectory_usage) and densely
   // (20 samples per period) around the old peaks.
-  // The riding-end-peak plans (3-D, session 10): an L / 256 interval before a passage where every
+  // The riding-end-peak plans (session 10): 3-D, an L / 256 interval before a passage where every
   // backbone point passes a node at once, its start on the joint-rate cap and the rate still
   // rising into it; the peak (3.2e-4 and 2.3e-4 over, at 1/16 of the interval) lay between the
-  // start and the first checked point.
+  // start and the first checked point; planar (cavity-342 seed 0 of a fresh planner sweep), the
+  // same 2.0e-5 over at t = 30.652 s.
   const std::pair<const char*, double> cases[] = {{"near-singular-passage.plan.json", 67.9152},
                                                   {"near-singular-passage3.plan.json", 27.9258},
                                                   {"riding-end-peak3.plan.json", 28.4275},
-                                                  {"riding-end-peak3b.plan.json", 54.7644}};
+                                                  {"riding-end-peak3b.plan.json", 54.7644},
+                                                  {"riding-end-peak.plan.json", 30.6520}};
   for (const auto& [file, t_old] : cases) {
     CAPTURE(file);
     const AnyPlan plan = read_any_plan(std::string(HRMPLAN_TEST_DATA_DIR) + "/regressions/" + file);

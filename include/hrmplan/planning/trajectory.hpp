@@ -32,7 +32,11 @@
 /// interval riding the cable cap is split. Where the cubic Hermite of a base or joint f' misses
 /// its evaluated midpoint by more than 1e-3 of the rate limit (near a near-singular passage, where
 /// f' bends too sharply for it), the eighth points are evaluated and checked exactly in both
-/// dimensions. After the refinement rounds, up to 16 repair rounds
+/// dimensions. Where a base or joint rate at an interval's end would, by its slope there, pass the
+/// check within an eighth of the interval (it rides its cap and still rises into the interval),
+/// the eighth point next to that end is evaluated and the cubic Hermite of (f' s_dot / V)^2
+/// between the end and it, from exact values and slopes, must keep within the check.
+/// After the refinement rounds, up to 16 repair rounds
 /// lower the caps at the ends of an interval that still breaks a limit (1 % below its x each).
 /// The ends of the motion are evaluated from the inside (one-sided). Every rate limit caps x at the grid points (and, refined, at the midpoints);
 /// every acceleration limit, f_ddot = f' s_ddot + f'' s_dot^2, is imposed at both ends of each
@@ -45,8 +49,9 @@
 ///   periods of each other (a cluster), s_dot is capped so that the sum of the cluster's jumps of
 ///   each accelerated quantity (joints, base speed) is at most half its acceleration limit times
 ///   `control_period`, and in a window around the cluster (long enough to hold the samples either
-///   side of it) the acceleration limits are halved: so the change between two consecutive samples
-///   is at most acceleration x period.
+///   side of it, and at least 2e-9 L each side, twice the grid's merge tolerance, so that the
+///   window's edges never take a passage's place) the acceleration limits are halved: so the
+///   change between two consecutive samples is at most acceleration x period.
 /// - The base turns in place: where the base point passes a node the heading would jump by the
 ///   node deflection. There s_dot = 0 and the trajectory turns the base (yaw rate r) while pair 0's
 ///   pitch joint turns back at -r, so the backbone stays put: r within base_yaw_rate, joint_rate and
