@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -243,10 +244,25 @@ void bind_trajectory(py::module_& m) {
     m.def("time_parameterize",
           [m](const AnyPlan& plan, const py::object& limits_in, double grid_step, int max_refinements, double margin) {
             std::optional<TrajectoryLimits> limits;
-            if (py::isinstance<py::dict>(limits_in))
+            if (py::isinstance<py::dict>(limits_in)) {
+              // Keys by name, so that a misspelt one is named (not a signature dump).
+              static const char* const keys[] = {"base_speed", "base_acceleration", "base_yaw_rate", "tip_speed",
+                                                 "tip_acceleration", "joint_rate", "joint_acceleration", "cable_rate",
+                                                 "control_period"};
+              for (const auto& kv : limits_in.cast<py::dict>()) {
+                const std::string k = py::str(kv.first);
+                if (std::find(std::begin(keys), std::end(keys), k) == std::end(keys))
+                  throw InvalidArgument("[hrmplan] limits: unknown limit \"" + k +
+                                        "\" (the keys: base_speed, base_acceleration, base_yaw_rate, tip_speed, "
+                                        "tip_acceleration, joint_rate, joint_acceleration, cable_rate, control_period)");
+              }
               limits = m.attr("TrajectoryLimits")(**limits_in.cast<py::dict>()).cast<TrajectoryLimits>();
-            else if (!limits_in.is_none())
+            } else if (py::isinstance<TrajectoryLimits>(limits_in)) {
               limits = limits_in.cast<TrajectoryLimits>();
+            } else if (!limits_in.is_none()) {
+              throw InvalidArgument("[hrmplan] limits: expected a TrajectoryLimits, a dict of its keys or None, got " +
+                                    std::string(py::str(py::type::of(limits_in).attr("__name__"))));
+            }
             TrajectoryOptions o;
             o.grid_step = grid_step;
             o.max_refinements = max_refinements;
