@@ -17,7 +17,7 @@ namespace {
 
 const std::string kData = HRMPLAN_TEST_DATA_DIR;
 const std::string kScenes = HRMPLAN_SCENES_DIR;
-const char* const kBundled3[] = {"cavity3d", "pipe3d", "cavity_extruded"};
+const char* const kBundled3[] = {"cavity3d", "pipe3d", "cavity_extruded", "impossible3d"};  // the last only in BM_pipeline3
 
 void BM_local3_strut_gate(benchmark::State& state) {
   const hrmplan::Scene3 scene = std::get<hrmplan::Scene3>(hrmplan::read_any_scene(kData + "/strut-gate.scene.json"));
@@ -75,7 +75,7 @@ void BM_local3_bundled(benchmark::State& state) {
   state.SetLabel(name);
   state.counters["candidates"] = double(iterations);
 }
-BENCHMARK(BM_local3_bundled)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_local3_bundled)->ArgNames({"scene", "verify"})->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 /// The paper's Algorithm 1 alone on a bundled 3-D scene's reference: the first admissible
 /// candidate is taken (rank_candidates = 1) and the chain is not post-optimised
@@ -109,7 +109,8 @@ void BM_local3_first_fit(benchmark::State& state) {
 BENCHMARK(BM_local3_first_fit)->ArgName("scene")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 /// The whole pipeline (3-D reference + local planning + verification) of a bundled 3-D scene,
-/// both methods (the scene's obstacles prepared once).
+/// both methods (the scene's obstacles prepared once); impossible3d must fail (a proof that no
+/// corridor exists), within the same target.
 void BM_pipeline3(benchmark::State& state) {
   const std::string name = kBundled3[state.range(0)];
   const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
@@ -125,7 +126,7 @@ void BM_pipeline3(benchmark::State& state) {
   }
   state.SetLabel(name + " " + hrmplan::to_string(o.method) + " " + status);
 }
-BENCHMARK(BM_pipeline3)->ArgNames({"scene", "expanded"})->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_pipeline3)->ArgNames({"scene", "expanded"})->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

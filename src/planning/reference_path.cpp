@@ -543,7 +543,8 @@ void detail::ref::validate_options(const ReferenceOptions& o) {
                            o.scout_age_limit);
   for (auto [name, val] : {std::pair<const char*, double>{"tip_margin", o.tip_margin},
                            {"clearance_band", o.clearance_band},
-                           {"grid_resolution", o.grid_resolution}})
+                           {"grid_resolution", o.grid_resolution},
+                           {"proof_tip_margin", o.proof_tip_margin}})
     if (!std::isfinite(val)) raise<InvalidArgument>("options.", name, ": expected a finite value, got ", val);
   for (auto [name, val] : {std::pair<const char*, double>{"w_clearance", o.w_clearance},
                            {"w_turn", o.w_turn},

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <string>
 #include <tuple>
@@ -457,6 +458,69 @@ public:
     return out;
   }
 
+  /// A lower bound of the cost g (and of the centre polyline's length) of every path search()
+  /// can find on this grid from the cells near `end` to those near `w1` (either layer, any
+  /// budget, weighted or not), by pure-length A* on a supergraph of search()'s: every cell that
+  /// might hold a free point (clearance >= r_tip - h sqrt(3) / 2; search() needs > r_tip at the
+  /// centre), all 26 neighbours, no edge proof, no base-plane rule, edge cost its length
+  /// (search()'s weights are >= 1), every seed and goal candidate (no link test) at cost 0.
+  /// Returns the optimum, kInf when that graph joins no seed to a goal (search() then finds
+  /// nothing either), a value >= `stop_at` as soon as every remaining path is proven to cost at
+  /// least that, or -1 without a verdict (more than `max_touched` or max_grid_cells cells, or the
+  /// deadline). The cells' clearances are kept for a later search() on this grid.
+  double lower_bound(const V& w1, const V& end, bool on_floor, double stop_at, std::size_t max_touched,
+                     Clock::time_point deadline) {
+    states_ = FlatMap<State>();
+    using Item = std::pair<double, std::int64_t>;  // f, cell
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    // Every goal cell is within 2 cells (per axis) of w1's nearest cell: |centre - w1| <= 2.5 sqrt(3) h.
+    const double slack = 2.5 * std::sqrt(3.0) * h_;
+    auto heur = [&](const V& p) { return std::max(0.0, (p - w1).norm() - slack); };  // consistent
+    const double thr = r_ - 0.5 * std::sqrt(3.0) * h_;  // a cell that might hold a free point
+    for (std::int64_t c : near_cells(end, true, thr, true))
+      if (relax(c, 0.0, 0.0, -1)) open.push({heur(centre(c)), c});
+    FlatMap<char> goal;
+    bool any_goal = false;
+    for (std::int64_t c : near_cells(w1, !on_floor, thr, true)) {
+      bool ins = false;
+      goal.get(c, 1, ins);
+      any_goal = true;
+    }
+    if (!any_goal) return kInf;
+    std::int64_t expansions = 0;
+    while (!open.empty()) {
+      const auto [f, c] = open.top();
+      open.pop();
+      State& st = *states_.find(c);
+      if (st.closed) continue;
+      st.closed = true;
+      if (f >= stop_at) return f;
+      if (goal.find(c)) return st.g;
+      if ((++expansions & 7) == 0 && Clock::now() > deadline) return -1;
+      if (cells_.size() > std::min(max_cells_, max_touched)) return -1;
+      const V pc = centre(c);
+      const double g = st.g, cc = clearance(c, pc, -kInf);
+      std::int64_t i, j, k;
+      split(c, i, j, k);
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int dk = -1; dk <= 1; ++dk) {
+            if (di == 0 && dj == 0 && dk == 0) continue;
+            const std::int64_t ii = i + di, jj = j + dj, kk = k + dk;
+            if (ii < 0 || jj < 0 || kk < 0 || ii >= nx_ || jj >= ny_ || kk >= nz_) continue;
+            const std::int64_t nb = index(ii, jj, kk);
+            State* ns = states_.find(nb);
+            if (ns && ns->closed) continue;
+            const int steps = std::abs(di) + std::abs(dj) + std::abs(dk);
+            const double el = h_ * (steps == 1 ? 1.0 : steps == 2 ? std::sqrt(2.0) : std::sqrt(3.0));
+            const V pn = centre(nb);
+            if (!(clearance(nb, pn, cc - el) >= thr)) continue;
+            if (relax(nb, g + el, 0.0, c)) open.push({g + el + heur(pn), nb});
+          }
+    }
+    return kInf;
+  }
+
 private:
   struct Cell {
     double clear = -kInf;
@@ -511,7 +575,9 @@ private:
   double weight(std::int64_t c) { return weight_of(clearance(c, centre(c), -kInf)); }
   bool free_link(const V& p, const V& q) const { return world_.segment_distance(p, q, r_) >= r_; }
   /// Free cells within two cells of p (5 x 5 x 5 around it; only the plane's layer when !all).
-  std::vector<std::int64_t> near_cells(const V& p, bool all) {
+  std::vector<std::int64_t> near_cells(const V& p, bool all) { return near_cells(p, all, r_, false); }
+  /// The same with clearance > `free_above` (or >= it when `or_equal`).
+  std::vector<std::int64_t> near_cells(const V& p, bool all, double free_above, bool or_equal) {
     std::vector<std::int64_t> out;
     const std::int64_t ic = std::llround((p.x() - o_.x()) / h_), jc = std::llround((p.y() - o_.y()) / h_),
                        kc = std::llround((p.z() - z0_) / h_) + k0_;
@@ -520,7 +586,8 @@ private:
         for (std::int64_t i = ic - 2; i <= ic + 2; ++i) {
           if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
           const std::int64_t c = index(i, j, k);
-          if (clearance(c, centre(c), -kInf) > r_) out.push_back(c);
+          const double cl = clearance(c, centre(c), -kInf);
+          if (cl > free_above || (or_equal && cl == free_above)) out.push_back(c);
         }
     return out;
   }
@@ -534,6 +601,176 @@ private:
   int evaluations_ = 0;
   FlatMap<Cell> cells_;
   FlatMap<State> states_;
+};
+
+/// The proof that no corridor exists (see the header, "A proof that no corridor exists"): the
+/// closed cubes of side s centred on a lattice over [lo, hi] (a box outside which every point is
+/// farther than `radius` from every obstacle), a cube possibly free when its centre's exact
+/// clearance is >= radius - s sqrt(3) / 2 (point distances are 1-Lipschitz: a cube holding a
+/// point at distance >= radius has its centre at >= radius - half its diagonal). A tip path is a
+/// connected set of points at distance >= radius; the cubes it meets are possibly free and
+/// 26-connected, and it leaves the lattice's cubes only through a cube of the boundary layer
+/// (outside, everything is free and connected). Two floods, from the start tip's cube and from
+/// the possibly free cubes that meet the target's tolerance ball, alternate one cube each; the
+/// start and the target are apart (no tip path, at any resolution) when one flood is exhausted
+/// without meeting the other and without reaching the boundary layer, and they may be joined
+/// when the floods meet or both reach the boundary. A cube's clearance is evaluated exactly only
+/// when the exact value of a cell nearby (the one a neighbour's bound came from) does not
+/// already imply (Lipschitz) that it is possibly free.
+class CorridorProof {
+public:
+  enum class Verdict { apart, joined, unknown };
+
+  CorridorProof(const World3& world, const V& lo, const V& hi, double s, double radius, std::size_t max_cells)
+      : world_(world), s_(s), max_cells_(max_cells), o_(lo) {
+    for (int a = 0; a < 3; ++a) n_[a] = std::max<std::int64_t>(2, std::int64_t(std::ceil((hi[a] - lo[a]) / s)) + 1);
+    // Rounding of the centre's clearance and of the half diagonal: a hair more optimistic.
+    thr_ = radius - 0.5 * std::sqrt(3.0) * s - 1e-9 * (std::abs(radius) + s);
+    cap_ = thr_ + 2 * s;  // queries with a tight cutoff are cheap: larger caps cost more than the evaluations they save
+  }
+
+  int cells_touched() const { return int(cells_.size()); }
+  int evaluations() const { return evaluations_; }
+
+  Verdict run(const V& start, const V& target, double tol, Clock::time_point deadline) {
+    using Item = std::pair<double, std::int64_t>;  // priority (smaller first), cell
+    using Queue = std::priority_queue<Item, std::vector<Item>, std::greater<Item>>;
+    Queue q[2];
+    bool outside[2] = {false, false};
+    const V aim[2] = {target, start};  // each flood heads for the other side or the boundary
+    auto priority = [&](int side, std::int64_t c) {
+      const V p = centre(c);
+      double b = kInf;
+      for (int a = 0; a < 3; ++a)
+        b = std::min({b, p[a] - o_[a], o_[a] + s_ * double(n_[a] - 1) - p[a]});
+      return std::min((p - aim[side]).norm(), b);
+    };
+    // Returns false when the floods meet.
+    auto visit = [&](int side, std::int64_t c) {
+      Cell& e = cell(c);
+      if (e.seen & (1 << side)) return true;
+      if (e.seen & (1 << (1 - side))) return false;
+      e.seen |= char(1 << side);
+      if (boundary(c)) outside[side] = true;
+      q[side].push({priority(side, c), c});
+      return true;
+    };
+    // Side 0: the start tip's cube (it holds the tip, which is at distance >= radius).
+    const std::int64_t c0 = nearest(start);
+    if (c0 < 0 || !free(c0, -kInf, -1)) return Verdict::unknown;  // not expected: the tip is in the box and free
+    visit(0, c0);
+    // Side 1: every possibly free cube meeting the ball of radius tol around the target (a ball
+    // that is not inside the lattice's cubes reaches the outside itself).
+    {
+      const double reach = tol + 0.5 * std::sqrt(3.0) * s_;
+      for (int a = 0; a < 3; ++a)
+        if (target[a] - tol < o_[a] || target[a] + tol > o_[a] + s_ * double(n_[a] - 1)) outside[1] = true;
+      std::int64_t lo_i[3], hi_i[3];
+      for (int a = 0; a < 3; ++a) {
+        lo_i[a] = std::max<std::int64_t>(0, std::int64_t(std::floor((target[a] - reach - o_[a]) / s_)));
+        hi_i[a] = std::min<std::int64_t>(n_[a] - 1, std::int64_t(std::ceil((target[a] + reach - o_[a]) / s_)));
+      }
+      for (std::int64_t k = lo_i[2]; k <= hi_i[2]; ++k)
+        for (std::int64_t j = lo_i[1]; j <= hi_i[1]; ++j)
+          for (std::int64_t i = lo_i[0]; i <= hi_i[0]; ++i) {
+            const std::int64_t c = index(i, j, k);
+            if ((centre(c) - target).norm() > reach || !free(c, -kInf, -1)) continue;
+            if (!visit(1, c)) return Verdict::joined;
+          }
+    }
+    std::int64_t pops = 0;
+    for (;;) {
+      if (outside[0] && outside[1]) return Verdict::joined;
+      for (int side = 0; side < 2; ++side)
+        if (!outside[side] && q[side].empty()) return Verdict::apart;
+      for (int side = 0; side < 2; ++side) {
+        if (outside[side]) continue;  // this side reaches everything outside: the other flood decides
+        const std::int64_t c = q[side].top().second;
+        q[side].pop();
+        if ((++pops & 63) == 0 && Clock::now() > deadline) return Verdict::unknown;
+        if (cells_.size() > max_cells_) return Verdict::unknown;
+        // Lipschitz from the exact cell nearest in the chain (c itself, or the one its bound came from).
+        const Cell& ec = cell(c);
+        const std::int64_t anchor = ec.exact ? c : ec.anchor;
+        const V pa = centre(anchor);
+        const double da = cell(anchor).value;
+        std::int64_t i, j, k;
+        split(c, i, j, k);
+        for (int di = -1; di <= 1; ++di)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int dk = -1; dk <= 1; ++dk) {
+              if (di == 0 && dj == 0 && dk == 0) continue;
+              const std::int64_t ii = i + di, jj = j + dj, kk = k + dk;
+              if (ii < 0 || jj < 0 || kk < 0 || ii >= n_[0] || jj >= n_[1] || kk >= n_[2]) continue;
+              const std::int64_t nb = index(ii, jj, kk);
+              const Cell* e = cells_.find(nb);
+              if (e && (e->seen & (1 << side))) continue;  // (a cell is seen only when possibly free)
+              if (!free(nb, da - (centre(nb) - pa).norm(), anchor)) continue;
+              if (!visit(side, nb)) return Verdict::joined;
+            }
+      }
+    }
+  }
+
+private:
+  struct Cell {
+    double value = -kInf;  // the exact clearance (capped) when exact, else a lower bound
+    bool exact = false;
+    char seen = 0;         // bit 0: reached from the start, bit 1: from the target
+    std::int64_t anchor = -1;  // not exact: the exact cell the bound comes from
+  };
+  Cell& cell(std::int64_t c) {
+    bool ins = false;
+    return cells_.get(c, Cell{}, ins);
+  }
+  /// Possibly free: the exact clearance >= thr_, or the bound `lb` (the exact value at cell
+  /// `anchor` less the distance) already says so.
+  bool free(std::int64_t c, double lb, std::int64_t anchor) {
+    Cell& e = cell(c);
+    if (e.value >= thr_) return true;
+    if (e.exact) return false;
+    if (lb > e.value) e.value = lb, e.anchor = anchor;
+    if (e.value >= thr_) return true;
+    const double d = world_.point_distance(centre(c), cap_);
+    e.value = std::isinf(d) ? cap_ : d;
+    e.exact = true;
+    ++evaluations_;
+    return e.value >= thr_;
+  }
+  bool boundary(std::int64_t c) const {
+    std::int64_t i, j, k;
+    split(c, i, j, k);
+    return i == 0 || j == 0 || k == 0 || i == n_[0] - 1 || j == n_[1] - 1 || k == n_[2] - 1;
+  }
+  std::int64_t index(std::int64_t i, std::int64_t j, std::int64_t k) const { return i + n_[0] * (j + n_[1] * k); }
+  void split(std::int64_t c, std::int64_t& i, std::int64_t& j, std::int64_t& k) const {
+    i = c % n_[0];
+    j = (c / n_[0]) % n_[1];
+    k = c / (n_[0] * n_[1]);
+  }
+  V centre(std::int64_t c) const {
+    std::int64_t i, j, k;
+    split(c, i, j, k);
+    return V(o_.x() + s_ * double(i), o_.y() + s_ * double(j), o_.z() + s_ * double(k));
+  }
+  /// The cube holding p (-1 outside the lattice).
+  std::int64_t nearest(const V& p) const {
+    std::int64_t id[3];
+    for (int a = 0; a < 3; ++a) {
+      id[a] = std::llround((p[a] - o_[a]) / s_);
+      if (id[a] < 0 || id[a] >= n_[a]) return -1;
+    }
+    return index(id[0], id[1], id[2]);
+  }
+
+  const World3& world_;
+  double s_;
+  std::size_t max_cells_;
+  V o_;
+  std::int64_t n_[3] = {0, 0, 0};
+  double thr_ = 0, cap_ = 0;
+  int evaluations_ = 0;
+  FlatMap<Cell> cells_;
 };
 
 // ------------------------------------------------------------------------------------------
@@ -769,66 +1006,129 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   // ---- grid planner
   Path3 grid_path;
   std::string grid_message;
+  // The proof that no corridor exists (once per call, on the full box): at the radius of
+  // options.proof_tip_margin (at most r), and never above the start tip's own distance (the first
+  // segment may begin closer than r_tip).
+  bool proof_ran = false, proven = false;
+  const double proof_r = std::min({r, options.proof_tip_margin >= 0 ? rb.half_width + options.proof_tip_margin : r,
+                                   world.point_distance(tip)});
+  auto try_proof = [&]() {
+    if (proof_ran || Clock::now() > deadline) return;
+    proof_ran = true;
+    CorridorProof proof(world, full_lo, full_hi, kProofCellFraction * proof_r, proof_r,
+                        std::size_t(options.max_grid_cells));
+    proven = proof.run(tip, scene.target, scene.tolerance, deadline) == CorridorProof::Verdict::apart;
+    res.grid_cells += proof.cells_touched();
+    res.grid_evaluations += proof.evaluations();
+    if (!proven) return;
+    res.no_corridor_radius = proof_r;
+    grid_message = detail::concat("no corridor wide enough for the tip ball (radius ", r,
+                                  ") leads from the start to the target at any resolution: proven for every tip radius >= ",
+                                  proof_r, " (cubes of ", kProofCellFraction * proof_r,
+                                  " that might hold a free point leave the start tip and the target's tolerance ball apart)");
+  };
+  // The grid path of an outcome, shortcut, pruned and filleted (empty when it fails its own check).
+  auto finish_grid = [&](const GridOutcome3& go) -> Path3 {
+    using detail::ref::shortcut;
+    Path3 fp = go.floor_part, ap = go.air_part;
+    if (!fp.empty()) fp = shortcut<3>(world, shortcut<3>(world, fp, r, cp.band, 0.0, deadline), r, cp.band, 0.0, deadline);
+    ap = shortcut<3>(world, shortcut<3>(world, ap, r, cp.band, 0.0, deadline), r, cp.band, 0.0, deadline);
+    Path3 p{tip};
+    p.insert(p.end(), fp.begin(), fp.end());
+    p.insert(p.end(), ap.begin() + (fp.empty() ? 0 : 1), ap.end());
+    p = detail::ref::prune<3>(eval, p, deadline);
+    // Fillets on each side of the departure point (it stays), so that the plane's part stays in it.
+    std::size_t dep = p.size() - 1;
+    if (rule.start_on_floor) {
+      for (std::size_t k = 0; k + 1 < p.size(); ++k)
+        if (std::abs(p[k + 1].z() - rule.z0) > rule.tol) {
+          dep = k;
+          break;
+        }
+    } else {
+      dep = 0;
+    }
+    Path3 a(p.begin(), p.begin() + std::ptrdiff_t(dep) + 1), b(p.begin() + std::ptrdiff_t(dep), p.end());
+    a = detail::ref::fillet<3>(world, a, r, cp.allow, L, deadline);
+    b = detail::ref::fillet<3>(world, b, r, cp.allow, L, deadline);
+    Path3 q = a;
+    q.insert(q.end(), b.begin() + 1, b.end());
+    q = detail::ref::prune<3>(eval, q, deadline);
+    // Every step keeps feasibility; the evaluator is the judge (a fillet could lengthen the off-plane end).
+    return eval(q).feasible ? q : (eval(p).feasible ? p : Path3{});
+  };
+  // One level: the search, and the budget's reruns (see the header).
+  struct Level {
+    GridOutcome3 go;
+    bool rule_blocks = false;
+  };
+  auto run_level = [&](Grid3& grid, bool verdict) {
+    Level lv;
+    GridOutcome3& go = lv.go;
+    go = grid.search(w1, end, air_budget, rule.start_on_floor, true, deadline);
+    if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
+      // The budget cut branches: search off the plane by pure length (exact budget test), and
+      // if that fails too, without the budget, to tell the rule from the corridor (not on the
+      // coarse level, which gives no verdict).
+      go = grid.search(w1, end, air_budget, rule.start_on_floor, false, deadline);
+      if (verdict && !go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
+        const GridOutcome3 free = grid.search(w1, end, kInf, false, false, deadline);
+        lv.rule_blocks = free.found;
+        go.timed_out = free.timed_out;
+        go.out_of_cells = free.out_of_cells;
+      }
+    }
+    return lv;
+  };
   auto grid_search = [&]() {
     grid_path.clear();
-    grid_message.clear();
+    if (!proven) grid_message.clear();
+    if (proven) return;
     const bool automatic = !(options.grid_resolution > 0);
     double h = automatic ? std::max(r, 0.05 * L) / 2 : options.grid_resolution;
-    // Coarse to fine (automatic resolution only): level -1 searches cells of kCoarseGridFactor h
-    // first; when it yields no path, for whatever reason, it leaves no trace (no message, no
-    // verdict) and levels 0 (h) and 1 (h / 2) run as without it, so a path the fine grid finds
-    // is still found.
-    for (int level = automatic ? -1 : 0; level < 2 && grid_path.empty(); ++level) {
-      const bool is_coarse = level < 0;
-      const double hl = is_coarse ? kCoarseGridFactor * h : h;
-      const Clock::time_point tl = Clock::now();
-      Grid3 grid(world, lo, hi, rule.z0, hl, r, cp.band, std::size_t(options.max_grid_cells));
-      GridOutcome3 go = grid.search(w1, end, air_budget, rule.start_on_floor, true, deadline);
-      bool rule_blocks = false;
-      if (!go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
-        // The budget cut branches: search off the plane by pure length (exact budget test), and
-        // if that fails too, without the budget, to tell the rule from the corridor (not on the
-        // coarse level, which gives no verdict).
-        go = grid.search(w1, end, air_budget, rule.start_on_floor, false, deadline);
-        if (!is_coarse && !go.found && go.pruned && !go.timed_out && !go.out_of_cells) {
-          const GridOutcome3 free = grid.search(w1, end, kInf, false, false, deadline);
-          rule_blocks = free.found;
-          go.timed_out = free.timed_out;
-          go.out_of_cells = free.out_of_cells;
-        }
-      }
+    // Coarse to fine (automatic resolution only; see the header): the coarse level's path is
+    // kept when the h grid's lower bound proves it within kCoarseAcceptFactor of what the h grid
+    // could find; else levels 0 (h) and 1 (h / 2) run as without it, and the coarse path is
+    // used only when they find none. A coarse level that finds nothing leaves no trace.
+    Path3 coarse_path;
+    std::optional<Grid3> fine;  // the h grid: its cells' clearances serve the bound and level 0
+    if (automatic) {
+      Grid3 grid(world, lo, hi, rule.z0, kCoarseGridFactor * h, r, cp.band, std::size_t(options.max_grid_cells));
+      const Level lv = run_level(grid, false);
       res.grid_cells += grid.cells_touched();
       res.grid_evaluations += grid.evaluations();
-      if (is_coarse && !go.found) continue;
-      if (go.found) {
-        using detail::ref::shortcut;
-        Path3 fp = go.floor_part, ap = go.air_part;
-        if (!fp.empty()) fp = shortcut<3>(world, shortcut<3>(world, fp, r, cp.band, 0.0, deadline), r, cp.band, 0.0, deadline);
-        ap = shortcut<3>(world, shortcut<3>(world, ap, r, cp.band, 0.0, deadline), r, cp.band, 0.0, deadline);
-        Path3 p{tip};
-        p.insert(p.end(), fp.begin(), fp.end());
-        p.insert(p.end(), ap.begin() + (fp.empty() ? 0 : 1), ap.end());
-        p = detail::ref::prune<3>(eval, p, deadline);
-        // Fillets on each side of the departure point (it stays), so that the plane's part stays in it.
-        std::size_t dep = p.size() - 1;
-        if (rule.start_on_floor) {
-          for (std::size_t k = 0; k + 1 < p.size(); ++k)
-            if (std::abs(p[k + 1].z() - rule.z0) > rule.tol) {
-              dep = k;
-              break;
-            }
-        } else {
-          dep = 0;
+      if (lv.go.found) coarse_path = finish_grid(lv.go);
+      if (coarse_path.empty()) {
+        if (!lv.go.timed_out) try_proof();
+        if (proven) return;
+      } else {
+        double lc = 0.0;
+        for (std::size_t k = 0; k + 1 < coarse_path.size(); ++k) lc += (coarse_path[k + 1] - coarse_path[k]).norm();
+        // The h grid's path runs tip -> w1 -> its cells -> end: compare lead + the bound. The
+        // bound may touch as many cells as the coarse search did; without a verdict by then the
+        // coarse path stands.
+        fine.emplace(world, lo, hi, rule.z0, h, r, cp.band, std::size_t(options.max_grid_cells));
+        const double stop = lc / kCoarseAcceptFactor - lead;
+        const double bound = fine->lower_bound(w1, end, rule.start_on_floor, stop,
+                                               std::size_t(std::max(grid.cells_touched(), 1000)), deadline);
+        if (bound >= stop || bound < 0) {
+          grid_path = std::move(coarse_path);
+          res.grid_cells += fine->cells_touched();
+          res.grid_evaluations += fine->evaluations();
+          return;
         }
-        Path3 a(p.begin(), p.begin() + std::ptrdiff_t(dep) + 1), b(p.begin() + std::ptrdiff_t(dep), p.end());
-        a = detail::ref::fillet<3>(world, a, r, cp.allow, L, deadline);
-        b = detail::ref::fillet<3>(world, b, r, cp.allow, L, deadline);
-        Path3 q = a;
-        q.insert(q.end(), b.begin() + 1, b.end());
-        q = detail::ref::prune<3>(eval, q, deadline);
-        // Every step keeps feasibility; the evaluator is the judge (a fillet could lengthen the off-plane end).
-        grid_path = eval(q).feasible ? q : (eval(p).feasible ? p : Path3{});
-        if (grid_path.empty() && is_coarse) continue;  // the fine levels decide
+      }
+    }
+    for (int level = 0; level < 2 && grid_path.empty(); ++level) {
+      std::optional<Grid3> own;
+      if (level > 0 || !fine) own.emplace(world, lo, hi, rule.z0, h, r, cp.band, std::size_t(options.max_grid_cells));
+      Grid3& grid = own ? *own : *fine;
+      const Level lv = run_level(grid, true);
+      const GridOutcome3& go = lv.go;
+      res.grid_cells += grid.cells_touched();
+      res.grid_evaluations += grid.evaluations();
+      if (go.found) {
+        grid_path = finish_grid(go);
         if (grid_path.empty()) grid_message = "internal: the grid path failed its own check";
         break;
       }
@@ -841,9 +1141,10 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
       if (go.out_of_cells) {
         grid_message = detail::concat("the 3-D grid search touched max_grid_cells = ", options.max_grid_cells,
                                       " cells (resolution ", hh, ") without a verdict; raise max_grid_cells");
+        if (!automatic && coarse_path.empty()) try_proof();
         break;
       }
-      if (rule_blocks) {
+      if (lv.rule_blocks) {
         grid_message = detail::concat("the base-plane rule makes the target unreachable: a tip path exists, but none "
                                       "whose part off ", plane_name(rule), " is at most ", rule.budget, " long (",
                                       kOffPlaneReachFraction, " of links x link_length); the base would have to leave the plane");
@@ -862,14 +1163,18 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
         break;
       }
       grid_message = msg;
-      // One finer try (a corridor narrower than about one cell may have been missed), when its
-      // about 8x time fits in what is left.
-      const double coarse = seconds_since(tl);
-      if (Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(10 * coarse)) > deadline) {
-        grid_message += "; no time left for a finer grid";
-        break;
+      if (!automatic && coarse_path.empty()) {
+        try_proof();
+        if (proven) return;
       }
+      // One finer try (a corridor narrower than about one cell may have been missed); the
+      // deadline, not a prediction of its time, stops it.
       h /= 2;
+    }
+    if (grid_path.empty() && !coarse_path.empty()) {
+      // The fine levels found none (or ran out of cells or time): the coarse path stands.
+      grid_path = std::move(coarse_path);
+      grid_message.clear();
     }
   };
   grid_search();
@@ -888,7 +1193,8 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     best_path = grid_path;
     method = "grid";
   }
-  const bool run_psabc = options.max_iterations > 0 && Clock::now() <= deadline &&
+  // A proof that no corridor exists covers PS-ABC too (no path of any shape).
+  const bool run_psabc = !proven && options.max_iterations > 0 && Clock::now() <= deadline &&
                          (options.method == ReferenceMethod::psabc ||
                           (options.method == ReferenceMethod::automatic && !grid_path.empty()));
   if (run_psabc) {
@@ -920,7 +1226,7 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     detail::ref::adopt_psabc<3>(po, best_path, best_cost, method, res.message);
   }
   if (best_path.empty()) {
-    res.message = detail::ref::not_found_message(grid_message, options.method == ReferenceMethod::psabc, res.message);
+    res.message = detail::ref::not_found_message(grid_message, !proven && options.method == ReferenceMethod::psabc, res.message);
     return finish(res, t0);
   }
   res.found = true;

@@ -5,6 +5,7 @@
 #include "hrmplan/collision/swept_volume3.hpp"
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/planning/dse_planner3.hpp"
 #include "hrmplan/planning/reference_path3.hpp"
 
 #include "support/brute3.hpp"
@@ -428,13 +429,13 @@ std::vector<Shape3> boxed_window(const V3& c, double s, double yc, double zc) {
 
 TEST_CASE("coarse to fine: the automatic grid finds every path the fine grid finds", "[reference3]") {
   // Windows a little wider than the tip ball at random places: the coarse cells (2 h) often miss
-  // them. The automatic resolution must then give exactly what the fine resolution h alone
-  // gives (the coarse level leaves no trace), and whenever the fine grid finds a path, so does
-  // the automatic one; a path found on the coarse level passes the independent check.
+  // them. Whenever the fine resolution h alone finds a path, so does the automatic one, never
+  // much longer; when the automatic one finds none, the fine one finds none, with the same
+  // message; a path found passes the independent check.
   const Scene3 scene = open_scene(V3(0, 0, 0), V3(600, 0, 0));
   const double L = scene.robot.link_length;
   std::mt19937_64 rng(2027);
-  int fallback_found = 0, coarse_found = 0;
+  int same = 0, coarse_kept = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const double s = test::uniform(rng, 56.0, 80.0), yc = test::uniform(rng, -40, 40), zc = test::uniform(rng, -40, 40);
     const std::vector<Shape3> shapes = boxed_window(V3(600, 0, 0), s, yc, zc);
@@ -447,19 +448,153 @@ TEST_CASE("coarse to fine: the automatic grid finds every path the fine grid fin
     INFO("trial " << trial << " s " << s << " yc " << yc << " zc " << zc << ": " << a.message << " / " << e.message);
     if (e.found) CHECK(a.found);
     if (a.found) check_path(scene, world, a);
-    if (a.grid_cells > e.grid_cells) {  // the coarse level found nothing and the fine levels ran
-      CHECK(a.found == e.found);
-      CHECK(a.waypoints == e.waypoints);
+    if (!a.found) {
+      CHECK_FALSE(e.found);
       CHECK(a.message == e.message);
-      fallback_found += e.found;
-    } else {
-      REQUIRE(a.found);  // found on the coarse level
-      ++coarse_found;
+    }
+    if (a.found && e.found) {
+      // kCoarseAcceptFactor of the h grid's path before its shortcut (a 26-connected polyline at
+      // most ~10 % longer than e's shortcut path here).
+      CHECK(a.length <= 1.25 * e.length);
+      if (a.waypoints == e.waypoints) ++same;
+      else ++coarse_kept;
     }
   }
   // Both branches were exercised.
-  CHECK(fallback_found > 0);
-  CHECK(coarse_found > 0);
+  CHECK(same > 0);
+  CHECK(coarse_kept > 0);
+}
+
+namespace {
+
+// A solid plate x in [290, 310], |y|, |z| <= 300, with a square window of side s centred at
+// (yc, zc): the straight way through it, or around the plate's edge (about 1.5 times longer).
+std::vector<Shape3> gate_plate(double s, double yc, double zc) {
+  std::vector<Shape3> shapes;
+  auto add = [&](double y0, double y1, double z0, double z1) {
+    Box b;
+    b.center = V3(300, 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+    b.size = V3(20, y1 - y0, z1 - z0);
+    shapes.push_back(b);
+  };
+  const double W = 300, wy0 = yc - s / 2, wy1 = yc + s / 2, wz0 = zc - s / 2, wz1 = zc + s / 2;
+  add(-W, wy0, -W, W);
+  add(wy1, W, -W, W);
+  add(wy0, wy1, -W, wz0);
+  add(wy0, wy1, wz1, W);
+  return shapes;
+}
+
+double polyline_length(const Points3& w) {
+  double l = 0;
+  for (Eigen::Index k = 0; k + 1 < w.rows(); ++k) l += (w.row(k + 1) - w.row(k)).norm();
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("coarse to fine: a coarse detour around a gate whose window the coarse cells miss is not kept", "[reference3]") {
+  // Seeded windows a little wider than the tip ball: where the coarse grid (2 h) misses the
+  // window it goes around the plate (~1.5x). The coarse path must then give way to the h grid's
+  // (the lower bound of the h grid proves it much shorter); before the bound it was kept.
+  const Scene3 scene = open_scene(V3(0, 0, 0), V3(600, 0, 0));
+  const double L = scene.robot.link_length;
+  std::mt19937_64 rng(4051);
+  int missed = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const double s = test::uniform(rng, 57.0, 70.0), yc = test::uniform(rng, -40, 40), zc = test::uniform(rng, -40, 40);
+    const CollisionWorld3 world(gate_plate(s, yc, zc));
+    ReferenceOptions o = safe();
+    o.method = ReferenceMethod::grid;
+    const ReferenceResult3 a = plan_reference_path(scene, world, o);
+    const double h = std::max(a.tip_radius, 0.05 * L) / 2;
+    o.grid_resolution = h;
+    const ReferenceResult3 e = plan_reference_path(scene, world, o);
+    o.grid_resolution = kCoarseGridFactor * h;  // the coarse level alone (when it finds a path)
+    const ReferenceResult3 c = plan_reference_path(scene, world, o);
+    INFO("trial " << trial << " s " << s << " yc " << yc << " zc " << zc << ": lengths auto " << a.length << " fine "
+                  << e.length << " coarse " << c.length);
+    REQUIRE(e.found);
+    REQUIRE(a.found);
+    check_path(scene, world, a);
+    CHECK(a.length == Approx(polyline_length(a.waypoints)).epsilon(1e-12));
+    CHECK(a.length <= 1.25 * e.length);
+    if (c.found && c.length > 1.3 * e.length) ++missed;
+  }
+  CHECK(missed > 0);  // the scene exercises the case
+}
+
+TEST_CASE("a proof that no corridor exists: narrow windows proven closed, a window the ball fits never", "[reference3]") {
+  // A thin robot (half_width 5) with a large tip margin (r_tip = 30), the target in a hollow box
+  // whose only way in is a square window of random side s. When the proof says "apart", an
+  // explicit fine grid (r / 4, and r / 8) and PS-ABC, run with a proof at half_width only (which
+  // cannot close windows of 20 or more), find nothing; a window the ball fits through (s > 2 r)
+  // is never declared closed; narrow ones are.
+  Scene3 scene = open_scene(V3(0, 0, 0), V3(600, 0, 0));
+  scene.robot.half_width = 5.0;
+  std::mt19937_64 rng(611);
+  int proven = 0, open_checked = 0;
+  for (int trial = 0; trial < 14; ++trial) {
+    const double s = trial < 2 ? 61.0 + trial : test::uniform(rng, 20.0, 80.0);  // two barely open windows
+    const double yc = test::uniform(rng, -40, 40), zc = test::uniform(rng, -40, 40);
+    const CollisionWorld3 world(boxed_window(V3(600, 0, 0), s, yc, zc));
+    ReferenceOptions o = safe();
+    o.tip_margin = 25.0;
+    o.method = ReferenceMethod::grid;
+    const ReferenceResult3 a = plan_reference_path(scene, world, o);
+    const double r = a.tip_radius;
+    INFO("trial " << trial << " s " << s << " yc " << yc << " zc " << zc << ": " << a.message);
+    REQUIRE(r == 30.0);
+    if (s > 2 * r) {
+      ++open_checked;
+      CHECK(a.no_corridor_radius == 0.0);
+    }
+    if (a.no_corridor_radius > 0) {
+      ++proven;
+      CHECK_FALSE(a.found);
+      CHECK(a.no_corridor_radius == r);
+      CHECK(a.message.rfind("no corridor", 0) == 0);
+      CHECK(a.message.find("at any resolution") != std::string::npos);
+      CHECK(s < 2 * r);
+      ReferenceOptions f = o;
+      f.proof_tip_margin = 0.0;
+      f.grid_resolution = r / 4;  // the automatic h / 2
+      const ReferenceResult3 g = plan_reference_path(scene, world, f);
+      INFO(g.message);
+      CHECK_FALSE(g.found);
+      CHECK(g.no_corridor_radius == 0.0);
+      f.grid_resolution = -1;
+      f.method = ReferenceMethod::psabc;
+      f.max_iterations = 30;
+      f.max_evaluations = 0;
+      const ReferenceResult3 p = plan_reference_path(scene, world, f);
+      CHECK_FALSE(p.found);
+    }
+  }
+  CHECK(proven >= 3);
+  CHECK(open_checked >= 2);
+}
+
+TEST_CASE("impossible3d: proven without a corridor at the floor margin, and plan_dse fails at once", "[reference3]") {
+  const Scene3 scene = read_scene3(std::string(HRMPLAN_SCENES_DIR) + "/impossible3d.scene.json");
+  const CollisionWorld3 world(scene);
+  const double L = scene.robot.link_length;
+  ReferenceOptions o = safe();
+  o.proof_tip_margin = 0.01 * L;
+  const ReferenceResult3 a = plan_reference_path(scene, world, o);
+  INFO(a.message);
+  CHECK_FALSE(a.found);
+  CHECK(a.no_corridor_radius == scene.robot.half_width + 0.01 * L);
+  CHECK(a.message.rfind("no corridor", 0) == 0);
+  CHECK(a.message.find("at any resolution") != std::string::npos);
+  PlannerOptions po;
+  po.seed = 1;
+  po.time_limit = kSafetyStop;
+  const PlannerResult3 p = plan_dse(scene, world, po, std::chrono::steady_clock::now());
+  INFO(p.message);
+  CHECK(p.status == PlanStatus::failed);
+  CHECK(p.message.find("at any resolution") != std::string::npos);
+  CHECK(p.reference_tip_margin == Approx(0.02 * L));  // no retry: the proof at the floor margin covers them
 }
 
 TEST_CASE("the PS-ABC evaluation budget: 336 in space by default, a count, never the clock", "[reference3]") {

@@ -102,6 +102,12 @@ struct ReferenceOptions {
   double turn_allowance = 0.8;     ///< fraction of joint_limit allowed per link length of path, in (0, 1]
   double grid_resolution = -1.0;   ///< grid cell size (< 0: r_tip / 2, enlarged to respect max_grid_cells)
   int max_grid_cells = 250000;     ///< bound on the grid's cell count (>= 100)
+  /// 3-D only: the tip margin at which a failed grid search tries to prove that no corridor
+  /// exists at any resolution (planning/reference_path3.hpp, "A proof that no corridor exists");
+  /// < 0: tip_margin itself; a value above tip_margin acts as tip_margin. A proof at a smaller
+  /// margin covers every larger one, so plan_dse passes its floor margin: one proof then covers
+  /// all its retries.
+  double proof_tip_margin = -1.0;
 };
 
 /// The parts of the cost J of a path (see the file comment).

@@ -39,14 +39,45 @@
 /// unreachable" from "no corridor". `max_grid_cells` bounds the number of cells the search may
 /// touch (the region's own cell count is not bounded: cells are stored in a hash map).
 /// **Coarse to fine** (automatic grid_resolution only): the search first runs on cells of
-/// kCoarseGridFactor (2) times the automatic size h; a path found there is used. When it finds
-/// none (no corridor at that size, the budget, the cell bound, anything), it leaves no trace and
-/// the grid of size h runs, then h / 2 when h found nothing, exactly as without the coarse level:
-/// whenever the fine grid finds a path, a path is still found (the fine one itself when the coarse
-/// level finds none). A coarse path can be costlier than the fine grid's where the coarse cells
-/// miss a narrow opening (a reviewer saw up to 2.1x on random gate scenes; the median over 144
-/// random 3-D scenes is 1.0003). An explicit
-/// grid_resolution runs that resolution (and its half) only.
+/// kCoarseGridFactor (2) times the automatic size h. Its path (shortcut, pruned, filleted, of
+/// length l_c) is checked against an optimistic grid of size h: a cell counts as free when some
+/// point of it might be (centre clearance >= r_tip - h sqrt(3) / 2, point distances being
+/// 1-Lipschitz), and a pure-length A* (26 neighbours, no edge proofs, no base-plane rule, no
+/// corridor weights: a supergraph of the h search's, with costs no larger) bounds from below,
+/// by B, the cost and the centre polyline's length of every path the h search can find. The
+/// coarse path is replaced when B proves the h grid could do much better, that is when
+/// l_c > kCoarseAcceptFactor (lead + B), lead = |W1 - tip|: then the grid of size h runs (its
+/// cells' clearances computed for the bound are reused), then h / 2 when h found nothing,
+/// exactly as without the coarse level, and the coarse path is used only when they find none.
+/// The A* stops as soon as l_c <= kCoarseAcceptFactor (lead + B) is proven, and it may touch
+/// at most as many cells as the coarse search did (a count, never the clock): without a verdict
+/// by then the coarse path stands, unproven. A coarse detour past an opening the coarse cells
+/// missed is the case it is for: the optimistic A* runs straight through the opening, touching
+/// few cells (a reviewer saw kept coarse paths 2.1x costlier than the fine grid's on random
+/// gate scenes before the bound). A complete bound (no cell limit) cost about as much as the h
+/// search itself on the bundled scenes (bench/RESULTS.md, issue 10, session 10). A coarse level
+/// that finds nothing leaves no trace, so whenever the fine grid finds a path, a path is found.
+/// The finer level h / 2 always runs when h found no corridor (the time limit, not a
+/// prediction of its time, stops it). An explicit grid_resolution runs that resolution (and
+/// its half) only.
+///
+/// **A proof that no corridor exists.** When the first grid level finds no path (for another
+/// reason than the time limit), the free space is over-approximated on the box of every
+/// obstacle, the start and the target padded by max(2 L, 4 r_tip) (outside it every point is
+/// free): cubes of side s = kProofCellFraction r, r = the radius of options.proof_tip_margin
+/// (at most r_tip, and at most the start tip's own distance, since the first segment may begin
+/// closer than r_tip), each cube possibly free when its centre's exact distance is
+/// >= r - s sqrt(3) / 2 (point distances are 1-Lipschitz, meshes as walls or solids alike; the
+/// base-plane rule is ignored, which only adds paths). Every tip path meets only possibly free
+/// cubes, 26-connected, and leaves the box only through its boundary layer. When the cubes
+/// reachable from the start tip's cube and those reachable from the cubes meeting the target's
+/// tolerance ball neither meet nor both reach the boundary layer, no tip path of radius r or
+/// larger exists at any resolution, by the grid or PS-ABC: the call fails at once with
+/// "no corridor ... at any resolution: proven ..." and no_corridor_radius = r (plan_dse then
+/// skips the smaller tip margins the proof covers). Without a verdict (max_grid_cells cubes, the
+/// time limit) or when the floods meet, the grid levels go on as above. An opening the ball
+/// fits through is never declared closed; one narrower than about 2 (r - s sqrt(3) / 2) may
+/// not be proven closed (then the grid levels decide, as before).
 /// The grid path is shortcut (in its on-plane and off-plane parts separately, so the departure
 /// point stays), pruned, filleted, and PS-ABC refines it (automatic method; the waypoints on
 /// the plane keep z = z0 exactly, infeasibility includes breaking the rule), the lower cost wins.
@@ -54,7 +85,7 @@
 /// evaluations (ReferenceOptions::max_evaluations): counts, never the clock.
 ///
 /// Messages: "no corridor ..." when no corridor admits the ball (plan_dse retries smaller tip
-/// margins on that prefix), "time limit ..." when the time limit stopped the search, "the
+/// margins on that prefix, except those a proof covers), "time limit ..." when the time limit stopped the search, "the
 /// base-plane rule ..." when only the rule stands in the way.
 ///
 /// Reproducibility: a run is a pure function of the scene, the options and `seed` as long as the
@@ -73,9 +104,20 @@ namespace hrmplan {
 inline constexpr double kOffPlaneReachFraction = 0.9;
 
 /// Coarse-to-fine grid (automatic grid_resolution only): the grid search first runs on cells
-/// this many times the automatic size; only when that yields no path do the automatic size
-/// and its half run, as they would without it (see the file comment).
+/// this many times the automatic size; its path is kept when a lower bound proves it close to
+/// the automatic size's (kCoarseAcceptFactor), else the automatic size and its half run, as they
+/// would without it (see the file comment).
 inline constexpr double kCoarseGridFactor = 2.0;
+
+/// The coarse grid's path is kept when it is at most this many times the optimistic grid's
+/// shortest length (see the file comment): 26-connected centre paths are up to ~8 % longer
+/// than their shortcuts.
+inline constexpr double kCoarseAcceptFactor = 1.1;
+
+/// The proof that no corridor exists uses cubes of this fraction of the tip radius r: a cube is
+/// possibly free from a centre distance of r - 0.217 r, so openings narrower than a ball of
+/// about 0.78 r are proven closed, at (r / s)^3 = 64 cubes per r^3 of free space enumerated.
+inline constexpr double kProofCellFraction = 0.25;
 
 /// The automatic PS-ABC budget in space (ReferenceOptions::max_evaluations < 0): 336 cost
 /// evaluations, the initial colony and 20 iterations at the default population of 16. A 3-D
@@ -106,8 +148,12 @@ struct ReferenceResult3 {
   double floor_arc = 0;
   double z0 = 0;               ///< the base plane's height (start_backbone row 0)
   double off_plane_budget = 0; ///< the longest off-plane end allowed (see the file comment)
-  int grid_cells = 0;          ///< grid cells the search touched (summed over every grid it ran: coarse, h, h / 2, each region)
+  int grid_cells = 0;          ///< grid cells the search touched (summed over every grid it ran: coarse, h, h / 2, each region, the lower bound's and the proof's lattices)
   int grid_evaluations = 0;    ///< exact clearance evaluations of grid cells (summed the same way)
+  /// > 0: it is proven that no tip path (at any resolution, by any method) leads from the start
+  /// tip to within the tolerance of the target for a tip ball of this radius or larger (the
+  /// message says so); 0: no such proof (see the file comment, "A proof that no corridor exists").
+  double no_corridor_radius = 0;
   /// True when found.
   explicit operator bool() const { return found; }
 };

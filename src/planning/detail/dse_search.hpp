@@ -36,6 +36,8 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace hrmplan::detail::dse {
@@ -1014,6 +1016,12 @@ void fill_plan_stats(const Result& r, PlanStats& st) {
   if (std::isfinite(r.reference_tip_margin)) x["reference_tip_margin"] = r.reference_tip_margin;
 }
 
+/// Whether a reference result carries no_corridor_radius (the 3-D one does; see plan_pipeline).
+template <class R, class = void>
+struct HasNoCorridorRadius : std::false_type {};
+template <class R>
+struct HasNoCorridorRadius<R, std::void_t<decltype(std::declval<const R&>().no_corridor_radius)>> : std::true_type {};
+
 /// The whole pipeline of plan_dse() in either dimension, into `res` (already filled by
 /// fill_common): one time budget counted from `started` (the reference planner gets what is
 /// left of it, or its explicit budget when smaller), the reference (`reference_for(scene,
@@ -1027,6 +1035,9 @@ void fill_plan_stats(const Result& r, PlanStats& st) {
 /// half_width + clearance_margin is the narrowest a plan can pass), each with a grid fine enough
 /// to resolve the margin; at the narrowest PS-ABC, seeded by the straight line when the grid
 /// finds nothing, gets the last word. The margin used is reported (reference_tip_margin).
+/// The reference planner is asked to prove, at the narrowest margin, that no corridor exists
+/// (ReferenceOptions::proof_tip_margin; the 3-D planner's no_corridor_radius): the retries a
+/// proof covers (every tip radius >= its radius) are skipped, PS-ABC's last word included.
 template <class SceneT, class Result, class ReferenceFn, class LocalFn>
 void plan_pipeline(const SceneT& scene, const PlannerOptions& options, Clock::time_point started, Result& res,
                    ReferenceFn&& reference_for, LocalFn&& local) {
@@ -1043,16 +1054,26 @@ void plan_pipeline(const SceneT& scene, const PlannerOptions& options, Clock::ti
   ReferenceOptions ro = options.reference;
   ro.seed = options.seed;
   ro.time_limit = ro.time_limit < 0 ? left : std::min(ro.time_limit, left);
+  const double L = scene.robot.link_length;
+  double tip_margin = ro.tip_margin >= 0 ? ro.tip_margin : 0.02 * L;
+  const double floor_margin = options.clearance_margin < 0 ? 0.01 * L : options.clearance_margin;
+  // One proof at the narrowest margin covers every retry below.
+  if (options.method == PlannerMethod::dse && ro.proof_tip_margin < 0) ro.proof_tip_margin = floor_margin;
   SceneT ref_scene = scene;
   if (options.method == PlannerMethod::expanded) ref_scene.robot.half_width = max_expanded_size(scene.robot);
   const Clock::time_point tr = Clock::now();
   auto ref = reference_for(ref_scene, ro);
   using Ref = decltype(ref);
-  const double L = scene.robot.link_length;
-  double tip_margin = ro.tip_margin >= 0 ? ro.tip_margin : 0.02 * L;
-  const double floor_margin = options.clearance_margin < 0 ? 0.01 * L : options.clearance_margin;
+  // A proof (3-D) that no tip path of radius >= no_corridor_radius exists covers a retry at
+  // tip margin m when half_width + m >= that radius.
+  auto covered = [&](const Ref& r, double m) {
+    if constexpr (HasNoCorridorRadius<Ref>::value)
+      return r.no_corridor_radius > 0 && ref_scene.robot.half_width + m >= r.no_corridor_radius;
+    else
+      return false;
+  };
   while (options.method == PlannerMethod::dse && !ref.found && ref.message.rfind("no corridor", 0) == 0 &&
-         tip_margin > floor_margin) {
+         tip_margin > floor_margin && !covered(ref, std::max(floor_margin, 0.5 * tip_margin))) {
     tip_margin = std::max(floor_margin, 0.5 * tip_margin);
     ReferenceOptions r2 = ro;
     const double left_now = options.time_limit - ms_since(t0) / 1000;  // retries share the call's budget
@@ -1061,7 +1082,8 @@ void plan_pipeline(const SceneT& scene, const PlannerOptions& options, Clock::ti
     r2.tip_margin = tip_margin;
     if (r2.grid_resolution < 0) r2.grid_resolution = std::max(0.5 * tip_margin, 1e-3 * L);
     Ref again = reference_for(ref_scene, r2);
-    if (!again.found && tip_margin <= floor_margin && again.message.rfind("no corridor", 0) == 0) {
+    if (!again.found && tip_margin <= floor_margin && again.message.rfind("no corridor", 0) == 0 &&
+        !covered(again, tip_margin)) {
       r2.method = ReferenceMethod::psabc;
       r2.time_limit = std::min(ro.time_limit, options.time_limit - ms_since(t0) / 1000);
       Ref last = r2.time_limit > 0 ? reference_for(ref_scene, r2) : Ref{};
