@@ -499,7 +499,7 @@ public:
       if ((++expansions & 7) == 0 && Clock::now() > deadline) return -1;
       if (cells_.size() > std::min(max_cells_, max_touched)) return -1;
       const V pc = centre(c);
-      const double g = st.g, cc = clearance(c, pc, -kInf);
+      const double g = st.g, cc = optimistic_clearance(c, pc, -kInf, thr);
       std::int64_t i, j, k;
       split(c, i, j, k);
       for (int di = -1; di <= 1; ++di)
@@ -514,7 +514,7 @@ public:
             const int steps = std::abs(di) + std::abs(dj) + std::abs(dk);
             const double el = h_ * (steps == 1 ? 1.0 : steps == 2 ? std::sqrt(2.0) : std::sqrt(3.0));
             const V pn = centre(nb);
-            if (!(clearance(nb, pn, cc - el) >= thr)) continue;
+            if (!(optimistic_clearance(nb, pn, cc - el, thr) >= thr)) continue;
             if (relax(nb, g + el, 0.0, c)) open.push({g + el + heur(pn), nb});
           }
     }
@@ -566,6 +566,26 @@ private:
     e.clear = std::isinf(d) ? cap_ : d;
     e.exact = true;
     ++evaluations_;
+    return e.clear;
+  }
+  /// The clearance of cell c as far as the test ">= thr" needs it: a query with the cheap
+  /// cutoff thr + 2 h, kept as a lower bound (not exact) when the cutoff is reached, so that
+  /// search() still evaluates the cell exactly where it needs the value (its results unchanged).
+  double optimistic_clearance(std::int64_t c, const V& p, double lb, double thr) {
+    bool ins = false;
+    Cell& e = cells_.get(c, Cell{}, ins);
+    if (e.exact || e.clear >= thr) return e.clear;
+    if (lb > e.clear) e.clear = lb;
+    if (e.clear >= thr) return e.clear;
+    const double cut = thr + 2 * h_;
+    const double d = world_.point_distance(p, cut);
+    ++evaluations_;
+    if (std::isinf(d)) {
+      e.clear = std::max(e.clear, cut);
+    } else {
+      e.clear = d;
+      e.exact = true;
+    }
     return e.clear;
   }
   double weight_of(double clear) const {
