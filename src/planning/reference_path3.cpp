@@ -676,6 +676,8 @@ public:
       return true;
     };
     // Side 0: the start tip's cube (it holds the tip, which is at distance >= radius).
+    // Cell keys are i + n0 (j + n1 k): a lattice beyond 2^62 cells gives no verdict.
+    if (double(n_[0]) * double(n_[1]) * double(n_[2]) > 4e18) return Verdict::unknown;
     const std::int64_t c0 = nearest(start);
     if (c0 < 0 || !free(c0, -kInf, -1)) return Verdict::unknown;  // not expected: the tip is in the box and free
     visit(0, c0);
