@@ -1108,10 +1108,11 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
     if (proven) return;
     const bool automatic = !(options.grid_resolution > 0);
     double h = automatic ? std::max(r, 0.05 * L) / 2 : options.grid_resolution;
-    // Coarse to fine (automatic resolution only; see the header): the coarse level's path is
-    // kept when the h grid's lower bound proves it within kCoarseAcceptFactor of what the h grid
-    // could find; else levels 0 (h) and 1 (h / 2) run as without it, and the coarse path is
-    // used only when they find none. A coarse level that finds nothing leaves no trace.
+    // Coarse to fine (automatic resolution only; see the header): the coarse level's path gives
+    // way when the optimistic h grid's lower bound proves it more than kCoarseAcceptFactor times
+    // what the h grid could find (it stands when the bound proves nothing within its cells);
+    // then levels 0 (h) and 1 (h / 2) run as without it, and the coarse path is used only when
+    // they find none. A coarse level that finds nothing leaves no trace.
     Path3 coarse_path;
     std::optional<Grid3> fine;  // the h grid: its cells' clearances serve the bound and level 0
     if (automatic) {

@@ -47,14 +47,15 @@
 /// by B, the cost and the centre polyline's length of every path the h search can find. The
 /// coarse path is replaced when B proves the h grid could do much better, that is when
 /// l_c > kCoarseAcceptFactor (lead + B), lead = |W1 - tip|: then the grid of size h runs (its
-/// cells' clearances computed for the bound are reused), then h / 2 when h found nothing,
-/// exactly as without the coarse level, and the coarse path is used only when they find none.
+/// cells' clearances computed for the bound are reused, so its path can differ from a fresh h
+/// search's where exact distance ties break differently), then h / 2 when h found nothing, as
+/// without the coarse level, and the coarse path is used only when they find none.
 /// The A* stops as soon as l_c <= kCoarseAcceptFactor (lead + B) is proven, and it may touch
 /// at most as many cells as the coarse search did (a count, never the clock): without a verdict
 /// by then the coarse path stands, unproven. A coarse detour past an opening the coarse cells
-/// missed is the case it is for: the optimistic A* runs straight through the opening, touching
-/// few cells (a reviewer saw kept coarse paths 2.1x costlier than the fine grid's on random
-/// gate scenes before the bound). A complete bound (no cell limit) cost about as much as the h
+/// missed is the case it is for: the optimistic A* runs through the opening (a reviewer saw
+/// kept coarse paths 2.1x costlier than the fine grid's on random gate scenes before the
+/// bound; after it, 1 of 92 such scenes keeps a path > 1.1x). A complete bound (no cell limit) cost about as much as the h
 /// search itself on the bundled scenes (bench/RESULTS.md, issue 10, session 10). A coarse level
 /// that finds nothing leaves no trace, so whenever the fine grid finds a path, a path is found.
 /// The finer level h / 2 always runs when h found no corridor (the time limit, not a
@@ -76,8 +77,9 @@
 /// "no corridor ... at any resolution: proven ..." and no_corridor_radius = r (plan_dse then
 /// skips the smaller tip margins the proof covers). Without a verdict (max_grid_cells cubes, the
 /// time limit) or when the floods meet, the grid levels go on as above. An opening the ball
-/// fits through is never declared closed; one narrower than about 2 (r - s sqrt(3) / 2) may
-/// not be proven closed (then the grid levels decide, as before).
+/// fits through is never declared closed; one narrower than the ball but wider than about
+/// 2 (r - s sqrt(3) / 2) = 1.57 r may not be proven closed (then the grid levels decide, as
+/// before).
 /// The grid path is shortcut (in its on-plane and off-plane parts separately, so the departure
 /// point stays), pruned, filleted, and PS-ABC refines it (automatic method; the waypoints on
 /// the plane keep z = z0 exactly, infeasibility includes breaking the rule), the lower cost wins.
@@ -85,8 +87,8 @@
 /// evaluations (ReferenceOptions::max_evaluations): counts, never the clock.
 ///
 /// Messages: "no corridor ..." when no corridor admits the ball (plan_dse retries smaller tip
-/// margins on that prefix, except those a proof covers), "time limit ..." when the time limit stopped the search, "the
-/// base-plane rule ..." when only the rule stands in the way.
+/// margins on that prefix, except those a proof covers), "time limit ..." when the time limit
+/// stopped the search, "the base-plane rule ..." when only the rule stands in the way.
 ///
 /// Reproducibility: a run is a pure function of the scene, the options and `seed` as long as the
 /// iteration limit, not the time limit, stops it.
