@@ -108,6 +108,32 @@ void BM_local3_first_fit(benchmark::State& state) {
 }
 BENCHMARK(BM_local3_first_fit)->ArgName("scene")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
+/// Prediction + update as the default planner runs them (eq. 15 prediction, Algorithm 1's update
+/// with the default ranking of candidates by the objective and the look-ahead), without the
+/// post-optimisation pass that the default planner runs on the finished chain and without the
+/// final verification: the "local planning (prediction + update)" of the default planner.
+void BM_local3_search(benchmark::State& state) {
+  const Bundled3 b(int(state.range(0)));
+  if (!b.ref) {
+    state.SkipWithError(("no reference: " + b.ref.message).c_str());
+    return;
+  }
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  o.verify = false;
+  o.optimize_moves = 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    const hrmplan::PlannerResult3 r = hrmplan::plan_local(b.scene, b.world, b.ref.waypoints, o);
+    if (!r) state.SkipWithError(r.message.c_str());
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(b.name);
+  state.counters["candidates"] = double(iterations);
+}
+BENCHMARK(BM_local3_search)->ArgName("scene")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
 /// The whole pipeline (3-D reference + local planning + verification) of a bundled 3-D scene,
 /// both methods (the scene's obstacles prepared once); impossible3d must fail (a proof that no
 /// corridor exists), within the same target.
@@ -127,6 +153,25 @@ void BM_pipeline3(benchmark::State& state) {
   state.SetLabel(name + " " + hrmplan::to_string(o.method) + " " + status);
 }
 BENCHMARK(BM_pipeline3)->ArgNames({"scene", "expanded"})->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// The same pipeline from the file, as `hrmplan plan` runs it: reading the scene and its meshes and
+/// preparing the obstacles (CollisionWorld3) inside the timing, the envelope method.
+void BM_pipeline3_from_file(benchmark::State& state) {
+  const std::string name = kBundled3[state.range(0)];
+  hrmplan::PlannerOptions o;
+  o.seed = 1;
+  std::string status;
+  for (auto _ : state) {
+    const auto started = std::chrono::steady_clock::now();
+    const hrmplan::Scene3 scene = hrmplan::read_scene3(kScenes + "/" + name + ".scene.json");
+    const hrmplan::CollisionWorld3 world(scene);
+    const hrmplan::PlannerResult3 r = hrmplan::plan_dse(scene, world, o, started);
+    status = r ? "reached" : "failed";
+    benchmark::DoNotOptimize(r.path.data());
+  }
+  state.SetLabel(name + " dse " + status);
+}
+BENCHMARK(BM_pipeline3_from_file)->ArgName("scene")->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
