@@ -270,9 +270,11 @@ def _trajectory_figure(path, record, limits) -> None:
     for c in range(a["cable_lengths"].shape[1]):
         axes[2].plot(t, a["cable_lengths"][:, c], linewidth=0.6)
     axes[0].set_ylabel("pitch joint angle [deg]")
+    limit_deg = np.degrees(record.robot.joint_limit)
     for sign in (1, -1):  # the robot's joint limit (the planner keeps every joint off it)
-        axes[0].axhline(sign * np.degrees(record.robot.joint_limit), color="red", linestyle="--", linewidth=0.8,
+        axes[0].axhline(sign * limit_deg, color="red", linestyle="--", linewidth=0.8,
                         label="joint limit" if sign > 0 else None)
+    axes[0].set_ylim(-1.1 * limit_deg, 1.45 * limit_deg)  # room for the legend above the upper limit
     axes[0].legend(fontsize=7, ncol=9, loc="upper left")
     axes[1].set_ylabel("pitch joint rate [rad/s]")
     if limits.joint_rate is not None:
