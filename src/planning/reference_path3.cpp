@@ -1035,7 +1035,7 @@ ReferenceResult3 plan_reference_path(const Scene3& scene, const CollisionWorld3&
   const double proof_r = std::min({r, options.proof_tip_margin >= 0 ? rb.half_width + options.proof_tip_margin : r,
                                    world.point_distance(tip)});
   auto try_proof = [&]() {
-    if (proof_ran || Clock::now() > deadline) return;
+    if (!options.prove_no_corridor || proof_ran || Clock::now() > deadline) return;
     proof_ran = true;
     CorridorProof proof(world, full_lo, full_hi, kProofCellFraction * proof_r, proof_r,
                         std::size_t(options.max_grid_cells));

@@ -587,6 +587,15 @@ TEST_CASE("impossible3d: proven without a corridor at the floor margin, and plan
   CHECK(a.no_corridor_radius == scene.robot.half_width + 0.01 * L);
   CHECK(a.message.rfind("no corridor", 0) == 0);
   CHECK(a.message.find("at any resolution") != std::string::npos);
+  // Without the proof (plan_dse's retries) the grid levels decide, as before the proof existed.
+  o.prove_no_corridor = false;
+  const ReferenceResult3 b = plan_reference_path(scene, world, o);
+  INFO(b.message);
+  CHECK_FALSE(b.found);
+  CHECK(b.no_corridor_radius == 0);
+  CHECK(b.message.find("at any resolution") == std::string::npos);
+  CHECK(b.message.rfind("no corridor", 0) == 0);
+  CHECK(b.message.find("a finer grid") != std::string::npos);  // the h / 2 level ran: the proof had stopped it
   PlannerOptions po;
   po.seed = 1;
   po.time_limit = kSafetyStop;

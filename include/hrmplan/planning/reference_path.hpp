@@ -108,6 +108,9 @@ struct ReferenceOptions {
   /// margin covers every larger one, so plan_dse passes its floor margin: one proof then covers
   /// all its retries.
   double proof_tip_margin = -1.0;
+  /// 3-D only: try that proof at all. plan_dse turns it off in its retries: a proof at its floor
+  /// margin that proved nothing in the first call would prove nothing again.
+  bool prove_no_corridor = true;
 };
 
 /// The parts of the cost J of a path (see the file comment).

@@ -1191,6 +1191,9 @@ void plan_pipeline(const SceneT& scene, const PlannerOptions& options, Clock::ti
     if (!(left_now > 0)) break;
     r2.time_limit = std::min(ro.time_limit, left_now);
     r2.tip_margin = tip_margin;
+    // The first call's proof at the floor margin (proof_tip_margin) settled nothing: it would
+    // settle nothing again (a reviewer measured retries 40 % slower redoing it).
+    r2.prove_no_corridor = false;
     if (r2.grid_resolution < 0) r2.grid_resolution = std::max(0.5 * tip_margin, 1e-3 * L);
     Ref again = reference_for(ref_scene, r2);
     if (!again.found && tip_margin <= floor_margin && again.message.rfind("no corridor", 0) == 0 &&
