@@ -308,11 +308,7 @@ double clearance_penalty(const SpaceValues& su, const Verdict<V>& v) {
 /// without the tip-travel term.
 template <class V>
 double step_penalty(const SpaceValues& su, const Verdict<V>& v) {
-  double p = 0;
-  if (su.desired > su.margin && v.clearance < su.desired) {
-    const double f = std::min(1.0, (su.desired - v.clearance) / (su.desired - su.margin));
-    p += 100 * f * f;
-  }
+  double p = clearance_penalty(su, v);
   const double M = su.opt.joint_margin;
   if (M > 0 && su.limit - v.joint < M) {
     const double f = std::min(1.0, (M - (su.limit - v.joint)) / M);
