@@ -5,6 +5,7 @@
 #include "hrmplan/collision/swept_volume3.hpp"
 #include "hrmplan/core/error.hpp"
 #include "hrmplan/io/scene_io.hpp"
+#include "hrmplan/planning/configuration_prediction.hpp"
 #include "hrmplan/planning/dse_planner3.hpp"
 #include "hrmplan/planning/reference_path3.hpp"
 
@@ -485,12 +486,6 @@ std::vector<Shape3> gate_plate(double s, double yc, double zc) {
   return shapes;
 }
 
-double polyline_length(const Points3& w) {
-  double l = 0;
-  for (Eigen::Index k = 0; k + 1 < w.rows(); ++k) l += (w.row(k + 1) - w.row(k)).norm();
-  return l;
-}
-
 }  // namespace
 
 TEST_CASE("coarse to fine: a coarse detour around a gate whose window the coarse cells miss is not kept", "[reference3]") {
@@ -517,7 +512,7 @@ TEST_CASE("coarse to fine: a coarse detour around a gate whose window the coarse
     REQUIRE(e.found);
     REQUIRE(a.found);
     check_path(scene, world, a);
-    CHECK(a.length == Approx(polyline_length(a.waypoints)).epsilon(1e-12));
+    CHECK(a.length == Approx(polyline_length<double, 3>(a.waypoints)).epsilon(1e-12));
     CHECK(a.length <= 1.25 * e.length);
     if (c.found && c.length > 1.3 * e.length) ++missed;
   }

@@ -12,17 +12,15 @@
 #include "hrmplan/planning/dse_planner3.hpp"
 #include "hrmplan/planning/reference_path.hpp"
 #include "hrmplan/planning/reference_path3.hpp"
+#include "support/same_bits.hpp"
 
 #include <cstring>
 #include <string>
 
 namespace {
 
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * size_t(a.size())) == 0;
-}
-bool same_double(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+using hrmplan::test::same_bits;
+using hrmplan::test::same_double;
 
 /// The shortcuts switched on or off for the calls in its lifetime (back on afterwards).
 struct ShortcutSwitch {

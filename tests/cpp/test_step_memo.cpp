@@ -10,6 +10,7 @@
 #include "hrmplan/planning/detail/bit_memo.hpp"
 #include "hrmplan/planning/dse_planner3.hpp"
 #include "hrmplan/planning/reference_path3.hpp"
+#include "support/same_bits.hpp"
 #include "support/random.hpp"
 
 #include <cmath>
@@ -22,11 +23,8 @@ namespace {
 
 using Memo = hrmplan::detail::BitMemo<3, double>;
 
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * size_t(a.size())) == 0;
-}
-bool same_double(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+using hrmplan::test::same_bits;
+using hrmplan::test::same_double;
 
 /// The memo switched on or off for the calls in its lifetime (back on afterwards).
 struct MemoSwitch {
