@@ -109,17 +109,8 @@ py::dict sample_dict(const Source& src, const py::object& t) {
 std::string limits_repr(const TrajectoryLimits& l) {
   std::ostringstream os;
   os << "TrajectoryLimits(";
-  auto put = [&os](const char* k, const std::optional<double>& v) {
-    if (v) os << k << "=" << *v << ", ";
-  };
-  put("base_speed", l.base_speed);
-  put("base_acceleration", l.base_acceleration);
-  put("base_yaw_rate", l.base_yaw_rate);
-  put("tip_speed", l.tip_speed);
-  put("tip_acceleration", l.tip_acceleration);
-  put("joint_rate", l.joint_rate);
-  put("joint_acceleration", l.joint_acceleration);
-  put("cable_rate", l.cable_rate);
+  for (const TrajectoryLimitKey& k : kTrajectoryLimitKeys)
+    if (const std::optional<double>& v = l.*k.field) os << k.key << "=" << *v << ", ";
   os << "control_period=" << l.control_period << ")";
   return os.str();
 }
@@ -246,12 +237,12 @@ void bind_trajectory(py::module_& m) {
             std::optional<TrajectoryLimits> limits;
             if (py::isinstance<py::dict>(limits_in)) {
               // Keys by name, so that a misspelt one is named (not a signature dump).
-              static const char* const keys[] = {"base_speed", "base_acceleration", "base_yaw_rate", "tip_speed",
-                                                 "tip_acceleration", "joint_rate", "joint_acceleration", "cable_rate",
-                                                 "control_period"};
               for (const auto& kv : limits_in.cast<py::dict>()) {
                 const std::string k = py::str(kv.first);
-                if (std::find(std::begin(keys), std::end(keys), k) == std::end(keys))
+                const bool known = k == "control_period" ||
+                                   std::any_of(std::begin(kTrajectoryLimitKeys), std::end(kTrajectoryLimitKeys),
+                                               [&k](const TrajectoryLimitKey& e) { return k == e.key; });
+                if (!known)
                   throw InvalidArgument("[hrmplan] limits: unknown limit \"" + k +
                                         "\" (the keys: base_speed, base_acceleration, base_yaw_rate, tip_speed, "
                                         "tip_acceleration, joint_rate, joint_acceleration, cable_rate, control_period)");

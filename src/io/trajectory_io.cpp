@@ -21,20 +21,8 @@ using detail::json_io::to_json;
 constexpr const char* kTrajectoryFormat = "hrmplan-trajectory/1";
 
 // The optional limits, by file key, in the order of formats.md.
-struct LimitKey {
-  const char* key;
-  std::optional<double> TrajectoryLimits::*field;
-};
-constexpr LimitKey kLimitKeys[] = {
-    {"base_speed", &TrajectoryLimits::base_speed},
-    {"base_acceleration", &TrajectoryLimits::base_acceleration},
-    {"base_yaw_rate", &TrajectoryLimits::base_yaw_rate},
-    {"tip_speed", &TrajectoryLimits::tip_speed},
-    {"tip_acceleration", &TrajectoryLimits::tip_acceleration},
-    {"joint_rate", &TrajectoryLimits::joint_rate},
-    {"joint_acceleration", &TrajectoryLimits::joint_acceleration},
-    {"cable_rate", &TrajectoryLimits::cable_rate},
-};
+using LimitKey = TrajectoryLimitKey;
+constexpr const auto& kLimitKeys = kTrajectoryLimitKeys;
 
 Eigen::VectorXd numbers(const Node& n, std::size_t count, const std::string& what) {
   n.expect_array();

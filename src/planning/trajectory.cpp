@@ -650,14 +650,10 @@ TrajectoryLimits TrajectoryLimits::defaults(const std::string& units) {
 }
 
 std::string TrajectoryLimits::problem(const std::string& units) const {
-  auto bad = [](const std::optional<double>& v) { return v && !(std::isfinite(*v) && *v > 0); };
-  const std::pair<const char*, const std::optional<double>*> all[] = {
-      {"base_speed", &base_speed},       {"base_acceleration", &base_acceleration},
-      {"base_yaw_rate", &base_yaw_rate}, {"tip_speed", &tip_speed},
-      {"tip_acceleration", &tip_acceleration}, {"joint_rate", &joint_rate},
-      {"joint_acceleration", &joint_acceleration}, {"cable_rate", &cable_rate}};
-  for (const auto& [name, v] : all)
-    if (bad(*v)) return detail::concat("limits.", name, ": must be a finite number > 0, got ", **v);
+  for (const TrajectoryLimitKey& k : kTrajectoryLimitKeys) {
+    const std::optional<double>& v = this->*k.field;
+    if (v && !(std::isfinite(*v) && *v > 0)) return detail::concat("limits.", k.key, ": must be a finite number > 0, got ", *v);
+  }
   if (!(std::isfinite(control_period) && control_period > 0))
     return detail::concat("limits.control_period: must be a finite number > 0 (s), got ", control_period);
   if (base_speed) {

@@ -122,6 +122,24 @@ struct TrajectoryLimits {
   void validate(const std::string& units = "mm") const;
 };
 
+/// One optional limit of TrajectoryLimits by its formats.md key.
+struct TrajectoryLimitKey {
+  const char* key;
+  std::optional<double> TrajectoryLimits::*field;
+};
+/// The optional limits in formats.md's order: the one table that problem(), the file reader and
+/// writer (io/trajectory_io.hpp) and the Python binding go through.
+inline constexpr TrajectoryLimitKey kTrajectoryLimitKeys[] = {
+    {"base_speed", &TrajectoryLimits::base_speed},
+    {"base_acceleration", &TrajectoryLimits::base_acceleration},
+    {"base_yaw_rate", &TrajectoryLimits::base_yaw_rate},
+    {"tip_speed", &TrajectoryLimits::tip_speed},
+    {"tip_acceleration", &TrajectoryLimits::tip_acceleration},
+    {"joint_rate", &TrajectoryLimits::joint_rate},
+    {"joint_acceleration", &TrajectoryLimits::joint_acceleration},
+    {"cable_rate", &TrajectoryLimits::cable_rate},
+};
+
 /// Settings of the timing computation (none changes the contract, only resolution).
 struct TrajectoryOptions {
   double grid_step = 0.0;      ///< initial s grid step between passages (plan unit); <= 0: L/16
