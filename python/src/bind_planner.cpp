@@ -321,21 +321,17 @@ void bind_planner(py::module_& m) {
          bool look_ahead, int look_ahead_tries, bool verify, double reference_time_limit, double desired_clearance,
          double max_speed_gain, int rank_candidates, int optimize_moves, int optimize_run, double frame_step, bool frames,
          bool arm_joints) {
-        // Options are checked before anything is read (the dimension only picks the default time limit).
-        (void)make_options(method, seed, time_limit_for(time_limit, false), max_iterations, max_backtracks, max_nodes,
-                           delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance, look_ahead,
-                           look_ahead_tries, verify, reference_time_limit, desired_clearance, max_speed_gain,
-                           rank_candidates, optimize_moves, optimize_run);
+        // Options are checked before anything is read; the dimension only picks the default time limit.
+        PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, false), max_iterations, max_backtracks,
+                                        max_nodes, delta_theta, tries, clearance_margin, joint_margin, sweep_tolerance,
+                                        look_ahead, look_ahead_tries, verify, reference_time_limit, desired_clearance,
+                                        max_speed_gain, rank_candidates, optimize_moves, optimize_run);
         const auto started = std::chrono::steady_clock::now();  // time_limit bounds the reading too
         const AnyScene s = [&] {
           py::gil_scoped_release release;  // reading is pure C++
           return read_any_scene(scene_path.string());
         }();
-        const PlannerOptions o = make_options(method, seed, time_limit_for(time_limit, std::holds_alternative<Scene3>(s)),
-                                              max_iterations, max_backtracks, max_nodes, delta_theta, tries,
-                                              clearance_margin, joint_margin, sweep_tolerance, look_ahead,
-                                              look_ahead_tries, verify, reference_time_limit, desired_clearance,
-                                              max_speed_gain, rank_candidates, optimize_moves, optimize_run);
+        o.time_limit = time_limit_for(time_limit, std::holds_alternative<Scene3>(s));
         const std::string out = out_path.string();
         return run_plan(s, o, started, frame_step, frames, arm_joints, &out);
       },
